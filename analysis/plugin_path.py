@@ -1,0 +1,21 @@
+"""Where the compiled plugin lives.
+
+The PyPI LAMMPS launcher (``lmp``) calls every entry point of the group ``lammps.plugins`` and
+adds the returned directories to ``LAMMPS_PLUGIN_PATH``; with this package installed (``make
+build`` does it, editable) ``lmp`` therefore loads ``granularwetplugin.so`` with no
+``plugin load`` line and no environment variable.
+"""
+
+from pathlib import Path
+
+_REPO = Path(__file__).resolve().parent.parent
+
+
+def plugin_dir() -> str:
+    """Directory holding ``granularwetplugin.so`` (the repository's ``build/``)."""
+    return str(_REPO / "build")
+
+
+def plugin_file() -> Path:
+    """Full path of the plugin shared object."""
+    return Path(plugin_dir()) / "granularwetplugin.so"

@@ -1,0 +1,309 @@
+/* ----------------------------------------------------------------------
+   GRANULAR-WET package: per-pair state store (see fix_granular_wet_state.h).
+------------------------------------------------------------------------- */
+
+#include "fix_granular_wet_state.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "update.h"
+
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using granular_wet::PairState;
+using granular_wet::pair_state_size;
+
+static constexpr int record_doubles = pair_state_size;
+
+/* ---------------------------------------------------------------------- */
+
+FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), npartner(nullptr), partner(nullptr), record(nullptr), list(nullptr),
+    valid(false)
+{
+  if (narg != 4) error->all(FLERR, "Illegal fix {} command: expected one argument (max_partners)", style);
+  maxpartner = utils::inumeric(FLERR, arg[3], false, lmp);
+  if (maxpartner < 1) error->all(FLERR, "Fix {} max_partners must be >= 1", style);
+
+  restart_peratom = 1;
+  create_attribute = 1;
+  maxexchange = 1 + maxpartner * (1 + record_doubles);
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nmax; i++) npartner[i] = 0;
+}
+
+FixGranularWetState::~FixGranularWetState()
+{
+  if (copymode) return;
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(npartner);
+  memory->destroy(partner);
+  memory->destroy(record);
+}
+
+int FixGranularWetState::setmask()
+{
+  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | POST_NEIGHBOR | MIN_POST_NEIGHBOR | POST_RUN;
+}
+
+/* ----------------------------------------------------------------------
+   slots -> per-atom lists. Both grains of every non-empty pair get a copy; with newton_pair on
+   a ghost partner's copy is appended to the ghost and reverse-communicated to its owner.
+------------------------------------------------------------------------- */
+
+void FixGranularWetState::append(int i, tagint other, const PairState &s)
+{
+  if (npartner[i] >= maxpartner)
+    error->one(FLERR,
+               "Pair granular/wet: atom {} has more than {} bridged or touching partners; "
+               "raise 'pair_style granular/wet max_partners N'",
+               atom->tag[i], maxpartner);
+  const int k = npartner[i]++;
+  partner[i][k] = other;
+  std::memcpy(&record[i][k * record_doubles], &s, sizeof(PairState));
+}
+
+void FixGranularWetState::pre_exchange()
+{
+  if (!valid) return;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const int newton_pair = force->newton_pair;
+  tagint *tag = atom->tag;
+  for (int i = 0; i < nall; i++) npartner[i] = 0;
+
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int *jlist = firstneigh[i];
+    const PairState *s = slots_of(i);
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      if (s[jj].empty()) continue;
+      const int j = jlist[jj] & NEIGHMASK;
+      append(i, tag[j], s[jj]);
+      if (j < nlocal || newton_pair) append(j, tag[i], granular_wet::swapped(s[jj]));
+    }
+  }
+  if (newton_pair) comm->reverse_comm_variable(this);
+  valid = false;
+}
+
+/* ----------------------------------------------------------------------
+   per-atom lists -> slots of the freshly built neighbour list
+------------------------------------------------------------------------- */
+
+void FixGranularWetState::post_neighbor()
+{
+  if (list == nullptr)
+    error->all(FLERR,
+               "Fix {} is internal to pair style granular/wet and cannot be used alone", style);
+  const int nlocal = atom->nlocal;
+  tagint *tag = atom->tag;
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  first_slot.assign(nlocal + 1, 0);
+  bigint total = 0;
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    first_slot[i] = total;
+    total += numneigh[i];
+  }
+  slots.assign(total, PairState{});
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int n = npartner[i];
+    if (n == 0) continue;
+    const int *jlist = firstneigh[i];
+    PairState *s = slots_of(i);
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const tagint tj = tag[jlist[jj] & NEIGHMASK];
+      for (int k = 0; k < n; k++) {
+        if (partner[i][k] == tj) {
+          std::memcpy(static_cast<void *>(&s[jj]), &record[i][k * record_doubles], sizeof(PairState));
+          break;
+        }
+      }
+    }
+  }
+  valid = true;
+}
+
+// After a run the per-atom lists are made current, so that write_restart, write_data and
+// commands that move or delete atoms between runs carry the state.
+void FixGranularWetState::post_run()
+{
+  pre_exchange();
+}
+
+const PairState *FixGranularWetState::find(int i, int j) const
+{
+  if (i >= atom->nlocal) return nullptr;
+  if (valid) {
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++)
+      if ((jlist[jj] & NEIGHMASK) == j) return slots.data() + first_slot[i] + jj;
+    return nullptr;
+  }
+  const tagint tj = atom->tag[j];
+  for (int k = 0; k < npartner[i]; k++)
+    if (partner[i][k] == tj) return reinterpret_cast<const PairState *>(&record[i][k * record_doubles]);
+  return nullptr;
+}
+
+bigint FixGranularWetState::count_partners() const
+{
+  bigint n = 0;
+  for (int i = 0; i < atom->nlocal; i++) n += npartner[i];
+  return n;
+}
+
+/* ----------------------------------------------------------------------
+   per-atom array management
+------------------------------------------------------------------------- */
+
+double FixGranularWetState::memory_usage()
+{
+  const double nmax = atom->nmax;
+  double bytes = nmax * (sizeof(int) + maxpartner * (sizeof(tagint) + record_doubles * sizeof(double)));
+  bytes += slots.capacity() * sizeof(PairState) + first_slot.capacity() * sizeof(bigint);
+  return bytes;
+}
+
+void FixGranularWetState::grow_arrays(int nmax)
+{
+  memory->grow(npartner, nmax, "granular/wet/state:npartner");
+  memory->grow(partner, nmax, maxpartner, "granular/wet/state:partner");
+  memory->grow(record, nmax, maxpartner * record_doubles, "granular/wet/state:record");
+}
+
+void FixGranularWetState::copy_arrays(int i, int j, int /*delflag*/)
+{
+  npartner[j] = npartner[i];
+  for (int k = 0; k < npartner[i]; k++) partner[j][k] = partner[i][k];
+  std::memcpy(record[j], record[i], sizeof(double) * npartner[i] * record_doubles);
+}
+
+void FixGranularWetState::set_arrays(int i)
+{
+  npartner[i] = 0;
+}
+
+static int pack_partners(int n, const tagint *tags, const double *rec, double *buf)
+{
+  int m = 0;
+  buf[m++] = n;
+  for (int k = 0; k < n; k++) {
+    buf[m++] = ubuf(tags[k]).d;
+    std::memcpy(&buf[m], &rec[k * record_doubles], sizeof(double) * record_doubles);
+    m += record_doubles;
+  }
+  return m;
+}
+
+int FixGranularWetState::pack_exchange(int i, double *buf)
+{
+  return pack_partners(npartner[i], partner[i], record[i], buf);
+}
+
+int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
+{
+  int m = 0;
+  const int n = static_cast<int>(buf[m++]);
+  if (n > maxpartner) error->one(FLERR, "Fix {}: received more partners than max_partners", style);
+  npartner[nlocal] = n;
+  for (int k = 0; k < n; k++) {
+    partner[nlocal][k] = static_cast<tagint>(ubuf(buf[m++]).i);
+    std::memcpy(&record[nlocal][k * record_doubles], &buf[m], sizeof(double) * record_doubles);
+    m += record_doubles;
+  }
+  return m;
+}
+
+int FixGranularWetState::pack_restart(int i, double *buf)
+{
+  // first value is the count of values LAMMPS skips over for this fix
+  const int m = pack_partners(npartner[i], partner[i], record[i], buf + 1);
+  buf[0] = m + 1;
+  return m + 1;
+}
+
+void FixGranularWetState::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
+  const int size = static_cast<int>(extra[nlocal][m++]);
+  const int n = static_cast<int>(extra[nlocal][m++]);
+  if (n < 0 || n > maxpartner || size != 2 + n * (1 + record_doubles))
+    error->one(FLERR,
+               "Restart file holds {} granular/wet partners for atom {} (max_partners {}): "
+               "file is corrupt or max_partners was lowered",
+               n, atom->tag[nlocal], maxpartner);
+  npartner[nlocal] = n;
+  for (int k = 0; k < n; k++) {
+    partner[nlocal][k] = static_cast<tagint>(ubuf(extra[nlocal][m++]).i);
+    std::memcpy(&record[nlocal][k * record_doubles], &extra[nlocal][m], sizeof(double) * record_doubles);
+    m += record_doubles;
+  }
+}
+
+int FixGranularWetState::size_restart(int i)
+{
+  return 2 + npartner[i] * (1 + record_doubles);
+}
+
+int FixGranularWetState::maxsize_restart()
+{
+  return 2 + maxpartner * (1 + record_doubles);
+}
+
+/* ----------------------------------------------------------------------
+   reverse communication of ghost copies (newton_pair on): variable length per atom
+------------------------------------------------------------------------- */
+
+int FixGranularWetState::pack_reverse_comm_size(int n, int first)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) m += 1 + npartner[i] * (1 + record_doubles);
+  return m;
+}
+
+int FixGranularWetState::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  for (int i = first; i < first + n; i++) m += pack_partners(npartner[i], partner[i], record[i], buf + m);
+  return m;
+}
+
+void FixGranularWetState::unpack_reverse_comm(int n, int *list_, double *buf)
+{
+  int m = 0;
+  for (int ii = 0; ii < n; ii++) {
+    const int j = list_[ii];
+    const int count = static_cast<int>(buf[m++]);
+    for (int k = 0; k < count; k++) {
+      const tagint other = static_cast<tagint>(ubuf(buf[m++]).i);
+      PairState s;
+      std::memcpy(static_cast<void *>(&s), &buf[m], sizeof(PairState));
+      m += record_doubles;
+      append(j, other, s);
+    }
+  }
+}

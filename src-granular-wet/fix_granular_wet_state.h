@@ -1,0 +1,89 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   GRANULAR-WET package: per-pair state store for pair style granular/wet.
+
+   LAMMPS's FixNeighHistory is not among the public headers of the PyPI wheel, so the package
+   keeps its own store, with the same two-level layout:
+     - between neighbour-list builds, one PairState per neighbour-list entry ("slots"), so the
+       kernel reads and writes its record by index with no search;
+     - at every reneighbouring (and at the end of a run) the non-empty slots are handed to the
+       atoms: both grains of a pair keep a copy keyed by the partner's tag (the partner's copy
+       multiplied by pair_state_swap_factor; ghost copies reach their owners by reverse
+       communication when newton_pair is on). These per-atom lists migrate with the atoms, go
+       into restart files, and are read back into the slots once the new list exists.
+   Only pairs holding a bridge or a contact are kept, so the per-atom list length is the number
+   of bridged/touching partners (bounded by pair_style granular/wet max_partners).
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(GRANULAR/WET/STATE,FixGranularWetState);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_GRANULAR_WET_STATE_H
+#define LMP_FIX_GRANULAR_WET_STATE_H
+
+#include "fix.h"
+#include "law/pair_state.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixGranularWetState : public Fix {
+ public:
+  FixGranularWetState(class LAMMPS *, int, char **);
+  ~FixGranularWetState() override;
+  int setmask() override;
+
+  void setup_pre_exchange() override { pre_exchange(); }
+  void pre_exchange() override;
+  void min_pre_exchange() override { pre_exchange(); }
+  void setup_post_neighbor() override { post_neighbor(); }
+  void post_neighbor() override;
+  void min_post_neighbor() override { post_neighbor(); }
+  void post_run() override;
+
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  int pack_reverse_comm_size(int, int) override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
+
+  // The slots of local atom i, aligned with its neighbour-list entries; valid between
+  // post_neighbor() and the next pre_exchange().
+  granular_wet::PairState *slots_of(int i) { return slots.data() + first_slot[i]; }
+  bool slots_valid() const { return valid; }
+  // The record of pair (i, j) seen from i, for local i (nullptr if none is stored): from the
+  // slots during a run, from the per-atom lists between runs.
+  const granular_wet::PairState *find(int i, int j) const;
+  void attach_list(class NeighList *l) { list = l; }
+  int max_partners() const { return maxpartner; }
+  // Number of stored pair records on this rank (each pair counted once per owned grain).
+  bigint count_partners() const;
+
+ private:
+  int maxpartner;          // capacity of each per-atom partner list
+  int *npartner;           // per-atom: number of stored partners
+  tagint **partner;        // per-atom: partner tags
+  double **record;         // per-atom: maxpartner * pair_state_size doubles
+  class NeighList *list;   // the pair style's list the slots are aligned with
+  std::vector<granular_wet::PairState> slots;
+  std::vector<bigint> first_slot;
+  bool valid;
+
+  void append(int i, tagint other, const granular_wet::PairState &s);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

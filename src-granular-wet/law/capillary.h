@@ -1,0 +1,69 @@
+// GRANULAR-WET: pendular capillary bridge force laws (SPEC section 2).
+//
+// All laws return the magnitude of the ATTRACTION (>= 0) at a gap h > 0 between the surfaces,
+// given the tensile strength at contact F0 = pi Gamma a* cos(theta), a* = 4 R*. Each law is a
+// small policy class so the kernel picks one at compile time:
+//   decay(V, R*)   : the constant the law needs, computed once per pair evaluation
+//   force(F0,h,c)  : the attraction at gap h
+// Rupture (h > D0) and hysteresis are decided by the kernel's classify(), not here.
+#pragma once
+
+#include "params.h"
+
+#include <cmath>
+
+namespace granular_wet {
+
+inline double tensile_strength(double tension_cos, double effective_radius)
+{
+  return 4.0 * pi * tension_cos * effective_radius;    // pi Gamma cos(theta) a*, a* = 4 R*
+}
+
+// Maugis approximation as printed in Than et al. (2017): F0 [1 - 1/sqrt(1 + 2V/(pi a* h^2))],
+// with a* the (effective) DIAMETER. Written as F0 (1 - h / sqrt(h^2 + c)), c = 2V/(pi a*).
+struct MaugisDiameter {
+  static constexpr const char *name = "paper";
+  static double decay(double volume, double effective_radius)
+  {
+    return volume / (2.0 * pi * effective_radius);
+  }
+  static double force(double F0, double gap, double c)
+  {
+    return F0 * (1.0 - gap / std::sqrt(gap * gap + c));
+  }
+};
+
+// The usual Maugis/Pitois form with the RADIUS, 2V/(pi R h^2), R = a*/2 = 2 R* for the pair.
+struct MaugisRadius {
+  static constexpr const char *name = "radius";
+  static double decay(double volume, double effective_radius)
+  {
+    return volume / (pi * effective_radius);
+  }
+  static double force(double F0, double gap, double c) { return MaugisDiameter::force(F0, gap, c); }
+};
+
+// Willett et al. (2000), closed-form approximation for equal spheres of radius R:
+//   F = 2 pi R Gamma cos(theta) / (1 + 2.1 S + 10 S^2),  S = (h/2) sqrt(R/V),
+// with R = 2 R* for unlike spheres; here c = R/V so S = (h/2) sqrt(c).
+struct Willett {
+  static constexpr const char *name = "willett";
+  static double decay(double volume, double effective_radius)
+  {
+    return 2.0 * effective_radius / volume;
+  }
+  static double force(double F0, double gap, double c)
+  {
+    const double s = 0.5 * gap * std::sqrt(c);
+    return F0 / (1.0 + 2.1 * s + 10.0 * s * s);
+  }
+};
+
+// Pendular-regime validity of the bridge volume (SPEC section 2): V/a^3 in [1e-4, 8e-3].
+inline bool pendular_volume_ok(double volume, double diameter)
+{
+  const double r = volume / (diameter * diameter * diameter);
+  return r >= 1.0e-4 && r <= 8.0e-3;
+}
+
+}    // namespace granular_wet

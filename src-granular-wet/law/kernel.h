@@ -1,0 +1,166 @@
+// GRANULAR-WET: the wet Hertz-Mindlin pair kernel, composed at compile time.
+//
+// Conventions (stated once for the whole package):
+//   n      unit vector from the centre of i to the centre of j
+//   gap    h = |x_j - x_i| - R_i - R_j; h < 0 is an overlap (elastic deflection -h)
+//   forces are forces ON i; j receives the opposite force
+//   "elastic", "viscous" are repulsive magnitudes, "capillary" an attractive magnitude, so the
+//   normal force on i is (capillary - elastic - viscous) n.
+//
+// A pair is first classified (no kinematics needed), then exactly one of contact() or bridge()
+// runs; a pair classified None has its state cleared, which is how a bridge that stretched
+// beyond the rupture distance is lost until the next contact.
+//
+// Order inside contact(), which carries physics: Hertz, then the tangential spring bounded by
+// mu * ELASTIC normal force (so the capillary attraction never enters the Coulomb bound, unlike
+// LAMMPS's cohesive models that shift it), then normal damping, then the capillary force.
+#pragma once
+
+#include "capillary.h"
+#include "damping.h"
+#include "hertz.h"
+#include "mindlin.h"
+#include "pair_state.h"
+#include "params.h"
+
+namespace granular_wet {
+
+// Compile-time feature set; features switched off compile away.
+template <bool WetT, bool FrictionT, bool DampedT, class LawT = MaugisDiameter>
+struct Features {
+  static constexpr bool wet = WetT;
+  static constexpr bool friction = FrictionT;
+  static constexpr bool damped = DampedT;
+  using Law = LawT;
+  // A pair state must be kept from step to step only for bridges or tangential springs.
+  static constexpr bool stateful = WetT || FrictionT;
+};
+
+enum class Category { None = 0, Contact = 1, Bridge = 2 };
+
+template <class F>
+inline Category classify(const PairParams &p, double gap, const PairState &s)
+{
+  if (gap <= 0.0) return Category::Contact;
+  if constexpr (F::wet) {
+    if (gap <= p.rupture_distance && (s.bridge != 0.0 || !p.hysteresis)) return Category::Bridge;
+  }
+  return Category::None;
+}
+
+// Full kinematics of a pair in contact.
+struct ContactInput {
+  Vec3 n;
+  double gap;              // <= 0
+  double radius_i, radius_j;
+  double reduced_mass;     // m_i m_j / (m_i + m_j)
+  Vec3 relative_velocity;  // v_i - v_j (centres)
+  Vec3 omega_i, omega_j;
+  double dt;               // 0 = evaluate without advancing the state
+  double time;             // for contact and bridge birth times
+};
+
+// What the adapter needs of a bridge between separated grains.
+struct BridgeInput {
+  double gap;              // in (0, D0]
+  double radius_i, radius_j;
+  double time;
+};
+
+struct PairForce {
+  Category category = Category::None;
+  double elastic = 0.0;      // F_N^e
+  double viscous = 0.0;      // F_N^v
+  double capillary = 0.0;    // attraction magnitude
+  Vec3 tangential;           // on i
+  bool sliding = false;
+  // Total force on i is normal() n + tangential. Torques: lever_i n x tangential on i and
+  // lever_j n x tangential on j.
+  double lever_i = 0.0, lever_j = 0.0;
+  double normal() const { return capillary - elastic - viscous; }
+};
+
+template <class F>
+inline PairForce contact(const PairParams &p, const ContactInput &in, PairState &s)
+{
+  PairForce out;
+  out.category = Category::Contact;
+  const double Rstar = effective_radius(in.radius_i, in.radius_j);
+  const double overlap = -in.gap;
+  const HertzResult hertz = elastic_normal_force(p.effective_modulus, Rstar, overlap);
+  out.elastic = hertz.force;
+
+  if constexpr (F::friction) {
+    // Lever arms split the centre distance r in the ratio of the radii (l_i + l_j = r), so a
+    // rigid rotation of the pair has zero sliding velocity and the pair torques balance the
+    // moment of the tangential forces exactly (angular momentum is conserved).
+    const double scale = 1.0 + in.gap / (in.radius_i + in.radius_j);
+    out.lever_i = scale * in.radius_i;
+    out.lever_j = scale * in.radius_j;
+    const Vec3 lever = out.lever_i * in.omega_i + out.lever_j * in.omega_j;
+    const Vec3 vc = in.relative_velocity + cross(lever, in.n);
+    const Vec3 vt = vc - dot(vc, in.n) * in.n;
+    // the pair axis turns at n x dn/dt = -(n x (v_i - v_j)) / r, and spins about n
+    const double r = in.radius_i + in.radius_j + in.gap;
+    const Vec3 rotation = (0.5 * dot(in.omega_i + in.omega_j, in.n)) * in.n -
+        (1.0 / r) * cross(in.n, in.relative_velocity);
+    const double previous = s.contact != 0.0 ? s.elastic_normal_force : hertz.force;
+    const Vec3 stored = s.contact != 0.0 ? s.tangential_force : Vec3{};
+    const TangentialResult t =
+        tangential_force(stored, in.n, vt, rotation, in.dt, p.stiffness_ratio * hertz.stiffness,
+                         hertz.force, previous, p.friction);
+    out.tangential = t.force;
+    out.sliding = t.sliding;
+    s.tangential_force = t.force;
+  }
+
+  if constexpr (F::damped) {
+    out.viscous = viscous_normal_force(p.damping, in.reduced_mass, hertz.stiffness,
+                                       dot(in.relative_velocity, in.n));
+  }
+
+  if constexpr (F::wet) {
+    if (p.wet()) {
+      out.capillary = tensile_strength(p.tension_cos, Rstar);
+      if (s.bridge == 0.0) {
+        s.bridge = 1.0;
+        s.bridge_birth = in.time;
+      }
+    }
+  }
+
+  if (s.contact == 0.0) {
+    s.contact = 1.0;
+    s.contact_birth = in.time;
+  }
+  s.elastic_normal_force = hertz.force;
+  return out;
+}
+
+// A bridge between separated grains: attraction only; the contact (and its tangential spring)
+// is over, so that part of the state is reset.
+template <class F>
+inline PairForce bridge(const PairParams &p, const BridgeInput &in, PairState &s)
+{
+  PairForce out;
+  out.category = Category::Bridge;
+  if constexpr (F::wet) {
+    using Law = typename F::Law;
+    const double Rstar = effective_radius(in.radius_i, in.radius_j);
+    out.capillary =
+        Law::force(tensile_strength(p.tension_cos, Rstar), in.gap, Law::decay(p.volume, Rstar));
+    if (s.bridge == 0.0) {    // only without hysteresis
+      s.bridge = 1.0;
+      s.bridge_birth = in.time;
+    }
+  }
+  s.tangential_force = Vec3{};
+  s.elastic_normal_force = 0.0;
+  s.contact = 0.0;
+  s.contact_birth = 0.0;
+  return out;
+}
+
+inline void separate(PairState &s) { s = PairState{}; }
+
+}    // namespace granular_wet

@@ -1,0 +1,91 @@
+// GRANULAR-WET: incremental Mindlin tangential elasticity with Coulomb friction (SPEC section 1).
+//
+// The stored force is the tangential force ON i. Per update:
+//  1. turn it with the pair by the rotation vector Theta = (n x dn/dt + spin n) dt, spin the
+//     pair's rotation about the normal (omega_i + omega_j)/2 . n, to second order in |Theta|;
+//     then project onto the current tangent plane and restore its magnitude (objectivity: a
+//     rigidly rotating pair keeps its force, and the force turns with it);
+//  2. if the elastic normal force decreased, scale by (F_new/F_old)^(1/3) (Elata & Berryman
+//     1996) so that no elastic energy is created in a load-unload cycle;
+//  3. add -K_T v_t dt, v_t the tangential velocity of i's contact point relative to j's;
+//  4. Coulomb: |F_T| <= mu F_N^e with the ELASTIC normal force only (capillarity not included).
+// dt = 0 evaluates the current force without advancing it (used for setup forces).
+#pragma once
+
+#include "vec3.h"
+
+#include <cmath>
+
+namespace granular_wet {
+
+// Step 1: keep |f|, rotate it by the rotation vector theta (second order: f + T x f +
+// T x (T x f) / 2) and put it in the plane normal to n.
+inline Vec3 turn_with_pair(Vec3 f, Vec3 n, Vec3 theta)
+{
+  const double before = dot(f, f);
+  if (before == 0.0) return f;
+  const Vec3 tf = cross(theta, f);
+  Vec3 g = f + tf + 0.5 * cross(theta, tf);
+  g = g - dot(g, n) * n;
+  const double after = dot(g, g);
+  if (after == 0.0) return Vec3{};
+  return std::sqrt(before / after) * g;
+}
+
+// The same for a rotation about the normal only, by spin_angle.
+inline Vec3 turn_with_pair(Vec3 f, Vec3 n, double spin_angle)
+{
+  return turn_with_pair(f, n, spin_angle * n);
+}
+
+// Step 2.
+inline double elata_berryman_factor(double elastic_force_new, double elastic_force_old)
+{
+  if (elastic_force_new >= elastic_force_old || elastic_force_old <= 0.0) return 1.0;
+  return std::cbrt(elastic_force_new / elastic_force_old);
+}
+
+// Step 4: returns the force clipped to the Coulomb cone; *sliding tells whether it was.
+inline Vec3 coulomb_limit(Vec3 f, double friction, double elastic_normal_force, bool *sliding)
+{
+  const double bound = friction * elastic_normal_force;
+  const double f2 = dot(f, f);
+  if (f2 <= bound * bound) {
+    *sliding = false;
+    return f;
+  }
+  *sliding = true;
+  if (f2 == 0.0) return f;
+  return (bound / std::sqrt(f2)) * f;
+}
+
+struct TangentialResult {
+  Vec3 force;      // new tangential force on i
+  bool sliding;    // the Coulomb bound was active
+};
+
+// rotation_rate: the pair's angular velocity, n x dn/dt + spin n.
+inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_velocity,
+                                         Vec3 rotation_rate, double dt, double stiffness,
+                                         double elastic_force_new, double elastic_force_old,
+                                         double friction)
+{
+  Vec3 f = turn_with_pair(stored, n, dt * rotation_rate);
+  f = elata_berryman_factor(elastic_force_new, elastic_force_old) * f;
+  f = f - (stiffness * dt) * tangential_velocity;
+  TangentialResult r;
+  r.force = coulomb_limit(f, friction, elastic_force_new, &r.sliding);
+  return r;
+}
+
+// Variant for a pair whose normal does not turn: spin_rate about n only.
+inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_velocity,
+                                         double spin_rate, double dt, double stiffness,
+                                         double elastic_force_new, double elastic_force_old,
+                                         double friction)
+{
+  return tangential_force(stored, n, tangential_velocity, spin_rate * n, dt, stiffness,
+                          elastic_force_new, elastic_force_old, friction);
+}
+
+}    // namespace granular_wet

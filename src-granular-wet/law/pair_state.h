@@ -1,0 +1,43 @@
+// GRANULAR-WET: the state one grain pair carries from step to step.
+//
+// Stored from the point of view of the pair (i, j): vectors are forces ON i. When the record is
+// handed to the partner j it is multiplied, entry by entry, by swap_factor (vectors flip,
+// scalars and flags do not). The record is all-double and trivially copyable so the LAMMPS
+// adapter can move it through communication buffers as plain doubles.
+#pragma once
+
+#include "vec3.h"
+
+#include <type_traits>
+
+namespace granular_wet {
+
+struct PairState {
+  Vec3 tangential_force;            // elastic tangential force on i, in the current tangent plane
+  double elastic_normal_force = 0;  // last F_N^e, for the Elata-Berryman rescale
+  double bridge = 0;                // exactly 0 or 1: a capillary bridge exists
+  double contact = 0;               // exactly 0 or 1: the grains touched at the last update
+  double bridge_birth = 0;          // time at which the bridge formed
+  double contact_birth = 0;         // time at which the current contact began
+
+  bool empty() const { return bridge == 0.0 && contact == 0.0; }
+};
+
+static_assert(std::is_trivially_copyable_v<PairState>, "PairState is copied as raw doubles");
+static_assert(sizeof(PairState) % sizeof(double) == 0, "PairState must be all-double");
+
+constexpr int pair_state_size = sizeof(PairState) / sizeof(double);
+
+// Per-entry factor applied when the record changes owner from i to j.
+constexpr double pair_state_swap_factor[] = {-1, -1, -1, 1, 1, 1, 1, 1};
+static_assert(sizeof(pair_state_swap_factor) / sizeof(double) == pair_state_size,
+              "one swap factor per PairState entry");
+
+inline PairState swapped(const PairState &s)
+{
+  PairState out = s;
+  out.tangential_force = -s.tangential_force;
+  return out;
+}
+
+}    // namespace granular_wet

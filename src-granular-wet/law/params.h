@@ -1,0 +1,89 @@
+// GRANULAR-WET: per-type-pair parameters of the wet Hertz-Mindlin contact law.
+//
+// Units: whatever consistent unit system the caller uses (LAMMPS "units"); every quantity here
+// is in that system. Nothing in law/ knows about LAMMPS.
+//
+// Material mixing for unlike grains (SPEC section 1):
+//   1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j            (Hertz)
+//   1/G* = (2-nu_i)/G_i + (2-nu_j)/G_j,  G = E/(2(1+nu)) (Mindlin)
+// For like grains K_T/K_N = G*/E* * 4 = (2-2nu)/(2-nu), the ratio SPEC section 1 prescribes.
+#pragma once
+
+#include <cmath>
+
+namespace granular_wet {
+
+constexpr double pi = 3.14159265358979323846;
+
+// Which length enters the decay term of the Maugis bridge force (SPEC section 2).
+enum class BridgeLaw { Paper, Radius, Willett };
+
+// What one grain type says about itself in a pair_coeff line.
+struct Material {
+  double young = 0.0;          // E
+  double poisson = 0.0;        // nu
+  double friction = 0.0;       // Coulomb mu
+  double damping = 0.0;        // zeta, fraction of critical normal damping
+  double surface_tension = 0.0;  // Gamma (0 = dry)
+  double volume = 0.0;         // meniscus volume V (length^3)
+  double contact_angle = 0.0;  // theta in radians
+};
+
+// Everything the kernel needs for one type pair; atom-pair dependent pieces (R*, F0, the decay
+// constant) are derived from it per pair because radii are per atom.
+struct PairParams {
+  double effective_modulus = 0.0;   // E*
+  double stiffness_ratio = 0.0;     // K_T / K_N
+  double friction = 0.0;            // mu
+  double damping = 0.0;             // zeta
+  double tension_cos = 0.0;         // Gamma cos(theta)
+  double volume = 0.0;              // V
+  double rupture_distance = 0.0;    // D0 = V^(1/3) (1 + theta/2); 0 for a dry pair
+  bool hysteresis = true;           // bridge forms on contact only (true) or whenever gap <= D0
+  bool wet() const { return rupture_distance > 0.0; }
+};
+
+inline double effective_modulus(double Ei, double nui, double Ej, double nuj)
+{
+  return 1.0 / ((1.0 - nui * nui) / Ei + (1.0 - nuj * nuj) / Ej);
+}
+
+inline double shear_modulus(double E, double nu) { return E / (2.0 * (1.0 + nu)); }
+
+// K_T/K_N = 8 G* sqrt(R* d) / (2 E* sqrt(R* d)) = 4 G*/E*.
+inline double stiffness_ratio(double Ei, double nui, double Ej, double nuj)
+{
+  const double Gstar =
+      1.0 / ((2.0 - nui) / shear_modulus(Ei, nui) + (2.0 - nuj) / shear_modulus(Ej, nuj));
+  return 4.0 * Gstar / effective_modulus(Ei, nui, Ej, nuj);
+}
+
+inline double rupture_distance(double volume, double contact_angle)
+{
+  return std::cbrt(volume) * (1.0 + 0.5 * contact_angle);
+}
+
+// Mixed parameters for a type pair built from two materials. Friction, damping and the liquid
+// (Gamma cos theta, V) are mixed by the geometric mean for friction/damping and the arithmetic
+// mean for the liquid; a pair is wet only if both sides are wet.
+inline PairParams mix(const Material &a, const Material &b, bool hysteresis)
+{
+  PairParams p;
+  p.effective_modulus = effective_modulus(a.young, a.poisson, b.young, b.poisson);
+  p.stiffness_ratio = stiffness_ratio(a.young, a.poisson, b.young, b.poisson);
+  p.friction = std::sqrt(a.friction * b.friction);
+  p.damping = std::sqrt(a.damping * b.damping);
+  p.hysteresis = hysteresis;
+  if (a.volume > 0.0 && b.volume > 0.0) {
+    p.tension_cos = 0.5 * (a.surface_tension * std::cos(a.contact_angle) +
+                           b.surface_tension * std::cos(b.contact_angle));
+    p.volume = 0.5 * (a.volume + b.volume);
+    p.rupture_distance = rupture_distance(p.volume, 0.5 * (a.contact_angle + b.contact_angle));
+  }
+  return p;
+}
+
+// R* = Ri Rj / (Ri + Rj); the effective diameter of SPEC section 2 is a* = 4 R*.
+inline double effective_radius(double Ri, double Rj) { return Ri * Rj / (Ri + Rj); }
+
+}    // namespace granular_wet

@@ -1,0 +1,710 @@
+/* ----------------------------------------------------------------------
+   GRANULAR-WET package: pair style granular/wet (see pair_granular_wet.h and
+   doc/pair_granular_wet.md). Conventions as in law/kernel.h: n points from i to j, forces are
+   forces on i, gap < 0 is an overlap.
+------------------------------------------------------------------------- */
+
+#include "pair_granular_wet.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "fix_granular_wet_state.h"
+#include "force.h"
+#include "memory.h"
+#include "modify.h"
+#include "neigh_list.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace granular_wet;
+
+static constexpr char STATE_FIX_ID[] = "GRANULAR_WET_STATE";
+static constexpr int DEFAULT_MAX_PARTNERS = 32;
+// Default fraction of critical damping; see doc/pair_granular_wet.md for the restitution.
+static constexpr double DEFAULT_DAMPING = 0.8;
+enum { LAW_PAPER = 0, LAW_RADIUS = 1, LAW_WILLETT = 2 };
+static const char *const law_names[] = {"paper", "radius", "willett"};
+
+/* ---------------------------------------------------------------------- */
+
+PairGranularWet::PairGranularWet(LAMMPS *lmp) :
+    Pair(lmp), young(nullptr), poisson(nullptr), friction(nullptr), damping(nullptr),
+    surface_tension(nullptr), volume(nullptr), angle(nullptr), hysteresis(nullptr), law(nullptr),
+    explicit_coeff(nullptr), params(nullptr), cut_gap(nullptr), max_partners(DEFAULT_MAX_PARTNERS),
+    any_wet(false), any_friction(false), any_damping(false), law_in_use(LAW_PAPER),
+    store(nullptr), tally_clients(0)
+{
+  single_enable = 1;
+  restartinfo = 1;
+  finitecutflag = 1;
+  single_extra = 10;
+  svector = new double[single_extra];
+  std::memset(&tallies, 0, sizeof(tallies));
+  tallies.step = -1;
+  for (auto &row : kernel)
+    for (auto &k : row) k = nullptr;
+}
+
+PairGranularWet::~PairGranularWet()
+{
+  delete[] svector;
+  if (copymode) return;
+  if (allocated) {
+    memory->destroy(setflag);
+    memory->destroy(cutsq);
+    memory->destroy(young);
+    memory->destroy(poisson);
+    memory->destroy(friction);
+    memory->destroy(damping);
+    memory->destroy(surface_tension);
+    memory->destroy(volume);
+    memory->destroy(angle);
+    memory->destroy(hysteresis);
+    memory->destroy(law);
+    memory->destroy(explicit_coeff);
+    memory->destroy(cut_gap);
+    memory->sfree(params);
+  }
+  if (modify->get_fix_by_id(STATE_FIX_ID)) modify->delete_fix(STATE_FIX_ID);
+}
+
+void PairGranularWet::allocate()
+{
+  allocated = 1;
+  const int n = atom->ntypes + 1;
+  memory->create(setflag, n, n, "pair:setflag");
+  memory->create(cutsq, n, n, "pair:cutsq");
+  memory->create(young, n, n, "pair:young");
+  memory->create(poisson, n, n, "pair:poisson");
+  memory->create(friction, n, n, "pair:friction");
+  memory->create(damping, n, n, "pair:damping");
+  memory->create(surface_tension, n, n, "pair:surface_tension");
+  memory->create(volume, n, n, "pair:volume");
+  memory->create(angle, n, n, "pair:angle");
+  memory->create(hysteresis, n, n, "pair:hysteresis");
+  memory->create(law, n, n, "pair:law");
+  memory->create(explicit_coeff, n, n, "pair:explicit_coeff");
+  memory->create(cut_gap, n, n, "pair:cut_gap");
+  params = static_cast<PairParams **>(memory->smalloc(sizeof(PairParams *) * n, "pair:params"));
+  params[0] = static_cast<PairParams *>(memory->smalloc(sizeof(PairParams) * n * n, "pair:params"));
+  for (int i = 1; i < n; i++) params[i] = params[0] + i * n;
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j < n; j++) {
+      setflag[i][j] = 0;
+      explicit_coeff[i][j] = 0;
+      params[i][j] = PairParams{};
+      cut_gap[i][j] = 0.0;
+    }
+  maxrad.assign(n, 0.0);
+}
+
+/* ----------------------------------------------------------------------
+   pair_style granular/wet [max_partners N]
+------------------------------------------------------------------------- */
+
+void PairGranularWet::settings(int narg, char **arg)
+{
+  max_partners = DEFAULT_MAX_PARTNERS;
+  for (int iarg = 0; iarg < narg; iarg += 2) {
+    if (strcmp(arg[iarg], "max_partners") == 0) {
+      if (iarg + 1 >= narg) error->all(FLERR, "Pair style granular/wet: missing value after keyword max_partners");
+      max_partners = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (max_partners < 1)
+        error->all(FLERR, "Pair style granular/wet: max_partners must be >= 1, got {}", max_partners);
+    } else {
+      error->all(FLERR, "Pair style granular/wet: unknown keyword '{}' (known: max_partners)", arg[iarg]);
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pair_coeff I J young E poisson NU friction MU [damping ZETA]
+              [capillary GAMMA VOLUME] [angle THETA] [hysteresis yes|no]
+              [law paper|radius|willett]
+------------------------------------------------------------------------- */
+
+void PairGranularWet::coeff(int narg, char **arg)
+{
+  if (narg < 2) error->all(FLERR, "Pair coeff granular/wet: expected 'I J young E poisson NU friction MU ...'");
+  if (!allocated) allocate();
+
+  int ilo, ihi, jlo, jhi;
+  utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
+  utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
+
+  double E = -1, nu = -2, mu = -1, zeta = DEFAULT_DAMPING, gamma = 0.0, vol = 0.0, theta = 0.0;
+  int hyst = 1, lawid = LAW_PAPER;
+  bool have_young = false, have_poisson = false, have_friction = false;
+
+  auto value = [&](int iarg, const char *key) -> const char * {
+    if (iarg >= narg)
+      error->all(FLERR, "Pair coeff granular/wet: missing value after keyword '{}'", key);
+    return arg[iarg];
+  };
+
+  int iarg = 2;
+  while (iarg < narg) {
+    const char *key = arg[iarg];
+    if (strcmp(key, "young") == 0) {
+      E = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      if (!(E > 0.0)) error->all(FLERR, "Pair coeff granular/wet: young must be > 0, got {}", E);
+      have_young = true;
+      iarg += 2;
+    } else if (strcmp(key, "poisson") == 0) {
+      nu = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      if (!(nu > -1.0 && nu < 0.5))
+        error->all(FLERR, "Pair coeff granular/wet: poisson must be in (-1, 0.5), got {}", nu);
+      have_poisson = true;
+      iarg += 2;
+    } else if (strcmp(key, "friction") == 0) {
+      mu = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      if (!(mu >= 0.0)) error->all(FLERR, "Pair coeff granular/wet: friction must be >= 0, got {}", mu);
+      have_friction = true;
+      iarg += 2;
+    } else if (strcmp(key, "damping") == 0) {
+      zeta = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      if (!(zeta >= 0.0)) error->all(FLERR, "Pair coeff granular/wet: damping must be >= 0, got {}", zeta);
+      iarg += 2;
+    } else if (strcmp(key, "capillary") == 0) {
+      gamma = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      vol = utils::numeric(FLERR, value(iarg + 2, key), false, lmp);
+      if (!(gamma >= 0.0))
+        error->all(FLERR, "Pair coeff granular/wet: capillary surface tension must be >= 0, got {}", gamma);
+      if (!(vol > 0.0))
+        error->all(FLERR, "Pair coeff granular/wet: capillary volume must be > 0, got {}", vol);
+      iarg += 3;
+    } else if (strcmp(key, "angle") == 0) {
+      theta = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      if (!(theta >= 0.0 && theta < 90.0))
+        error->all(FLERR, "Pair coeff granular/wet: angle must be in [0, 90) degrees, got {}", theta);
+      iarg += 2;
+    } else if (strcmp(key, "hysteresis") == 0) {
+      hyst = utils::logical(FLERR, value(iarg + 1, key), false, lmp);
+      iarg += 2;
+    } else if (strcmp(key, "law") == 0) {
+      const std::string name = value(iarg + 1, key);
+      if (name == "paper") lawid = LAW_PAPER;
+      else if (name == "radius") lawid = LAW_RADIUS;
+      else if (name == "willett") lawid = LAW_WILLETT;
+      else error->all(FLERR, "Pair coeff granular/wet: unknown law '{}' (paper, radius or willett)", name);
+      iarg += 2;
+    } else {
+      error->all(FLERR,
+                 "Pair coeff granular/wet: unknown keyword '{}' (known: young poisson friction "
+                 "damping capillary angle hysteresis law)",
+                 key);
+    }
+  }
+  if (!have_young) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'young'");
+  if (!have_poisson) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'poisson'");
+  if (!have_friction) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'friction'");
+  if (theta > 0.0 && vol == 0.0)
+    error->all(FLERR, "Pair coeff granular/wet: keyword 'angle' needs 'capillary GAMMA VOLUME'");
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      young[i][j] = E;
+      poisson[i][j] = nu;
+      friction[i][j] = mu;
+      damping[i][j] = zeta;
+      surface_tension[i][j] = gamma;
+      volume[i][j] = vol;
+      angle[i][j] = theta * pi / 180.0;
+      hysteresis[i][j] = hyst;
+      law[i][j] = lawid;
+      explicit_coeff[i][j] = 1;
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Pair coeff granular/wet: no type pair matches '{} {}'", arg[0], arg[1]);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularWet::init_style()
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR,
+               "Pair style granular/wet requires atom_style sphere (per-atom radius, rmass, "
+               "omega and torque)");
+  if (comm->ghost_velocity == 0)
+    error->all(FLERR, "Pair style granular/wet requires ghost velocities: add 'comm_modify vel yes'");
+
+  // largest radius per type, for the cutoffs
+  const int ntypes = atom->ntypes;
+  std::vector<double> local(ntypes + 1, 0.0);
+  for (int i = 0; i < atom->nlocal; i++)
+    local[atom->type[i]] = std::max(local[atom->type[i]], atom->radius[i]);
+  MPI_Allreduce(local.data(), maxrad.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
+
+  // the feature set of this scene, over all type pairs that can occur
+  any_wet = any_friction = any_damping = false;
+  int wet_law = -1;
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) {
+      mix_params(i, j);
+      const PairParams &p = params[i][j];
+      any_friction |= p.friction > 0.0;
+      any_damping |= p.damping > 0.0;
+      if (p.wet()) {
+        any_wet = true;
+        const int l = explicit_coeff[i][j] ? law[i][j] : law[i][i];
+        if (wet_law >= 0 && l != wet_law)
+          error->all(FLERR,
+                     "Pair granular/wet: all wet type pairs must use the same capillary law "
+                     "(found '{}' and '{}')",
+                     law_names[wet_law], law_names[l]);
+        wet_law = l;
+        if (comm->me == 0 && maxrad[i] > 0.0 && maxrad[j] > 0.0) {
+          const double astar = 4.0 * effective_radius(maxrad[i], maxrad[j]);
+          if (!pendular_volume_ok(p.volume, astar))
+            error->warning(FLERR,
+                           "Pair granular/wet: bridge volume V/a^3 = {:.3g} for types {} {} is "
+                           "outside the pendular range [1e-4, 8e-3]",
+                           p.volume / (astar * astar * astar), i, j);
+        }
+      }
+    }
+  law_in_use = wet_law < 0 ? LAW_PAPER : wet_law;
+
+  if (any_wet) {
+    if (any_friction) select_damping<true, true>();
+    else select_damping<true, false>();
+  } else if (any_friction) select_damping<false, true>();
+  else select_damping<false, false>();
+
+  neighbor->add_request(this);
+
+  const bool stateful = any_wet || any_friction;
+  store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(STATE_FIX_ID));
+  if (stateful && store == nullptr) {
+    store = dynamic_cast<FixGranularWetState *>(
+        modify->add_fix(fmt::format("{} all GRANULAR/WET/STATE {}", STATE_FIX_ID, max_partners)));
+  }
+  if (store && store->max_partners() != max_partners)
+    error->all(FLERR,
+               "Pair granular/wet: max_partners changed from {} to {} after the state store was "
+               "created; set it in the first pair_style command",
+               store->max_partners(), max_partners);
+  if (!stateful) store = nullptr;
+}
+
+template <bool W, bool Fr> void PairGranularWet::select_damping()
+{
+  if (any_damping) select_law<W, Fr, true>();
+  else select_law<W, Fr, false>();
+}
+
+template <bool W, bool Fr, bool D> void PairGranularWet::select_law()
+{
+  if constexpr (!W) {
+    select_ev_tally<Features<W, Fr, D>>();
+  } else {
+    switch (law_in_use) {
+      case LAW_RADIUS: select_ev_tally<Features<W, Fr, D, MaugisRadius>>(); break;
+      case LAW_WILLETT: select_ev_tally<Features<W, Fr, D, Willett>>(); break;
+      default: select_ev_tally<Features<W, Fr, D, MaugisDiameter>>(); break;
+    }
+  }
+}
+
+template <class F> void PairGranularWet::select_ev_tally()
+{
+  kernel[0][0] = &PairGranularWet::eval<F, false, false>;
+  kernel[0][1] = &PairGranularWet::eval<F, false, true>;
+  kernel[1][0] = &PairGranularWet::eval<F, true, false>;
+  kernel[1][1] = &PairGranularWet::eval<F, true, true>;
+}
+
+void PairGranularWet::init_list(int id, NeighList *ptr)
+{
+  Pair::init_list(id, ptr);
+  if (store) store->attach_list(ptr);
+}
+
+const char *PairGranularWet::bridge_law_name() const
+{
+  return law_names[law_in_use];
+}
+
+/* ----------------------------------------------------------------------
+   mixing: an explicit pair_coeff I J uses its values for both grains; otherwise the I I and
+   J J materials are combined (E*, G* as in contact mechanics, mu and zeta geometric means,
+   Gamma cos(theta) and V arithmetic means, see law/params.h)
+------------------------------------------------------------------------- */
+
+void PairGranularWet::mix_params(int i, int j)
+{
+  auto material = [&](int a, int b) {
+    Material m;
+    m.young = young[a][b];
+    m.poisson = poisson[a][b];
+    m.friction = friction[a][b];
+    m.damping = damping[a][b];
+    m.surface_tension = surface_tension[a][b];
+    m.volume = volume[a][b];
+    m.contact_angle = angle[a][b];
+    return m;
+  };
+  PairParams p;
+  if (explicit_coeff[i][j]) {
+    const Material m = material(i, j);
+    p = mix(m, m, hysteresis[i][j] != 0);
+  } else {
+    if (!setflag[i][i] || !setflag[j][j])
+      error->all(FLERR, "Pair granular/wet: coefficients for types {} {} need pair_coeff {} {} and {} {}", i, j, i, i, j, j);
+    if (hysteresis[i][i] != hysteresis[j][j])
+      error->all(FLERR, "Pair granular/wet: types {} and {} differ in 'hysteresis': give pair_coeff {} {} explicitly", i, j, i, j);
+    p = mix(material(i, i), material(j, j), hysteresis[i][i] != 0);
+  }
+  params[i][j] = params[j][i] = p;
+  cut_gap[i][j] = cut_gap[j][i] = p.rupture_distance;
+}
+
+double PairGranularWet::init_one(int i, int j)
+{
+  mix_params(i, j);
+  return maxrad[i] + maxrad[j] + cut_gap[i][j];
+}
+
+// Every periodic width must exceed twice the neighbour cutoff, or a grain could meet two images
+// of the same partner and the pair would need two states.
+void PairGranularWet::setup()
+{
+  const double *h = domain->h;
+  const double width[3] = {
+      h[0] * h[1] * h[2] / std::sqrt(h[1] * h[1] * h[2] * h[2] + h[5] * h[5] * h[2] * h[2] +
+                                     (h[5] * h[3] - h[1] * h[4]) * (h[5] * h[3] - h[1] * h[4])),
+      h[1] * h[2] / std::sqrt(h[2] * h[2] + h[3] * h[3]), h[2]};
+  const int periodic[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+  for (int d = 0; d < 3; d++)
+    if (periodic[d] && width[d] <= 2.0 * neighbor->cutneighmax)
+      error->all(FLERR,
+                 "Pair granular/wet: periodic box width {:.6g} along {} is not larger than twice "
+                 "the neighbour cutoff {:.6g} (largest diameter + rupture distance + skin)",
+                 width[d], "xyz"[d], neighbor->cutneighmax);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairGranularWet::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+  const int do_tally = tally_clients > 0 && vflag != 0;
+  if (do_tally) {
+    std::memset(&tallies, 0, sizeof(tallies));
+    tallies.step = update->ntimestep;
+  }
+  if (store && !store->slots_valid())
+    error->all(FLERR, "Pair granular/wet: per-pair state is not aligned with the neighbour list");
+  (this->*kernel[evflag ? 1 : 0][do_tally])();
+  if (vflag_fdotr) virial_fdotr_compute();
+}
+
+template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
+{
+  double **x = atom->x;
+  double **v = atom->v;
+  double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
+  const double *radius = atom->radius;
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const bool advance = !update->setupflag;
+  const double dt = advance ? update->dt : 0.0;
+  const double time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+
+  const int inum = list->inum;
+  const int *ilist = list->ilist;
+  const int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const int itype = type[i];
+    const double xi = x[i][0], yi = x[i][1], zi = x[i][2];
+    const double radi = radius[i];
+    const int *jlist = firstneigh[i];
+    const int jnum = numneigh[i];
+    PairState *slot = nullptr;
+    if constexpr (F::stateful) slot = store->slots_of(i);
+    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
+    Vec3 torque_i;
+
+    for (int jj = 0; jj < jnum; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      const int jtype = type[j];
+      const double delx = xi - x[j][0];
+      const double dely = yi - x[j][1];
+      const double delz = zi - x[j][2];
+      const double rsq = delx * delx + dely * dely + delz * delz;
+      const double radsum = radi + radius[j];
+      const PairParams &p = params[itype][jtype];
+      double reach = radsum;
+      if constexpr (F::wet) reach += cut_gap[itype][jtype];
+      if (rsq >= reach * reach) {
+        if constexpr (F::stateful)
+          if (advance && !slot[jj].empty()) separate(slot[jj]);
+        continue;
+      }
+      const double r = std::sqrt(rsq);
+      const double rinv = 1.0 / r;
+      const double gap = r - radsum;
+      const Vec3 n{-delx * rinv, -dely * rinv, -delz * rinv};
+
+      PairState s;
+      if constexpr (F::stateful) s = slot[jj];
+      const Category category = classify<F>(p, gap, s);
+      if constexpr (TALLY)
+        if (gap > 0.0 && gap <= p.rupture_distance)
+          tallies.bridge_candidates += (newton_pair || j < nlocal) ? 1.0 : 0.5;
+      if (category == Category::None) {
+        if constexpr (F::stateful)
+          if (advance && !s.empty()) separate(slot[jj]);
+        continue;
+      }
+
+      PairForce pf;
+      if (category == Category::Contact) {
+        ContactInput in;
+        in.n = n;
+        in.gap = gap;
+        in.radius_i = radi;
+        in.radius_j = radius[j];
+        in.relative_velocity = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
+        if constexpr (F::friction) {
+          in.omega_i = {omega[i][0], omega[i][1], omega[i][2]};
+          in.omega_j = {omega[j][0], omega[j][1], omega[j][2]};
+        }
+        if constexpr (F::damped) in.reduced_mass = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
+        in.dt = dt;
+        in.time = time;
+        pf = contact<F>(p, in, s);
+      } else {
+        pf = bridge<F>(p, BridgeInput{gap, radi, radius[j], time}, s);
+      }
+      if constexpr (F::stateful)
+        if (advance) slot[jj] = s;
+
+      const double fn = pf.normal();
+      const Vec3 fij = fn * n + pf.tangential;
+      fxi += fij.x;
+      fyi += fij.y;
+      fzi += fij.z;
+      Vec3 nxt;
+      if constexpr (F::friction) {
+        nxt = cross(n, pf.tangential);
+        torque_i = torque_i + pf.lever_i * nxt;
+      }
+      if (newton_pair || j < nlocal) {
+        f[j][0] -= fij.x;
+        f[j][1] -= fij.y;
+        f[j][2] -= fij.z;
+        if constexpr (F::friction) {
+          torque[j][0] += pf.lever_j * nxt.x;
+          torque[j][1] += pf.lever_j * nxt.y;
+          torque[j][2] += pf.lever_j * nxt.z;
+        }
+      }
+      if constexpr (EVFLAG) {
+        const double evdwl = eflag_either && gap < 0.0 ? elastic_normal_energy(pf.elastic, -gap) : 0.0;
+        ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fij.x, fij.y, fij.z, delx, dely, delz);
+      }
+      if constexpr (TALLY) {
+        const double w = (newton_pair || j < nlocal) ? 1.0 : 0.5;
+        auto add = [&](Part part, Vec3 fv) {
+          double *t = tallies.virial[part];
+          t[0] += w * delx * fv.x;
+          t[1] += w * dely * fv.y;
+          t[2] += w * delz * fv.z;
+          t[3] += w * delx * fv.y;
+          t[4] += w * delx * fv.z;
+          t[5] += w * dely * fv.z;
+        };
+        if (category == Category::Contact) {
+          tallies.contacts += w;
+          add(NORMAL_CONTACT, -(pf.elastic + pf.viscous) * n);
+          add(CAPILLARY_CONTACT, pf.capillary * n);
+          add(TANGENTIAL, pf.tangential);
+        } else {
+          tallies.distant_bridges += w;
+          add(CAPILLARY_DISTANT, pf.capillary * n);
+        }
+      }
+    }
+    f[i][0] += fxi;
+    f[i][1] += fyi;
+    f[i][2] += fzi;
+    if constexpr (F::friction) {
+      torque[i][0] += torque_i.x;
+      torque[i][1] += torque_i.y;
+      torque[i][2] += torque_i.z;
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   single(): the force of one pair with its stored state, without advancing it.
+   fforce * (x_i - x_j) is the normal force on i; svector holds
+   0 elastic, 1 viscous, 2 capillary (attraction) magnitudes, 3 |F_T|, 4-6 F_T on i,
+   7 gap, 8 bridge flag, 9 contact flag.
+------------------------------------------------------------------------- */
+
+double PairGranularWet::single(int i, int j, int itype, int jtype, double rsq, double /*fc*/,
+                               double /*flj*/, double &fforce)
+{
+  for (int k = 0; k < single_extra; k++) svector[k] = 0.0;
+  fforce = 0.0;
+  const int nall = atom->nlocal + atom->nghost;
+  const bool atoms_ok = i < nall && j < nall;
+  const double radi = atoms_ok ? atom->radius[i] : maxrad[itype];
+  const double radj = atoms_ok ? atom->radius[j] : maxrad[jtype];
+  const double r = std::sqrt(rsq);
+  const double gap = r - radi - radj;
+  svector[7] = gap;
+  const PairParams &p = params[itype][jtype];
+  if (gap > p.rupture_distance || r == 0.0) return 0.0;
+
+  PairState s;
+  if (store && atoms_ok) {
+    if (const PairState *found = store->find(i, j)) s = *found;
+    else if (const PairState *found = store->find(j, i)) s = swapped(*found);
+  }
+
+  Vec3 n{1.0, 0.0, 0.0};
+  if (atoms_ok) {
+    double **x = atom->x;
+    n = {(x[j][0] - x[i][0]) / r, (x[j][1] - x[i][1]) / r, (x[j][2] - x[i][2]) / r};
+  }
+  const double time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  PairForce pf;
+  auto run = [&](auto features) {
+    using F = decltype(features);
+    const Category c = classify<F>(p, gap, s);
+    if (c == Category::Contact) {
+      ContactInput in;
+      in.n = n;
+      in.gap = gap;
+      in.radius_i = radi;
+      in.radius_j = radj;
+      if (atoms_ok) {
+        double **v = atom->v, **w = atom->omega;
+        in.relative_velocity = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
+        in.omega_i = {w[i][0], w[i][1], w[i][2]};
+        in.omega_j = {w[j][0], w[j][1], w[j][2]};
+        in.reduced_mass = atom->rmass[i] * atom->rmass[j] / (atom->rmass[i] + atom->rmass[j]);
+      }
+      in.dt = 0.0;
+      in.time = time;
+      pf = contact<F>(p, in, s);
+    } else if (c == Category::Bridge) {
+      pf = bridge<F>(p, BridgeInput{gap, radi, radj, time}, s);
+    }
+  };
+  switch (law_in_use) {
+    case LAW_RADIUS: run(Features<true, true, true, MaugisRadius>{}); break;
+    case LAW_WILLETT: run(Features<true, true, true, Willett>{}); break;
+    default: run(Features<true, true, true, MaugisDiameter>{}); break;
+  }
+  fforce = -pf.normal() / r;
+  svector[0] = pf.elastic;
+  svector[1] = pf.viscous;
+  svector[2] = pf.capillary;
+  svector[3] = std::sqrt(dot(pf.tangential, pf.tangential));
+  svector[4] = pf.tangential.x;
+  svector[5] = pf.tangential.y;
+  svector[6] = pf.tangential.z;
+  svector[8] = pf.category == Category::None ? 0.0 : s.bridge;
+  svector[9] = pf.category == Category::Contact ? 1.0 : 0.0;
+  return gap < 0.0 ? elastic_normal_energy(pf.elastic, -gap) : 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void *PairGranularWet::extract(const char *str, int &dim)
+{
+  dim = 2;
+  if (strcmp(str, "surface_tension") == 0) return (void *) surface_tension;
+  if (strcmp(str, "friction") == 0) return (void *) friction;
+  dim = 0;
+  return nullptr;
+}
+
+double PairGranularWet::memory_usage()
+{
+  const double n = atom->ntypes + 1;
+  return n * n * (12 * sizeof(double) + sizeof(PairParams));
+}
+
+/* ----------------------------------------------------------------------
+   restart: the pair_coeff values of every explicitly set type pair, and the settings
+------------------------------------------------------------------------- */
+
+void PairGranularWet::write_restart(FILE *fp)
+{
+  write_restart_settings(fp);
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      fwrite(&setflag[i][j], sizeof(int), 1, fp);
+      if (!setflag[i][j]) continue;
+      const double d[7] = {young[i][j], poisson[i][j], friction[i][j], damping[i][j],
+                           surface_tension[i][j], volume[i][j], angle[i][j]};
+      const int k[3] = {hysteresis[i][j], law[i][j], explicit_coeff[i][j]};
+      fwrite(d, sizeof(double), 7, fp);
+      fwrite(k, sizeof(int), 3, fp);
+    }
+}
+
+void PairGranularWet::read_restart(FILE *fp)
+{
+  read_restart_settings(fp);
+  allocate();
+  const int me = comm->me;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
+      MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
+      if (!setflag[i][j]) continue;
+      double d[7];
+      int k[3];
+      if (me == 0) {
+        utils::sfread(FLERR, d, sizeof(double), 7, fp, nullptr, error);
+        utils::sfread(FLERR, k, sizeof(int), 3, fp, nullptr, error);
+      }
+      MPI_Bcast(d, 7, MPI_DOUBLE, 0, world);
+      MPI_Bcast(k, 3, MPI_INT, 0, world);
+      young[i][j] = d[0];
+      poisson[i][j] = d[1];
+      friction[i][j] = d[2];
+      damping[i][j] = d[3];
+      surface_tension[i][j] = d[4];
+      volume[i][j] = d[5];
+      angle[i][j] = d[6];
+      hysteresis[i][j] = k[0];
+      law[i][j] = k[1];
+      explicit_coeff[i][j] = k[2];
+    }
+}
+
+void PairGranularWet::write_restart_settings(FILE *fp)
+{
+  fwrite(&max_partners, sizeof(int), 1, fp);
+}
+
+void PairGranularWet::read_restart_settings(FILE *fp)
+{
+  if (comm->me == 0) utils::sfread(FLERR, &max_partners, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(&max_partners, 1, MPI_INT, 0, world);
+}

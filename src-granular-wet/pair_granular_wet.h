@@ -1,0 +1,91 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   GRANULAR-WET package: pair style granular/wet.
+
+   Hertz-Mindlin-Deresiewicz contacts with Coulomb friction on the elastic normal force, normal
+   viscous damping and hysteretic pendular capillary bridges (Than et al. 2017; see
+   doc/pair_granular_wet.md). The physics lives in law/ (LAMMPS-free); this class mixes the
+   coefficients, walks the neighbour list and moves the per-pair state in and out of
+   FixGranularWetState.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(granular/wet,PairGranularWet);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_GRANULAR_WET_H
+#define LMP_PAIR_GRANULAR_WET_H
+
+#include "pair.h"
+#include "law/kernel.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairGranularWet : public Pair {
+ public:
+  PairGranularWet(class LAMMPS *);
+  ~PairGranularWet() override;
+
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  void init_list(int, class NeighList *) override;
+  double init_one(int, int) override;
+  void setup() override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  double single(int, int, int, int, double, double, double, double &) override;
+  void *extract(const char *, int &) override;
+  double memory_usage() override;
+
+  // Per-contribution tallies (SPEC section 3), accumulated only on steps that compute the
+  // global virial while at least one client asked for them (see request_tally()).
+  enum Part { NORMAL_CONTACT = 0, CAPILLARY_CONTACT, TANGENTIAL, CAPILLARY_DISTANT, NPARTS };
+  struct Tally {
+    double virial[NPARTS][6];   // sum over pairs of F^a r^b, a<=b (xx,yy,zz,xy,xz,yz), this rank
+    double contacts;            // pairs in contact (owned-pair weighted, like the virial)
+    double distant_bridges;     // bridges between separated grains
+    double bridge_candidates;   // pairs with 0 < gap <= D0 (bridged or not)
+    bigint step;                // timestep of the last accumulation (-1 = never)
+  };
+  void request_tally(int delta) { tally_clients += delta; }
+  const Tally &tally() const { return tallies; }
+  const char *bridge_law_name() const;
+  class FixGranularWetState *state_store() const { return store; }
+
+ protected:
+  // coefficients as given (per type pair, [i][j] with i <= j mirrored)
+  double **young, **poisson, **friction, **damping, **surface_tension, **volume, **angle;
+  int **hysteresis, **law, **explicit_coeff;
+  granular_wet::PairParams **params;   // mixed, per type pair
+  double **cut_gap;                    // largest gap of interest: D0 (wet) or 0 (dry)
+  std::vector<double> maxrad;          // largest radius of each type at init
+  int max_partners;
+
+  bool any_wet, any_friction, any_damping;
+  int law_in_use;
+  class FixGranularWetState *store;
+  int tally_clients;
+  Tally tallies;
+
+  using Kernel = void (PairGranularWet::*)();
+  Kernel kernel[2][2];    // [evflag][tally]
+  template <class F, bool EVFLAG, bool TALLY> void eval();
+  template <class F> void select_ev_tally();
+  template <bool W, bool Fr> void select_damping();
+  template <bool W, bool Fr, bool D> void select_law();
+
+  void allocate();
+  void mix_params(int, int);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

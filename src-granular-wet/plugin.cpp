@@ -1,0 +1,69 @@
+/* ----------------------------------------------------------------------
+   GRANULAR-WET package: LAMMPS plugin entry point.
+
+   The PyPI wheel ships no lammpsplugin.h, so the plugin record is declared here from the
+   documented plugin interface (LAMMPS manual, "Writing plugins"): LAMMPS calls
+   lammpsplugin_init(lmp, handle, regfunc) and we hand it one record per style.
+   Not compiled for in-tree builds, where the PairStyle/FixStyle macros register the styles.
+------------------------------------------------------------------------- */
+
+#include "fix_granular_wet_state.h"
+#include "lammps.h"
+#include "pair_granular_wet.h"
+
+#ifndef GRANULAR_WET_LAMMPS_VERSION
+#error "GRANULAR_WET_LAMMPS_VERSION (e.g. \"22 Jul 2025\") must be set by the build"
+#endif
+
+using namespace LAMMPS_NS;
+
+extern "C" {
+typedef void *(lammpsplugin_factory1)(void *);
+typedef void *(lammpsplugin_factory2)(void *, int, char **);
+
+typedef struct {
+  const char *version;
+  const char *style;
+  const char *name;
+  const char *info;
+  const char *author;
+  union {
+    lammpsplugin_factory1 *v1;
+    lammpsplugin_factory2 *v2;
+  } creator;
+  void *handle;
+} lammpsplugin_t;
+
+typedef void (*lammpsplugin_regfunc)(lammpsplugin_t *, void *);
+}
+
+static void *create_pair(void *lmp)
+{
+  return new PairGranularWet(static_cast<LAMMPS *>(lmp));
+}
+
+static void *create_state_fix(void *lmp, int argc, char **argv)
+{
+  return new FixGranularWetState(static_cast<LAMMPS *>(lmp), argc, argv);
+}
+
+extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
+{
+  auto reg = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
+  lammpsplugin_t plugin;
+
+  plugin.version = GRANULAR_WET_LAMMPS_VERSION;
+  plugin.style = "pair";
+  plugin.name = "granular/wet";
+  plugin.info = "GRANULAR-WET: Hertz-Mindlin contacts with hysteretic capillary bridges";
+  plugin.author = "GRANULAR-WET developers";
+  plugin.creator.v1 = &create_pair;
+  plugin.handle = handle;
+  (*reg)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "GRANULAR/WET/STATE";
+  plugin.info = "GRANULAR-WET: per-pair bridge and contact state (internal to granular/wet)";
+  plugin.creator.v2 = &create_state_fix;
+  (*reg)(&plugin, lmp);
+}

@@ -1,0 +1,216 @@
+"""Two-grain tests through LAMMPS: the pair style against the analytic laws of SPEC 1-2."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from helpers import per_atom, two_grains
+
+E, NU, MU = 1.0e4, 0.3, 0.3
+GAMMA, VOL = 0.1, 1.0e-3  # F0 = pi Gamma a = 0.314, D0 = 0.1 a
+ETILDE = E / (1 - NU**2)
+F0 = math.pi * GAMMA * 1.0
+D0 = VOL ** (1 / 3)
+WET = f"young {E} poisson {NU} friction {MU} capillary {GAMMA} {VOL}"
+DRY = f"young {E} poisson {NU} friction {MU}"
+
+
+def hertz(overlap, estar=ETILDE / 2, rstar=0.25):
+    return 4.0 / 3.0 * estar * math.sqrt(rstar) * overlap**1.5
+
+
+def maugis(gap, c):
+    return F0 * (1 - 1 / math.sqrt(1 + c / gap**2))
+
+
+def fx1(lmp):
+    return per_atom(lmp, "f")[0][0]
+
+
+@pytest.mark.parametrize("overlap", [1e-4, 1e-3, 5e-3])
+@pytest.mark.parametrize("wet", [False, True])
+def test_normal_force_vs_overlap(overlap, wet):
+    lmp = two_grains((WET if wet else DRY) + " damping 0", 1.0 - overlap)
+    lmp.command("run 0")
+    # force on grain 1 (n = +x): capillary pull +F0, Hertz push -F
+    want = (F0 if wet else 0.0) - ETILDE * math.sqrt(1.0) / 3.0 * overlap**1.5
+    assert fx1(lmp) == pytest.approx(want, rel=1e-12)
+    lmp.close()
+
+
+def test_polydisperse_mixed_materials():
+    # grain radii 0.5 and 1.0, two materials mixed from their I I and J J coefficients
+    E2, NU2 = 3.0e4, 0.2
+    lmp = two_grains(DRY + " damping 0", 1.5 - 2e-3, d1=1.0, d2=2.0, types=(1, 2), ntypes=2,
+                     pairs="1 1",
+                     extra_coeff=[f"2 2 young {E2} poisson {NU2} friction {MU} damping 0"])
+    lmp.command("run 0")
+    estar = 1 / ((1 - NU**2) / E + (1 - NU2**2) / E2)
+    rstar = 0.5 * 1.0 / 1.5
+    assert fx1(lmp) == pytest.approx(-hertz(2e-3, estar, rstar), rel=1e-12)
+    lmp.close()
+
+
+def test_bridge_hysteresis_path():
+    """Approach below D0: nothing; touch: F0; pull apart: Maugis law up to D0; beyond: gone for good."""
+    lmp = two_grains(WET + " damping 0", 1.05)
+    c = 2 * VOL / (math.pi * 1.0)  # paper form, 2V/(pi a h^2)
+    steps = [
+        (1.05, 0.0),                        # approach from gap 0.05 < D0: no force
+        (1.0 - 1e-3, F0 - hertz(1e-3)),     # contact
+        (1.05, maugis(0.05, c)),            # pulled apart: bridge
+        (1.0 + 0.099, maugis(0.099, c)),    # just below rupture
+        (1.0 + 0.101, 0.0),                 # beyond D0: ruptured
+        (1.05, 0.0),                        # back below D0: still nothing
+    ]
+    for x2, want in steps:
+        lmp.command(f"set atom 2 x {x2!r}")
+        lmp.command("run 1")
+        assert fx1(lmp) == pytest.approx(want, rel=1e-10, abs=1e-14), f"x2={x2}"
+    lmp.close()
+
+
+@pytest.mark.parametrize("law,c_factor", [("radius", 4.0), ("paper", 2.0)])
+def test_no_hysteresis_attracts_on_first_approach(law, c_factor):
+    lmp = two_grains(WET + f" damping 0 hysteresis no law {law}", 1.04)
+    lmp.command("run 1")
+    assert fx1(lmp) == pytest.approx(maugis(0.04, c_factor * VOL / math.pi), rel=1e-12)
+    lmp.command(f"set atom 2 x {1.0 + 1.01 * D0!r}")
+    lmp.command("run 1")
+    assert fx1(lmp) == 0.0
+    lmp.close()
+
+
+def test_willett_law_after_contact():
+    lmp = two_grains(WET + " damping 0 law willett", 1.0 - 1e-4)
+    lmp.command("run 1")
+    lmp.command("set atom 2 x 1.03")
+    lmp.command("run 1")
+    s = 0.5 * 0.03 * math.sqrt(0.5 / VOL)
+    assert fx1(lmp) == pytest.approx(F0 / (1 + 2.1 * s + 10 * s * s), rel=1e-12)
+    lmp.close()
+
+
+def test_bonded_pair_relaxes_to_elastic_force_F0():
+    lmp = two_grains(WET, 1.0)  # default damping
+    lmp.command("fix 1 all nve/sphere")
+    lmp.command("run 40000")
+    x = per_atom(lmp, "x")
+    overlap = 1.0 - (x[1][0] - x[0][0])
+    assert hertz(overlap) == pytest.approx(F0, rel=1e-6)
+    assert abs(fx1(lmp)) < 1e-8 * F0
+    lmp.close()
+
+
+def _tangential_drive(coeff, overlap, vt, nsteps):
+    """Grains held in place (no integrator) with grain 1 sliding at vt along y: F_T per step."""
+    lmp = two_grains(coeff + " damping 0", 1.0 - overlap)
+    lmp.command(f"set atom 1 vy {vt!r}")
+    out = []
+    for _ in range(nsteps):
+        lmp.command("run 1")
+        out.append(per_atom(lmp, "f")[0].copy())
+    lmp.close()
+    return np.array(out)
+
+
+@pytest.mark.parametrize("coeff", [DRY, WET])
+def test_tangential_stiffness_and_coulomb_on_elastic_force(coeff):
+    overlap, vt, dt = 2e-3, 0.05, 1e-4
+    f = _tangential_drive(coeff, overlap, vt, 120)
+    kn = ETILDE * math.sqrt(0.25 * overlap)  # 2 E* sqrt(R* d), E* = Etilde/2
+    kt = (2 - 2 * NU) / (2 - NU) * kn
+    elastic = hertz(overlap)
+    bound = MU * elastic
+    ft = -f[:, 1]  # on grain 1, opposing its sliding
+    n_elastic = int(bound / (kt * vt * dt))
+    k = np.arange(1, len(ft) + 1)
+    assert np.allclose(ft[: n_elastic - 1], kt * vt * dt * k[: n_elastic - 1], rtol=1e-12)
+    assert ft[-1] == pytest.approx(bound, rel=1e-12)  # mu * ELASTIC force, not the net force
+    assert abs(f[-1, 0]) == pytest.approx(abs(elastic - (F0 if "capillary" in coeff else 0)), rel=1e-12)
+    # torque: the tangential force acts at the contact point
+    assert n_elastic < len(ft) - 10
+
+
+def _rotation(axis, angle):
+    a = np.asarray(axis, float) / np.linalg.norm(axis)
+    k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+
+
+@pytest.mark.parametrize("axis", [(0, 0, 1), (1, 0, 0), (0, 1, 1)])
+def test_rigid_rotation_keeps_forces_and_turns_spring(axis):
+    """Rotate a loaded bonded pair rigidly: force magnitudes fixed, the force turns with the pair.
+
+    Axis x is the pair axis: there the stored tangential force turns only through the spin
+    term (omega . n) of the update; for the other axes through the change of normal."""
+    overlap, vt, dt = 2e-3, 0.05, 1e-4
+    lmp = two_grains(WET + " damping 0", 1.0 - overlap)
+    lmp.command(f"set atom 1 vy {vt!r} vz {0.5 * vt!r}")
+    lmp.command("run 20")
+    lmp.command("set atom 1 vx 0 vy 0 vz 0")
+    lmp.command("run 1")
+    f_ref = per_atom(lmp, "f")[0]
+    assert np.linalg.norm(f_ref[1:]) > 0
+    center = np.array([0.5 * (1.0 - overlap), 0, 0])
+    ax = np.asarray(axis, float) / np.linalg.norm(axis)
+    ang = 0.01  # rotation per update
+    w = ang / dt
+    nsteps = 30
+    for _ in range(nsteps):
+        lmp.command(f"displace_atoms all rotate {float(center[0])!r} 0 0 {float(ax[0])!r} {float(ax[1])!r} {float(ax[2])!r} "
+                    f"{math.degrees(ang)!r}")
+        x = per_atom(lmp, "x")
+        for i in (1, 2):
+            v = w * np.cross(ax, x[i - 1] - center)
+            lmp.command(f"set atom {i} vx {float(v[0])!r} vy {float(v[1])!r} vz {float(v[2])!r} "
+                        f"omega {float(w * ax[0])!r} {float(w * ax[1])!r} {float(w * ax[2])!r}")
+        lmp.command("run 1")
+    f = per_atom(lmp, "f")[0]
+    lmp.close()
+    want = _rotation(ax, nsteps * ang) @ f_ref
+    assert np.linalg.norm(f) == pytest.approx(np.linalg.norm(f_ref), rel=1e-12)
+    x_ref = np.array([1.0, 0, 0])
+    n = _rotation(ax, nsteps * ang) @ x_ref
+    assert np.dot(f, n) == pytest.approx(np.dot(f_ref, x_ref), rel=1e-12)
+    # direction: the update turns the spring to second order in the angle per step
+    print("rotation error", np.linalg.norm(f - want) / np.linalg.norm(f_ref))
+    assert np.linalg.norm(f - want) < 1e-5 * np.linalg.norm(f_ref)
+
+
+def _restitution_ode(zeta):
+    def rhs(t, y):
+        x, v = y
+        xp = max(x, 0.0)
+        return [v, -xp**1.5 - 2 * zeta * math.sqrt(1.5 * math.sqrt(xp)) * v]
+
+    ev = lambda t, y: y[0]
+    ev.terminal, ev.direction = True, -1
+    s = solve_ivp(rhs, [1e-9, 100], [0, 1], events=ev, rtol=1e-10, atol=1e-12, max_step=0.01)
+    return -s.y_events[0][0][1]
+
+
+def _collide(zeta, speed):
+    lmp = two_grains(DRY + f" damping {zeta}", 1.0 + 1e-6)
+    lmp.command(f"set atom 1 vx {speed!r}")
+    lmp.command("fix 1 all nve/sphere")
+    nsteps = int(3.0 * 0.23 * (0.1 / speed) ** 0.2 / 1e-4) + 200
+    lmp.command(f"run {nsteps}")
+    v = per_atom(lmp, "v")
+    x = per_atom(lmp, "x")
+    lmp.close()
+    assert x[1][0] - x[0][0] > 1.0, "grains still in contact at the end of the run"
+    return (v[1][0] - v[0][0]) / speed
+
+
+def test_restitution_elastic_without_damping():
+    assert _collide(0.0, 0.1) == pytest.approx(1.0, abs=1e-4)
+
+
+def test_restitution_independent_of_speed():
+    zeta = 0.3
+    e1, e2 = _collide(zeta, 0.01), _collide(zeta, 0.1)
+    assert e1 == pytest.approx(e2, rel=2e-3)
+    assert e2 == pytest.approx(_restitution_ode(zeta), rel=5e-3)
