@@ -1,0 +1,108 @@
+"""Many-grain tests: conservation, rank/newton invariance, restarts, bridges across migrations."""
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import PLUGIN
+from helpers import new_lammps, read_dump, run_lmp
+
+DECK = Path(__file__).parent / "decks" / "dense_wet.in"
+
+
+@pytest.fixture(scope="module")
+def prep(tmp_path_factory):
+    d = tmp_path_factory.mktemp("dense")
+    r = run_lmp(DECK, {"stage": "prep", "restart_out": "prep.restart"}, cwd=d)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return d
+
+
+def _run(prep, name, nprocs=1, **var):
+    v = {"restart_in": "prep.restart", "out": name}
+    v.update(var)
+    r = run_lmp(DECK, v, nprocs=nprocs, cwd=prep)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    cols, data = read_dump(prep / f"{name}.dump")
+    glob = np.loadtxt(prep / f"{name}.global")
+    return {c: data[:, k] for k, c in enumerate(cols)}, glob
+
+
+def _forces(a):
+    return np.column_stack([a[c] for c in ("fx", "fy", "fz", "tqx", "tqy", "tqz")])
+
+
+@pytest.mark.parametrize("nprocs,newton", [(1, "off"), (2, "on"), (2, "off"), (4, "on")])
+def test_step0_forces_identical_across_ranks_and_newton(prep, nprocs, newton):
+    ref, gref = _run(prep, "s0_ref", nrun=0, motion="still")
+    got, g = _run(prep, f"s0_{nprocs}_{newton}", nprocs=nprocs, newton=newton, nrun=0, motion="still")
+    scale = np.abs(_forces(ref)).max()
+    assert np.abs(_forces(got) - _forces(ref)).max() <= 1e-12 * scale
+    assert g[6:8].tolist() == gref[6:8].tolist()  # bridge and contact counts
+    assert gref[6] > 2 * gref[7] > 0, "the packing should hold many distant bridges"
+    assert np.allclose(g[:6], gref[:6], rtol=0, atol=1e-12 * np.abs(gref[:6]).max())
+
+
+@pytest.mark.parametrize("nprocs,newton", [(2, "off"), (4, "on")])
+def test_sheared_trajectories_agree_across_ranks(prep, nprocs, newton):
+    ref, gref = _run(prep, "sh_ref", nrun=100, motion="shear")
+    got, g = _run(prep, f"sh_{nprocs}_{newton}", nprocs=nprocs, newton=newton, nrun=100, motion="shear")
+    pos = lambda a: np.column_stack([a["x"], a["y"], a["z"]])
+    assert np.abs(pos(got) - pos(ref)).max() < 1e-8
+    assert g[6:8].tolist() == gref[6:8].tolist()
+
+
+def test_momentum_conserved(prep):
+    a, _ = _run(prep, "still", nrun=500, motion="still")
+    p = np.column_stack([a["mass"] * a[c] for c in ("vx", "vy", "vz")])
+    assert np.abs(p.sum(axis=0)).max() < 1e-12 * np.abs(p).sum()
+
+
+def _min_image(d, length):
+    return d - length * np.round(d / length)
+
+
+def test_restart_split_on_other_rank_count_matches_unsplit_run(prep):
+    """Free evolution (contacts and bridges form and break) split by a restart.
+
+    Not under fix deform: it moves the box at the end of a step, after the forces, so the forces
+    of the last step before a restart were computed in the previous box and a restarted run
+    starts from forces in the new box; that is LAMMPS behaviour for every pair style.
+    Undamped: LAMMPS evaluates forces with half-step velocities during a run but with full-step
+    velocities in the setup of the next run, so velocity-dependent forces cannot match there."""
+    ref, gref = _run(prep, "full", nrun=400, motion="still", damping=0)
+    _run(prep, "first", nrun=200, motion="still", restart_out="mid_restart", damping=0)
+    got, g = _run(prep, "second", nprocs=2, restart_in="mid_restart", nrun=200, motion="still",
+                  damping=0)
+    length = 6 * (4 / 1.47) ** (1 / 3) * 1.02
+    pos = lambda a: np.column_stack([a["x"], a["y"], a["z"]])
+    assert np.abs(_min_image(pos(got) - pos(ref), length)).max() < 1e-10
+    assert g[6:8].tolist() == gref[6:8].tolist()
+    assert np.allclose(g[:6], gref[:6], rtol=1e-10, atol=1e-12)
+    first, _ = _run(prep, "first", nrun=0, motion="still", damping=0)
+    assert np.abs(_min_image(pos(first) - pos(ref), length)).max() > 1e-4, "grains should move"
+
+
+def test_bridges_survive_migration_across_ranks(prep):
+    """A rigid translation moves every grain across rank boundaries: the bridge network stays."""
+    _, before = _run(prep, "tr0", nrun=0, motion="translate", damping=0)
+    _, after = _run(prep, "tr1", nprocs=2, nrun=2000, motion="translate", damping=0)
+    assert after[6] == before[6] and after[7] == before[7]
+    assert after[8] == pytest.approx(before[8], rel=1e-9)  # elastic energy
+    assert np.allclose(after[:6], before[:6], rtol=1e-9, atol=1e-12)
+
+
+def test_run0_twice_changes_nothing(prep):
+    lmp = new_lammps()
+    lmp.command("comm_modify vel yes")
+    lmp.command(f"read_restart {prep / 'prep.restart'}")
+    lmp.command("run 0")
+    f1 = np.array(lmp.numpy.extract_atom("f")).copy()
+    p1 = lmp.get_thermo("press")
+    lmp.command("run 0")
+    f2 = np.array(lmp.numpy.extract_atom("f")).copy()
+    assert np.array_equal(f1, f2)
+    assert lmp.get_thermo("press") == p1
+    lmp.close()
