@@ -1,0 +1,152 @@
+"""Bad inputs give one clear ERROR naming the problem (and warnings where SPEC asks for them)."""
+
+import pytest
+
+from helpers import DENSITY, new_lammps, run_lmp, two_grains
+
+GOOD = "young 1e4 poisson 0.3 friction 0.3"
+
+
+def _box(lmp, style="sphere", vel=True):
+    for c in ["units lj", f"atom_style {style}", "boundary f f f",
+              *(["comm_modify vel yes"] if vel else []),
+              "region box block -5 5 -5 5 -5 5", "create_box 1 box",
+              "create_atoms 1 single 0 0 0", "create_atoms 1 single 1.05 0 0"]:
+        lmp.command(c)
+    if style == "sphere":
+        lmp.command(f"set atom * diameter 1.0 density {DENSITY!r}")
+
+
+@pytest.mark.parametrize(
+    "coeff,message",
+    [
+        ("young 1e4 poisson 0.3 friction 0.3 stiffness 2", "unknown keyword 'stiffness'"),
+        ("young 1e4 poisson 0.3 frction 0.3", "unknown keyword 'frction'"),
+        ("poisson 0.3 friction 0.3", "missing required keyword 'young'"),
+        ("young 1e4 friction 0.3", "missing required keyword 'poisson'"),
+        ("young 1e4 poisson 0.3", "missing required keyword 'friction'"),
+        ("young 0 poisson 0.3 friction 0.3", "young must be > 0"),
+        ("young -5 poisson 0.3 friction 0.3", "young must be > 0"),
+        ("young 1e4 poisson 0.5 friction 0.3", "poisson must be in (-1, 0.5)"),
+        ("young 1e4 poisson -1 friction 0.3", "poisson must be in (-1, 0.5)"),
+        ("young 1e4 poisson 0.3 friction -0.1", "friction must be >= 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 damping -1", "damping must be >= 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary -0.1 1e-3", "surface tension must be >= 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 -1e-3", "capillary volume must be > 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1", "missing value after keyword 'capillary'"),
+        ("young 1e4 poisson 0.3 friction", "missing value after keyword 'friction'"),
+        ("young abc poisson 0.3 friction 0.3", "Expected floating point parameter instead of 'abc'"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 law maugis", "unknown law 'maugis'"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 hysteresis maybe", "maybe"),
+        ("young 1e4 poisson 0.3 friction 0.3 angle 20", "'angle' needs 'capillary"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 angle 95", "angle must be in [0, 90)"),
+    ],
+)
+def test_pair_coeff_errors_name_the_problem(coeff, message):
+    lmp = new_lammps()
+    _box(lmp)
+    lmp.command("pair_style granular/wet")
+    with pytest.raises(Exception) as e:
+        lmp.command(f"pair_coeff * * {coeff}")
+    assert message in str(e.value)
+    lmp.close()
+
+
+def test_pair_style_unknown_keyword():
+    lmp = new_lammps()
+    _box(lmp)
+    with pytest.raises(Exception, match="unknown keyword 'partners'"):
+        lmp.command("pair_style granular/wet partners 10")
+    with pytest.raises(Exception, match="max_partners must be >= 1"):
+        lmp.command("pair_style granular/wet max_partners 0")
+    lmp.close()
+
+
+def test_atom_style_without_radius():
+    lmp = new_lammps()
+    _box(lmp, style="atomic")
+    lmp.command("mass 1 1.0")
+    lmp.command("pair_style granular/wet")
+    lmp.command(f"pair_coeff * * {GOOD}")
+    with pytest.raises(Exception, match="requires atom_style sphere"):
+        lmp.command("run 0")
+    lmp.close()
+
+
+def test_missing_ghost_velocities():
+    lmp = new_lammps()
+    _box(lmp, vel=False)
+    lmp.command("pair_style granular/wet")
+    lmp.command(f"pair_coeff * * {GOOD}")
+    with pytest.raises(Exception, match="comm_modify vel yes"):
+        lmp.command("run 0")
+    lmp.close()
+
+
+def test_mixed_capillary_laws_rejected():
+    lmp = new_lammps()
+    for c in ["units lj", "atom_style sphere", "comm_modify vel yes",
+              "region box block -5 5 -5 5 -5 5", "create_box 2 box",
+              "create_atoms 1 single 0 0 0", "create_atoms 2 single 2 0 0",
+              f"set atom * diameter 1.0 density {DENSITY!r}", "pair_style granular/wet",
+              f"pair_coeff 1 1 {GOOD} capillary 0.1 1e-3 law paper",
+              f"pair_coeff 2 2 {GOOD} capillary 0.1 1e-3 law willett"]:
+        lmp.command(c)
+    with pytest.raises(Exception, match="same capillary law"):
+        lmp.command("run 0")
+    lmp.close()
+
+
+def test_too_many_partners_is_an_error(tmp_path):
+    deck = tmp_path / "crowd.in"
+    deck.write_text(f"""
+units lj
+atom_style sphere
+comm_modify vel yes
+boundary p p p
+lattice fcc 1.5
+region box block 0 4 0 4 0 4
+create_box 1 box
+create_atoms 1 box
+set atom * diameter 1.0 density {DENSITY!r}
+pair_style granular/wet max_partners 4
+pair_coeff * * {GOOD} capillary 0.1 1e-3
+fix 1 all nve/sphere
+run 10
+""")
+    r = run_lmp(deck, cwd=tmp_path)
+    assert r.returncode != 0
+    assert "more than 4 bridged or touching partners" in r.stdout + r.stderr
+    assert "max_partners" in r.stdout + r.stderr
+
+
+def test_box_smaller_than_twice_the_cutoff(tmp_path):
+    lmp = new_lammps()
+    for c in ["units lj", "atom_style sphere", "comm_modify vel yes", "boundary p p p",
+              "region box block 0 2.2 0 10 0 10", "create_box 1 box",
+              "create_atoms 1 single 0.5 5 5", f"set atom * diameter 1.0 density {DENSITY!r}",
+              "pair_style granular/wet", f"pair_coeff * * {GOOD}"]:
+        lmp.command(c)
+    with pytest.raises(Exception, match="not larger than twice"):
+        lmp.command("run 0")
+    lmp.close()
+
+
+@pytest.mark.parametrize("volume,warn", [(1e-3, False), (5e-5, True), (1e-2, True)])
+def test_pendular_range_warning(tmp_path, volume, warn):
+    deck = tmp_path / "w.in"
+    deck.write_text(f"""
+units lj
+atom_style sphere
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box 1 box
+create_atoms 1 single 0 0 0
+set atom * diameter 1.0 density {DENSITY!r}
+pair_style granular/wet
+pair_coeff * * {GOOD} capillary 0.1 {volume}
+run 0
+""")
+    r = run_lmp(deck, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout
+    assert ("outside the pendular range" in r.stdout) == warn

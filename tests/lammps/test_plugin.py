@@ -1,0 +1,122 @@
+"""The plugin loads in every way the README promises, and exposes single() and extract()."""
+
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import LMP, MPIRUN, PLUGIN, REPO, VENV
+from helpers import DENSITY, per_atom, two_grains
+
+DECK = """
+units lj
+atom_style sphere
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box 1 box
+create_atoms 1 single 0 0 0
+create_atoms 1 single 0.999 0 0
+set atom * diameter 1.0 density {density}
+pair_style granular/wet
+pair_coeff * * young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3
+thermo_style custom step pe
+run 0
+print "PE=$(pe:%.10g)"
+"""
+
+
+def _pe(out):
+    return [l for l in out.splitlines() if l.startswith("PE=")]
+
+
+@pytest.fixture
+def deck(tmp_path):
+    p = tmp_path / "in.two"
+    p.write_text(DECK.format(density=DENSITY))
+    return p
+
+
+def _env(**extra):
+    e = {k: v for k, v in os.environ.items() if k != "LAMMPS_PLUGIN_PATH"}
+    e["OMP_NUM_THREADS"] = "1"
+    e.update(extra)
+    return e
+
+
+def _raw_lmp():
+    """The wheel's real binary, bypassing the launcher (and so its entry-point auto-load)."""
+    import lammps
+
+    return Path(lammps.__file__).parent / "lmp"
+
+
+def test_launcher_autoloads_through_entry_point(deck, tmp_path):
+    r = subprocess.run([str(LMP), "-in", str(deck), "-log", "none"], cwd=tmp_path,
+                       env=_env(), capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert f"Loaded 1 plugins from {PLUGIN.parent}" in r.stdout
+    assert _pe(r.stdout)
+
+
+def test_plugin_path_variable(deck, tmp_path):
+    env = _env(LAMMPS_PLUGIN_PATH=str(PLUGIN.parent), LD_LIBRARY_PATH=str(VENV / "lib"))
+    r = subprocess.run([str(_raw_lmp()), "-in", str(deck), "-log", "none"], cwd=tmp_path,
+                       env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert _pe(r.stdout)
+
+
+def test_plugin_load_line_and_mpirun(deck, tmp_path):
+    d = tmp_path / "in.load"
+    d.write_text(f"plugin load {PLUGIN}\n" + deck.read_text())
+    env = _env(LD_LIBRARY_PATH=str(VENV / "lib"))
+    r1 = subprocess.run([str(_raw_lmp()), "-in", str(d), "-log", "none"], cwd=tmp_path,
+                        env=env, capture_output=True, text=True)
+    assert r1.returncode == 0, r1.stdout + r1.stderr
+    r2 = subprocess.run([str(MPIRUN), "-np", "2", str(LMP), "-in", str(d), "-log", "none"],
+                        cwd=tmp_path, env=_env(), capture_output=True, text=True)
+    assert r2.returncode == 0, r2.stdout + r2.stderr
+    assert _pe(r1.stdout) == _pe(r2.stdout) and _pe(r1.stdout)
+
+
+def test_without_plugin_the_style_is_unknown(deck, tmp_path):
+    env = _env(LD_LIBRARY_PATH=str(VENV / "lib"))
+    r = subprocess.run([str(_raw_lmp()), "-in", str(deck), "-log", "none"], cwd=tmp_path,
+                       env=env, capture_output=True, text=True)
+    assert r.returncode != 0
+    assert "granular/wet" in r.stdout + r.stderr
+
+
+def test_pair_local_uses_single():
+    lmp = two_grains("young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3", 0.998)
+    lmp.command("compute pl all pair/local dist p1 p3 p8 p9 p10")
+    lmp.command("compute s all reduce sum c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] c_pl[6] inputs local")
+    lmp.command("thermo_style custom step c_s[1]")
+    lmp.command("run 1")
+    from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR
+
+    vals = list(lmp.numpy.extract_compute("s", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR))
+    elastic = (1e4 / 0.91) / 3 * 0.002**1.5
+    assert vals[0] == pytest.approx(0.998)
+    assert vals[1] == pytest.approx(elastic, rel=1e-12)
+    assert vals[2] == pytest.approx(math.pi * 0.1, rel=1e-12)
+    assert vals[3] == pytest.approx(-0.002)
+    assert vals[4:] == [1.0, 1.0]
+    lmp.close()
+
+
+def test_fix_adapt_switches_capillarity_off():
+    """Surface tension through extract(): drying a bonded pair mid-run removes its attraction."""
+    lmp = two_grains("young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3", 0.999)
+    lmp.command("run 1")
+    lmp.command("set atom 2 x 1.04")
+    lmp.command("run 1")
+    assert per_atom(lmp, "f")[0][0] > 0  # bridge pulls grain 1 toward +x
+    lmp.command("variable g equal 0.0")
+    lmp.command("fix dry all adapt 1 pair granular/wet surface_tension * * v_g")
+    lmp.command("run 1")
+    assert per_atom(lmp, "f")[0][0] == 0.0
+    lmp.close()
