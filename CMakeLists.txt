@@ -52,7 +52,8 @@ set(GRANULAR_WET_LAMMPS_VERSION "${CMAKE_MATCH_3} ${_month} ${CMAKE_MATCH_1}")
 set(GRANULAR_WET_SOURCES
   src-granular-wet/plugin.cpp
   src-granular-wet/pair_granular_wet.cpp
-  src-granular-wet/fix_granular_wet_state.cpp)
+  src-granular-wet/fix_granular_wet_state.cpp
+  src-granular-wet/compute_granular_wet_stress.cpp)
 
 add_library(granularwetplugin MODULE ${GRANULAR_WET_SOURCES})
 target_include_directories(granularwetplugin PRIVATE src-granular-wet)

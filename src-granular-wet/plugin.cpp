@@ -7,6 +7,7 @@
    Not compiled for in-tree builds, where the PairStyle/FixStyle macros register the styles.
 ------------------------------------------------------------------------- */
 
+#include "compute_granular_wet_stress.h"
 #include "fix_granular_wet_state.h"
 #include "lammps.h"
 #include "pair_granular_wet.h"
@@ -42,6 +43,11 @@ static void *create_pair(void *lmp)
   return new PairGranularWet(static_cast<LAMMPS *>(lmp));
 }
 
+static void *create_stress_compute(void *lmp, int argc, char **argv)
+{
+  return new ComputeGranularWetStress(static_cast<LAMMPS *>(lmp), argc, argv);
+}
+
 static void *create_state_fix(void *lmp, int argc, char **argv)
 {
   return new FixGranularWetState(static_cast<LAMMPS *>(lmp), argc, argv);
@@ -65,5 +71,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "GRANULAR/WET/STATE";
   plugin.info = "GRANULAR-WET: per-pair bridge and contact state (internal to granular/wet)";
   plugin.creator.v2 = &create_state_fix;
+  (*reg)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "granular/wet/stress";
+  plugin.info = "GRANULAR-WET: stress decompositions (contact normal, tangential, capillary)";
+  plugin.creator.v2 = &create_stress_compute;
   (*reg)(&plugin, lmp);
 }

@@ -106,3 +106,26 @@ def test_run0_twice_changes_nothing(prep):
     assert np.array_equal(f1, f2)
     assert lmp.get_thermo("press") == p1
     lmp.close()
+
+
+@pytest.mark.parametrize("newton", ["on", "off"])
+def test_stress_parts_sum_to_the_virial(prep, newton):
+    from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY, LMP_TYPE_VECTOR
+
+    lmp = new_lammps()
+    lmp.command(f"newton {newton}")
+    lmp.command("comm_modify vel yes")
+    lmp.command(f"read_restart {prep / 'prep.restart'}")
+    for c in ["fix 1 all nve/sphere", "fix 2 all deform 1 xy erate 0.2 remap v",
+              "compute st all granular/wet/stress", "compute vir all pressure NULL virial",
+              "thermo_style custom step c_vir[1] c_st[1][1]", "thermo 7", "run 20"]:
+        lmp.command(c)
+    st = np.array(lmp.numpy.extract_compute("st", LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY))
+    vir = np.array(lmp.numpy.extract_compute("vir", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR))
+    lmp.close()
+    scale = np.abs(vir).max()
+    assert np.abs(st[0] + st[1] + st[2] - vir).max() < 1e-12 * scale
+    assert np.abs(st[3] + st[1] + st[4] - vir).max() < 1e-12 * scale
+    assert np.abs(st[2]).max() > 0 and np.abs(st[1]).max() > 0  # distant bridges, friction
+    assert st[4][0] < 0  # capillarity pulls: tensile contribution
+    assert np.all(st[5][:3] > 0)
