@@ -75,7 +75,7 @@ set_target_properties(granularwetplugin PROPERTIES
 
 # --- law unit tests: plain C++, include only src-granular-wet/law ---------------------------
 enable_testing()
-file(GLOB LAW_TESTS "${CMAKE_CURRENT_SOURCE_DIR}/tests/law/test_*.cpp")
+file(GLOB LAW_TESTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/law/test_*.cpp")
 foreach(t ${LAW_TESTS})
   get_filename_component(name "${t}" NAME_WE)
   add_executable(${name} "${t}")

@@ -22,6 +22,7 @@ $(STAMP): requirements.txt pyproject.toml
 
 build/CMakeCache.txt: $(STAMP) CMakeLists.txt
 	cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DGRANULAR_WET_VENV=$(abspath $(VENV)) > build.log 2>&1 || (cat build.log; exit 1)
+	@touch $@
 
 $(PLUGIN): build/CMakeCache.txt $(wildcard src-granular-wet/*.h src-granular-wet/*.cpp src-granular-wet/law/*.h tests/law/*.cpp tests/law/*.h)
 	cmake --build build -j $(JOBS)
@@ -38,7 +39,7 @@ test-lammps: build
 	$(PY) -m pytest tests $(PYTEST_ARGS)
 
 demo: build
-	$(PY) -m granular_wet.demo
+	$(VENV)/bin/lmp -in inputs/demo_aggregation.in -log build/demo.log
 
 clean:
 	rm -rf build build.log

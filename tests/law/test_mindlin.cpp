@@ -1,0 +1,349 @@
+// Incremental Mindlin tangential spring with Coulomb bound and Elata-Berryman rescale
+// (law/mindlin.h and the friction branch of contact() in law/kernel.h), SPEC section 1.
+#include "check.h"
+#include "law/kernel.h"
+#include "law/mindlin.h"
+
+#include <cmath>
+#include <initializer_list>
+
+using namespace granular_wet;
+
+namespace {
+
+using Dry = Features<false, true, false>;
+using Wet = Features<true, true, false>;
+
+double norm(Vec3 v) { return std::sqrt(dot(v, v)); }
+
+// A generic (not axis-aligned) contact frame: n and two tangent unit vectors.
+const Vec3 n{1.0 / 3, 2.0 / 3, 2.0 / 3};
+const Vec3 t1{2.0 / 3, 1.0 / 3, -2.0 / 3};
+const Vec3 t2{-2.0 / 3, 2.0 / 3, -1.0 / 3};    // n x t1
+
+// Equal spheres a = 1 (R* = 1/4), E* = 1e5, nu = 0.3, mu = 0.3.
+constexpr double Estar = 1.0e5, R = 0.5, Rstar = 0.25, mu = 0.3;
+const double ratio = (2.0 - 2.0 * 0.3) / (2.0 - 0.3);
+
+PairParams params(double tension_cos = 0.0)
+{
+  PairParams p;
+  p.effective_modulus = Estar;
+  p.stiffness_ratio = ratio;
+  p.friction = mu;
+  if (tension_cos > 0.0) {
+    p.tension_cos = tension_cos;
+    p.volume = 1e-3;
+    p.rupture_distance = 0.1;
+  }
+  return p;
+}
+
+double hertz_force(double d) { return (4.0 / 3.0) * Estar * std::sqrt(Rstar) * std::pow(d, 1.5); }
+double hertz_stiffness(double d) { return 2.0 * Estar * std::sqrt(Rstar * d); }
+
+// One step of contact() with centre relative velocity v (no rotation).
+template <class F>
+PairForce advance(const PairParams &p, PairState &s, double overlap, Vec3 v, double dt)
+{
+  const ContactInput in{n, -overlap, R, R, 0.25, v, {}, {}, dt, 0.0};
+  return contact<F>(p, in, s);
+}
+
+// Tangential work on i and the dissipation -W - dE over a path of (overlap, tangential
+// displacement) legs; E = |F_T|^2 / (2 K_T) is the stored tangential elastic energy.
+struct Path {
+  PairParams p = params();
+  PairState s;
+  double overlap;
+  double work = 0.0;
+  explicit Path(double d0) : overlap(d0)
+  {
+    advance<Dry>(p, s, overlap, {}, 0.0);    // open the contact
+  }
+  double energy() const
+  {
+    return dot(s.tangential_force, s.tangential_force) / (2.0 * ratio * hertz_stiffness(overlap));
+  }
+  // move i relative to j by du along t1 in nsteps, overlap going linearly to d_end
+  void leg(double du, double d_end, int nsteps)
+  {
+    const double dt = 1e-6;
+    const Vec3 v = (du / (nsteps * dt)) * t1;
+    const double d0 = overlap;
+    for (int k = 1; k <= nsteps; ++k) {
+      const Vec3 before = s.tangential_force;
+      overlap = d0 + (d_end - d0) * k / nsteps;
+      const PairForce f = advance<Dry>(p, s, overlap, v, dt);
+      work += dot(0.5 * (before + f.tangential), dt * v);
+    }
+  }
+};
+
+}    // namespace
+
+int main()
+{
+  // --- loading at fixed overlap by a constant tangential velocity ------------------------------
+  {
+    const PairParams p = params();
+    const double d = 1e-3, v = 1.0, dt = 1e-6;
+    const double Fe = hertz_force(d), KT = ratio * hertz_stiffness(d);
+    const double us = mu * Fe / KT;    // displacement at which sliding starts
+    PairState s;
+    bool linear_ok = true, saturated_ok = true, direction_ok = true, flag_ok = true;
+    for (int k = 0; k <= 1000; ++k) {
+      const PairForce f = advance<Dry>(p, s, d, v * t1, k == 0 ? 0.0 : dt);
+      const double u = v * dt * k;
+      const double want = std::fmin(KT * u, mu * Fe);
+      if (!(std::fabs(norm(f.tangential) - want) <= 1e-9 * mu * Fe)) {
+        if (KT * u < mu * Fe) linear_ok = false;
+        else saturated_ok = false;
+      }
+      if (k > 0 && !(norm(f.tangential + (norm(f.tangential)) * t1) <= 1e-12 * mu * Fe))
+        direction_ok = false;    // the force on i opposes i's motion: along -t1
+      if (KT * u < mu * Fe * (1 - 1e-9) && f.sliding) flag_ok = false;
+      if (KT * u > mu * Fe * (1 + 1e-9) && !f.sliding) flag_ok = false;
+      CHECK_NEAR(f.elastic, Fe, 1e-13, 0.0);
+    }
+    CHECK(linear_ok);
+    CHECK(saturated_ok);
+    CHECK(direction_ok);
+    CHECK(flag_ok);
+    CHECK(us > 100 * v * dt && us < 500 * v * dt);    // the run covers both regimes
+    CHECK_NEAR(norm(s.tangential_force), mu * Fe, 1e-12, 0.0);
+    CHECK_NEAR(s.elastic_normal_force, Fe, 1e-13, 0.0);
+  }
+
+  // --- wet pair: the Coulomb bound uses the ELASTIC normal force, not elastic - capillary ------
+  {
+    const double d = 1e-3;
+    const double Fe = hertz_force(d);
+    const double F0 = 0.5 * Fe;                       // strong bridge
+    const PairParams p = params(F0 / (4.0 * pi * Rstar));    // F0 = 4 pi Gamma R*
+    PairState s;
+    PairForce f;
+    for (int k = 0; k <= 2000; ++k) f = advance<Wet>(p, s, d, t2, k == 0 ? 0.0 : 1e-6);
+    CHECK_NEAR(f.capillary, F0, 1e-12, 0.0);
+    CHECK(f.sliding);
+    CHECK_NEAR(norm(f.tangential), mu * Fe, 1e-12, 0.0);
+    CHECK(std::fabs(norm(f.tangential) - mu * (Fe - F0)) > 0.4 * mu * Fe);
+    CHECK(std::fabs(norm(f.tangential) - mu * (Fe + F0)) > 0.4 * mu * Fe);
+  }
+
+  // --- Coulomb projection keeps the direction ------------------------------------------------
+  {
+    bool sl = false;
+    const Vec3 g = coulomb_limit({3, 4, 0}, 0.5, 4.0, &sl);
+    CHECK(sl);
+    CHECK_NEAR(g.x, 1.2, 1e-15, 0.0);
+    CHECK_NEAR(g.y, 1.6, 1e-15, 0.0);
+    CHECK(g.z == 0.0);
+    const Vec3 h = coulomb_limit({0.3, -0.4, 0}, 0.5, 4.0, &sl);
+    CHECK(!sl && h.x == 0.3 && h.y == -0.4);
+    const Vec3 just = coulomb_limit({0.0, 2.0 * (1.0 + 1e-9), 0.0}, 0.5, 4.0, &sl);
+    CHECK(sl && just.y == 2.0);
+    const Vec3 below = coulomb_limit({0.0, 2.0 * (1.0 - 1e-12), 0.0}, 0.5, 4.0, &sl);
+    CHECK(!sl && below.y == 2.0 * (1.0 - 1e-12));
+    const Vec3 z = coulomb_limit({1e-3, 0, 0}, 0.3, 0.0, &sl);    // no elastic force: no friction
+    CHECK(sl && norm(z) == 0.0);
+
+    // in the kernel: sliding along an oblique tangent direction
+    const PairParams p = params();
+    const double d = 1e-3, Fe = hertz_force(d);
+    const Vec3 dir = (1.0 / std::sqrt(5.0)) * (t1 + 2.0 * t2);
+    PairState s;
+    PairForce f;
+    for (int k = 0; k <= 3000; ++k) f = advance<Dry>(p, s, d, 0.7 * dir, k == 0 ? 0.0 : 1e-6);
+    CHECK(f.sliding);
+    CHECK_NEAR(f.tangential.x, -mu * Fe * dir.x, 1e-10, 1e-12);
+    CHECK_NEAR(f.tangential.y, -mu * Fe * dir.y, 1e-10, 1e-12);
+    CHECK_NEAR(f.tangential.z, -mu * Fe * dir.z, 1e-10, 1e-12);
+    // a normal component of the velocity does not load the spring
+    PairState s2;
+    advance<Dry>(p, s2, d, {}, 0.0);
+    const PairForce g2 = advance<Dry>(p, s2, d, 0.3 * n + 1e-4 * t1, 1.0);
+    CHECK_NEAR(g2.tangential.x, -ratio * hertz_stiffness(d) * 1e-4 * t1.x, 1e-12, 0.0);
+    CHECK_NEAR(norm(g2.tangential), ratio * hertz_stiffness(d) * 1e-4, 1e-11, 0.0);
+    CHECK(std::fabs(dot(g2.tangential, n)) < 1e-11 * norm(g2.tangential));
+    // reverse the sliding direction: the force ends opposing the new motion, same magnitude
+    // (the old direction decays like exp(-slip / u_s), u_s = mu F_N^e / K_T: slip 40 u_s here)
+    for (int k = 0; k <= 14000; ++k) f = advance<Dry>(p, s, d, -0.7 * t2, 1e-6);
+    CHECK_NEAR(f.tangential.x, mu * Fe * t2.x, 1e-10, 1e-12);
+    CHECK_NEAR(f.tangential.y, mu * Fe * t2.y, 1e-10, 1e-12);
+    CHECK_NEAR(norm(f.tangential), mu * Fe, 1e-12, 0.0);
+  }
+
+  // --- Elata-Berryman -----------------------------------------------------------------------
+  {
+    CHECK(elata_berryman_factor(8.0, 1.0) == 1.0);
+    CHECK(elata_berryman_factor(1.0, 1.0) == 1.0);
+    CHECK_NEAR(elata_berryman_factor(1.0, 8.0), 0.5, 1e-15, 0.0);
+    CHECK_NEAR(elata_berryman_factor(0.0, 8.0), 0.0, 0.0, 1e-300);
+    CHECK(elata_berryman_factor(1.0, 0.0) == 1.0);
+
+    const PairParams p = params();
+    const double d1 = 1e-3, d2 = 0.5e-3, KT1 = ratio * hertz_stiffness(d1);
+    const double u = 0.3 * mu * hertz_force(d1) / KT1;    // well inside the cone
+    PairState s;
+    advance<Dry>(p, s, d1, {}, 0.0);
+    advance<Dry>(p, s, d1, u * t1, 1.0);
+    CHECK_NEAR(norm(s.tangential_force), KT1 * u, 1e-12, 0.0);
+    // unload in one step, no tangential motion: scaled by (F2/F1)^(1/3) = (d2/d1)^(1/2)
+    PairForce f = advance<Dry>(p, s, d2, {}, 1e-6);
+    CHECK(!f.sliding);
+    const double factor = std::cbrt(std::pow(d2 / d1, 1.5));
+    CHECK_NEAR(factor, std::sqrt(0.5), 1e-15, 0.0);
+    CHECK_NEAR(norm(f.tangential), KT1 * u * factor, 1e-12, 0.0);
+    CHECK_NEAR(f.tangential.x, -KT1 * u * factor * t1.x, 1e-12, 0.0);
+    // unload in many small steps: the factors telescope to the same value
+    PairState s3;
+    advance<Dry>(p, s3, d1, {}, 0.0);
+    advance<Dry>(p, s3, d1, u * t1, 1.0);
+    for (int k = 1; k <= 100; ++k) advance<Dry>(p, s3, d1 + (d2 - d1) * k / 100, {}, 1e-6);
+    CHECK_NEAR(norm(s3.tangential_force), KT1 * u * factor, 1e-12, 0.0);
+    // reload: the stored force is left as it is
+    const double stored = norm(s.tangential_force);
+    f = advance<Dry>(p, s, d1, {}, 1e-6);
+    CHECK_NEAR(norm(f.tangential), stored, 1e-14, 0.0);
+    f = advance<Dry>(p, s, 2 * d1, {}, 1e-6);
+    CHECK_NEAR(norm(f.tangential), stored, 1e-14, 0.0);
+  }
+
+  // --- dt = 0 (setup evaluation) does not advance the spring --------------------------------
+  {
+    const PairParams p = params();
+    const double d1 = 1e-3, d2 = 0.7e-3;
+    PairState a;
+    advance<Dry>(p, a, d1, {}, 0.0);
+    advance<Dry>(p, a, d1, 1e-5 * t1, 1.0);
+    PairState b = a;
+    const PairForce f0 = advance<Dry>(p, b, d2, 3.0 * t2, 0.0);    // dt = 0: velocity ignored
+    // only the Elata-Berryman rescale (0.7^1.5)^(1/3) = sqrt(0.7)
+    CHECK_NEAR(norm(f0.tangential), norm(a.tangential_force) * std::sqrt(0.7), 1e-12, 0.0);
+    const PairForce fb = advance<Dry>(p, b, d2, 1e-5 * t2, 1.0);
+    const PairForce fa = advance<Dry>(p, a, d2, 1e-5 * t2, 1.0);    // without the dt = 0 call
+    CHECK_NEAR(fb.tangential.x, fa.tangential.x, 1e-13, 1e-15);
+    CHECK_NEAR(fb.tangential.y, fa.tangential.y, 1e-13, 1e-15);
+    CHECK_NEAR(fb.tangential.z, fa.tangential.z, 1e-13, 1e-15);
+    // gap exactly 0 is a contact with zero elastic force and no friction capacity
+    PairState z;
+    const PairForce g = advance<Dry>(p, z, 0.0, t1, 1e-3);
+    CHECK(g.elastic == 0.0 && norm(g.tangential) == 0.0 && std::isfinite(g.normal()));
+  }
+
+  // --- no energy from a closed tangential cycle at fixed overlap ---------------------------
+  {
+    const double d = 1e-3, Fe = hertz_force(d), KT = ratio * hertz_stiffness(d);
+    const double us = mu * Fe / KT;
+    // elastic: 0 -> U -> -U -> 0 with U < us/2: zero work, the spring returns to zero
+    {
+      Path c(d);
+      const double U = 0.4 * us;
+      c.leg(U, d, 4000);
+      c.leg(-2 * U, d, 8000);
+      c.leg(U, d, 4000);
+      CHECK(std::fabs(c.work) <= 1e-9 * KT * U * U);
+      CHECK(norm(c.s.tangential_force) <= 1e-9 * KT * U);
+    }
+    // with sliding, U = 4 us: W = -mu Fe (4U - 4.5 us) (sliding 4U - 5us, final energy us/2)
+    {
+      Path c(d);
+      const double U = 4.0 * us;
+      c.leg(U, d, 40000);
+      c.leg(-2 * U, d, 80000);
+      c.leg(U, d, 40000);
+      CHECK(c.work < 0.0);
+      CHECK_NEAR(c.work, -mu * Fe * (4.0 * U - 4.5 * us), 2e-3, 0.0);
+      CHECK_NEAR(norm(c.s.tangential_force), mu * Fe, 1e-12, 0.0);
+      const double dissipated = -c.work - c.energy();
+      CHECK_NEAR(dissipated, mu * Fe * (4.0 * U - 5.0 * us), 2e-3, 0.0);
+    }
+  }
+
+  // --- load-unload cycle with normal overlap change: dissipation >= 0 -----------------------
+  {
+    const double d1 = 1e-3, d2 = 0.5e-3;
+    const double K1 = ratio * hertz_stiffness(d1), K2 = ratio * hertz_stiffness(d2);
+    const double u = 0.2 * mu * hertz_force(d1) / K1;
+    Path c(d1);
+    c.leg(u, d1, 2000);      // shear at d1
+    c.leg(0.0, d2, 2000);    // unload normally
+    c.leg(-u, d2, 2000);     // shear back at d2
+    c.leg(0.0, d1, 2000);    // reload normally: closed path in (overlap, u)
+    CHECK_NEAR(c.overlap, d1, 1e-15, 0.0);
+    CHECK(norm(c.s.tangential_force) <= 1e-9 * K1 * u);    // the state is closed too
+    const double dissipated = -c.work - c.energy();
+    CHECK(dissipated >= 0.0);
+    CHECK_NEAR(dissipated, 0.5 * (K1 - K2) * u * u, 1e-6, 0.0);
+
+    // The same path without the rescale (force kept at unloading) would create energy: the
+    // check above can fail. Drive mindlin.h directly with old = new elastic force.
+    Vec3 f{};
+    double W = 0.0;
+    auto leg = [&](double du, double dstart, double dend, int nsteps) {
+      const Vec3 v = du * t1;
+      for (int k = 1; k <= nsteps; ++k) {
+        const double dk = dstart + (dend - dstart) * k / nsteps;
+        const Vec3 before = f;
+        f = tangential_force(f, n, v, 0.0, 1.0 / nsteps, ratio * hertz_stiffness(dk),
+                             hertz_force(dk), hertz_force(dk), mu)
+                .force;
+        W += dot(0.5 * (before + f), (1.0 / nsteps) * v);
+      }
+    };
+    leg(u, d1, d1, 2000);
+    leg(0.0, d1, d2, 2000);
+    leg(-u, d2, d2, 2000);
+    leg(0.0, d2, d1, 2000);
+    const double E = dot(f, f) / (2.0 * K1);
+    CHECK(-W - E < -0.1 * (K1 - K2) * u * u);    // negative dissipation: energy created
+  }
+
+  // --- turn_with_pair -----------------------------------------------------------------------
+  {
+    const Vec3 f = 0.8 * t1 - 0.3 * t2;
+    // new normal tilted by 0.1 rad towards t1
+    const Vec3 m = (1.0 / std::sqrt(1.0 + 0.01)) * (n + 0.1 * t1);
+    const Vec3 g = turn_with_pair(f, m, 0.0);
+    CHECK_NEAR(norm(g), norm(f), 1e-14, 0.0);
+    CHECK(std::fabs(dot(g, m)) < 1e-15);
+    // the component along the tilt axis (t2) is unaffected up to the magnitude restoration
+    CHECK(dot(g, t2) < 0.0 && dot(g, t1) > 0.0);
+    // spin about the (unchanged) normal: angle theta to first order, magnitude kept
+    const double th = 1e-3;
+    const Vec3 r = turn_with_pair(f, n, th);
+    CHECK_NEAR(norm(r), norm(f), 1e-14, 0.0);
+    const Vec3 want = std::cos(th) * f + std::sin(th) * cross(n, f);
+    CHECK_NEAR(r.x, want.x, 0.0, 1e-9 * norm(f));
+    CHECK_NEAR(r.y, want.y, 0.0, 1e-9 * norm(f));
+    CHECK_NEAR(r.z, want.z, 0.0, 1e-9 * norm(f));
+    // rotation vector form: a small rigid rotation Q of the pair (axis e, angle th) turns a
+    // tangential force into Q f, to third order in th, and keeps it in the new tangent plane
+    {
+      const Vec3 e = (1.0 / std::sqrt(0.29)) * Vec3{0.3, -0.2, 0.4};
+      const double a = 0.02;
+      auto Q = [&](Vec3 v) {    // Rodrigues
+        return std::cos(a) * v + std::sin(a) * cross(e, v) + (1.0 - std::cos(a)) * dot(e, v) * e;
+      };
+      const Vec3 nq = Q(n);
+      const Vec3 gq = turn_with_pair(f, nq, a * e);
+      CHECK_NEAR(norm(gq), norm(f), 1e-14, 0.0);
+      CHECK(std::fabs(dot(gq, nq)) < 1e-15);
+      const Vec3 want = Q(f);
+      CHECK_NEAR(gq.x, want.x, 0.0, a * a * a * norm(f));
+      CHECK_NEAR(gq.y, want.y, 0.0, a * a * a * norm(f));
+      CHECK_NEAR(gq.z, want.z, 0.0, a * a * a * norm(f));
+      // projection alone (no rotation vector) is only first order: error ~ a^2
+      const Vec3 pq = turn_with_pair(f, nq, Vec3{});
+      CHECK(norm(pq - want) > 10 * a * a * a * norm(f));
+    }
+    // zero and purely normal vectors
+    const Vec3 z = turn_with_pair(Vec3{}, n, 0.1);
+    CHECK(norm(z) == 0.0);
+    const Vec3 pn = turn_with_pair(2.0 * n, n, 0.1);
+    CHECK(norm(pn) < 1e-14);
+  }
+
+  return check::report("mindlin");
+}
