@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+
+from granular_wet.restitution import restitution
 
 from helpers import per_atom, two_grains
 
@@ -180,18 +181,6 @@ def test_rigid_rotation_keeps_forces_and_turns_spring(axis):
     assert np.linalg.norm(f - want) < 1e-5 * np.linalg.norm(f_ref)
 
 
-def _restitution_ode(zeta):
-    def rhs(t, y):
-        x, v = y
-        xp = max(x, 0.0)
-        return [v, -xp**1.5 - 2 * zeta * math.sqrt(1.5 * math.sqrt(xp)) * v]
-
-    ev = lambda t, y: y[0]
-    ev.terminal, ev.direction = True, -1
-    s = solve_ivp(rhs, [1e-9, 100], [0, 1], events=ev, rtol=1e-10, atol=1e-12, max_step=0.01)
-    return -s.y_events[0][0][1]
-
-
 def _collide(zeta, speed):
     lmp = two_grains(DRY + f" damping {zeta}", 1.0 + 1e-6)
     lmp.command(f"set atom 1 vx {speed!r}")
@@ -213,4 +202,4 @@ def test_restitution_independent_of_speed():
     zeta = 0.3
     e1, e2 = _collide(zeta, 0.01), _collide(zeta, 0.1)
     assert e1 == pytest.approx(e2, rel=2e-3)
-    assert e2 == pytest.approx(_restitution_ode(zeta), rel=5e-3)
+    assert e2 == pytest.approx(restitution(zeta), rel=5e-3)
