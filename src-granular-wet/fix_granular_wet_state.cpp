@@ -25,7 +25,7 @@ static constexpr int record_doubles = pair_state_size;
 
 FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), npartner(nullptr), partner(nullptr), record(nullptr), list(nullptr),
-    valid(false)
+    valid(false), nlocal_built(0), nghost_built(0)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix {} command: expected one argument (max_partners)", style);
   maxpartner = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -76,7 +76,14 @@ void FixGranularWetState::append(int i, tagint other, const PairState &s)
 void FixGranularWetState::pre_exchange()
 {
   if (!valid) return;
+  // The slots index the atoms and ghosts of the last neighbour build: nothing may have moved
+  // or dropped atoms since (fixes that migrate atoms in pre_exchange must come after this one).
   const int nlocal = atom->nlocal;
+  if (nlocal != nlocal_built || atom->nghost != nghost_built)
+    error->one(FLERR,
+               "Fix {}: atoms were migrated before the per-pair state was gathered; define "
+               "pair_style granular/wet before fixes that change the box (e.g. fix deform)",
+               style);
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
   tagint *tag = atom->tag;
@@ -142,6 +149,8 @@ void FixGranularWetState::post_neighbor()
       }
     }
   }
+  nlocal_built = nlocal;
+  nghost_built = atom->nghost;
   valid = true;
 }
 

@@ -79,6 +79,7 @@ class FixGranularWetState : public Fix {
   std::vector<granular_wet::PairState> slots;
   std::vector<bigint> first_slot;
   bool valid;
+  int nlocal_built, nghost_built;    // atom counts when the slots were built
 
   void append(int i, tagint other, const granular_wet::PairState &s);
 };

@@ -26,6 +26,7 @@ using namespace LAMMPS_NS;
 using namespace granular_wet;
 
 static constexpr char STATE_FIX_ID[] = "GRANULAR_WET_STATE";
+static constexpr char PLACEHOLDER_FIX_ID[] = "GRANULAR_WET_STATE_PLACEHOLDER";
 static constexpr int DEFAULT_MAX_PARTNERS = 32;
 // Default fraction of critical damping; see doc/pair_granular_wet.md for the restitution.
 static constexpr double DEFAULT_DAMPING = 0.8;
@@ -50,6 +51,13 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
   tallies.step = -1;
   for (auto &row : kernel)
     for (auto &k : row) k = nullptr;
+
+  // Placeholder for the state store, so that it comes before every fix the input defines after
+  // pair_style: its pre_exchange() must gather the per-pair state while the neighbour list and
+  // the ghosts are still those of the last build, i.e. before fix deform flips the box and
+  // migrates atoms in its own pre_exchange(). init_style() swaps in the real store in place.
+  if (!modify->get_fix_by_id(STATE_FIX_ID) && !modify->get_fix_by_id(PLACEHOLDER_FIX_ID))
+    modify->add_fix(fmt::format("{} all DUMMY", PLACEHOLDER_FIX_ID));
 }
 
 PairGranularWet::~PairGranularWet()
@@ -73,6 +81,7 @@ PairGranularWet::~PairGranularWet()
     memory->sfree(params);
   }
   if (modify->get_fix_by_id(STATE_FIX_ID)) modify->delete_fix(STATE_FIX_ID);
+  if (modify->get_fix_by_id(PLACEHOLDER_FIX_ID)) modify->delete_fix(PLACEHOLDER_FIX_ID);
 }
 
 void PairGranularWet::allocate()
@@ -287,8 +296,10 @@ void PairGranularWet::init_style()
   const bool stateful = any_wet || any_friction;
   store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(STATE_FIX_ID));
   if (stateful && store == nullptr) {
-    store = dynamic_cast<FixGranularWetState *>(
-        modify->add_fix(fmt::format("{} all GRANULAR/WET/STATE {}", STATE_FIX_ID, max_partners)));
+    const std::string cmd = fmt::format("{} all GRANULAR/WET/STATE {}", STATE_FIX_ID, max_partners);
+    store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(PLACEHOLDER_FIX_ID)
+                                                    ? modify->replace_fix(PLACEHOLDER_FIX_ID, cmd)
+                                                    : modify->add_fix(cmd));
   }
   if (store && store->max_partners() != max_partners)
     error->all(FLERR,

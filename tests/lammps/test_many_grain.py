@@ -129,3 +129,18 @@ def test_stress_parts_sum_to_the_virial(prep, newton):
     assert np.abs(st[2]).max() > 0 and np.abs(st[1]).max() > 0  # distant bridges, friction
     assert st[4][0] < 0  # capillarity pulls: tensile contribution
     assert np.all(st[5][:3] > 0)
+
+
+def test_state_survives_box_flip(prep):
+    """Shear past tilt = L/2: with flip yes the box flips (atoms remapped and migrated, lists
+    rebuilt), with flip no it keeps tilting. Same physics: same bridges, contacts, energy, stress.
+
+    Grains are held at their y so that none crosses the y boundary on the flip step: in LAMMPS
+    22 Jul 2025 fix deform's flip wraps such a grain without the 'remap v' velocity shift (seen
+    here on a free packing; see docs/known-issues.md), which would change the physics."""
+    _, flipped = _run(prep, "flip_yes", nrun=400, motion="shear_plane", erate=2.0, flip="yes")
+    _, tilted = _run(prep, "flip_no", nrun=400, motion="shear_plane", erate=2.0, flip="no")
+    assert abs(flipped[9]) <= 0.5 * flipped[10] < tilted[9], "one box flipped, the other did not"
+    assert flipped[6:8].tolist() == tilted[6:8].tolist()
+    assert flipped[8] == pytest.approx(tilted[8], rel=1e-8)
+    assert np.allclose(flipped[:6], tilted[:6], rtol=1e-8, atol=1e-10 * np.abs(tilted[:6]).max())
