@@ -83,3 +83,11 @@ foreach(t ${LAW_TESTS})
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   add_test(NAME law.${name} COMMAND ${name})
 endforeach()
+
+# --- in-tree compatibility: the style macros of a LAMMPS source build (compile only) --------
+add_library(intree_style_check OBJECT tests/intree/style_check.cpp)
+target_include_directories(intree_style_check PRIVATE src-granular-wet
+  $<TARGET_PROPERTY:LAMMPS::lammps,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(intree_style_check PRIVATE
+  $<TARGET_PROPERTY:LAMMPS::lammps,INTERFACE_COMPILE_DEFINITIONS>)
+target_link_libraries(intree_style_check PRIVATE MPI::MPI_CXX)
