@@ -306,7 +306,8 @@ void PairGranularWet::init_style()
                "Pair granular/wet: max_partners changed from {} to {} after the state store was "
                "created; set it in the first pair_style command",
                store->max_partners(), max_partners);
-  if (!stateful) store = nullptr;
+  // A store left from an earlier, stateful run stays attached (its records are kept for a later
+  // run that needs them again); a stateless kernel simply does not read it.
 }
 
 template <bool W, bool Fr> void PairGranularWet::select_damping()

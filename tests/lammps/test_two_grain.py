@@ -203,3 +203,17 @@ def test_restitution_independent_of_speed():
     e1, e2 = _collide(zeta, 0.01), _collide(zeta, 0.1)
     assert e1 == pytest.approx(e2, rel=2e-3)
     assert e2 == pytest.approx(restitution(zeta), rel=5e-3)
+
+
+def test_switching_features_between_runs_keeps_state():
+    """Wet -> dry frictionless (stateless kernel) -> wet: the bridge record is kept meanwhile."""
+    lmp = two_grains(WET + " damping 0", 1.0 - 1e-3)
+    lmp.command("run 1")
+    lmp.command(f"pair_coeff * * young {E} poisson {NU} friction 0 damping 0")
+    lmp.command("set atom 2 x 1.05")
+    lmp.command("run 3")
+    assert fx1(lmp) == 0.0
+    lmp.command(f"pair_coeff * * {WET} damping 0")
+    lmp.command("run 1")
+    assert fx1(lmp) == pytest.approx(maugis(0.05, 2 * VOL / math.pi), rel=1e-12)
+    lmp.close()
