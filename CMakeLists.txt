@@ -53,7 +53,12 @@ set(GRANULAR_WET_SOURCES
   src-granular-wet/plugin.cpp
   src-granular-wet/pair_granular_wet.cpp
   src-granular-wet/fix_granular_wet_state.cpp
-  src-granular-wet/compute_granular_wet_stress.cpp)
+  src-granular-wet/compute_granular_wet_stress.cpp
+  src-granular-wet/compute_granular_wet_coordination.cpp
+  src-granular-wet/compute_granular_wet_equilibrium.cpp
+  src-granular-wet/compute_granular_wet_clusters.cpp
+  src-granular-wet/compute_granular_wet_lifetimes.cpp
+  src-granular-wet/compute_granular_wet_pairs.cpp)
 
 add_library(granularwetplugin MODULE ${GRANULAR_WET_SOURCES})
 target_include_directories(granularwetplugin PRIVATE src-granular-wet)

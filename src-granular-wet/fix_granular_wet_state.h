@@ -23,7 +23,9 @@ FixStyle(GRANULAR/WET/STATE,FixGranularWetState);
 #ifndef LMP_FIX_GRANULAR_WET_STATE_H
 #define LMP_FIX_GRANULAR_WET_STATE_H
 
+#include "atom.h"
 #include "fix.h"
+#include "neigh_list.h"
 #include "law/pair_state.h"
 
 #include <vector>
@@ -67,6 +69,25 @@ class FixGranularWetState : public Fix {
   const granular_wet::PairState *find(int i, int j) const;
   void attach_list(class NeighList *l) { list = l; }
   int max_partners() const { return maxpartner; }
+  // Calls fn(i, partner tag, state) for every non-empty record of local grain i: the slots
+  // during a run, the per-atom lists between runs (a pair may then be seen from both grains).
+  template <class Fn> void for_each_record(Fn fn) const
+  {
+    if (valid) {
+      for (int ii = 0; ii < list->inum; ii++) {
+        const int i = list->ilist[ii];
+        const int *jlist = list->firstneigh[i];
+        const granular_wet::PairState *s = slots.data() + first_slot[i];
+        for (int jj = 0; jj < list->numneigh[i]; jj++)
+          if (!s[jj].empty()) fn(i, atom->tag[jlist[jj] & NEIGHMASK], s[jj]);
+      }
+    } else {
+      for (int i = 0; i < atom->nlocal; i++)
+        for (int k = 0; k < npartner[i]; k++)
+          fn(i, partner[i][k],
+             *reinterpret_cast<const granular_wet::PairState *>(&record[i][k * granular_wet::pair_state_size]));
+    }
+  }
   // Number of stored pair records on this rank (each pair counted once per owned grain).
   bigint count_partners() const;
 

@@ -45,7 +45,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
   single_enable = 1;
   restartinfo = 1;
   finitecutflag = 1;
-  single_extra = 10;
+  single_extra = 12;
   svector = new double[single_extra];
   std::memset(&tallies, 0, sizeof(tallies));
   tallies.step = -1;
@@ -468,7 +468,11 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
       if constexpr (F::wet) reach += cut_gap[itype][jtype];
       if (rsq >= reach * reach) {
         if constexpr (F::stateful)
-          if (advance && !slot[jj].empty()) separate(slot[jj]);
+          if (advance && !slot[jj].empty()) {
+            if (!lifetime_sinks.empty())
+              report_endings(slot[jj], PairState{}, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
+            separate(slot[jj]);
+          }
         continue;
       }
       const double r = std::sqrt(rsq);
@@ -484,7 +488,11 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
           tallies.bridge_candidates += (newton_pair || j < nlocal) ? 1.0 : 0.5;
       if (category == Category::None) {
         if constexpr (F::stateful)
-          if (advance && !s.empty()) separate(slot[jj]);
+          if (advance && !s.empty()) {
+            if (!lifetime_sinks.empty())
+              report_endings(s, PairState{}, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
+            separate(slot[jj]);
+          }
         continue;
       }
 
@@ -508,7 +516,11 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
         pf = bridge<F>(p, BridgeInput{gap, radi, radius[j], time}, s);
       }
       if constexpr (F::stateful)
-        if (advance) slot[jj] = s;
+        if (advance) {
+          if (!lifetime_sinks.empty() && slot[jj].contact != s.contact)
+            report_endings(slot[jj], s, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
+          slot[jj] = s;
+        }
 
       const double fn = pf.normal();
       const Vec3 fij = fn * n + pf.tangential;
@@ -586,50 +598,36 @@ double PairGranularWet::single(int i, int j, int itype, int jtype, double rsq, d
   const double r = std::sqrt(rsq);
   const double gap = r - radi - radj;
   svector[7] = gap;
-  const PairParams &p = params[itype][jtype];
-  if (gap > p.rupture_distance || r == 0.0) return 0.0;
+  if (gap > params[itype][jtype].rupture_distance || r == 0.0) return 0.0;
 
   PairState s;
-  if (store && atoms_ok) {
-    if (const PairState *found = store->find(i, j)) s = *found;
-    else if (const PairState *found = store->find(j, i)) s = swapped(*found);
-  }
-
-  Vec3 n{1.0, 0.0, 0.0};
-  if (atoms_ok) {
-    double **x = atom->x;
-    n = {(x[j][0] - x[i][0]) / r, (x[j][1] - x[i][1]) / r, (x[j][2] - x[i][2]) / r};
-  }
-  const double time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
   PairForce pf;
-  auto run = [&](auto features) {
-    using F = decltype(features);
-    const Category c = classify<F>(p, gap, s);
-    if (c == Category::Contact) {
-      ContactInput in;
-      in.n = n;
-      in.gap = gap;
-      in.radius_i = radi;
-      in.radius_j = radj;
-      if (atoms_ok) {
-        double **v = atom->v, **w = atom->omega;
-        in.relative_velocity = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
-        in.omega_i = {w[i][0], w[i][1], w[i][2]};
-        in.omega_j = {w[j][0], w[j][1], w[j][2]};
-        in.reduced_mass = atom->rmass[i] * atom->rmass[j] / (atom->rmass[i] + atom->rmass[j]);
-      }
-      in.dt = 0.0;
-      in.time = time;
-      pf = contact<F>(p, in, s);
-    } else if (c == Category::Bridge) {
-      pf = bridge<F>(p, BridgeInput{gap, radi, radj, time}, s);
+  if (atoms_ok) {
+    if (store) {
+      if (const PairState *found = store->find(i, j)) s = *found;
+      else if (const PairState *found = store->find(j, i)) s = swapped(*found);
     }
-  };
-  switch (law_in_use) {
-    case LAW_RADIUS: run(Features<true, true, true, MaugisRadius>{}); break;
-    case LAW_WILLETT: run(Features<true, true, true, Willett>{}); break;
-    default: run(Features<true, true, true, MaugisDiameter>{}); break;
+    pf = evaluate(i, j, r, gap, s);
+  } else {
+    // pair_write without atoms: a fresh pair of the types' largest grains along x
+    if (gap <= 0.0 || !params[itype][jtype].hysteresis) {
+      const PairParams &p = params[itype][jtype];
+      if (gap <= 0.0) {
+        pf.category = Category::Contact;
+        pf.elastic = elastic_normal_force(p.effective_modulus, effective_radius(radi, radj), -gap).force;
+        if (p.wet()) pf.capillary = tensile_strength(p.tension_cos, effective_radius(radi, radj));
+      } else {
+        PairState fresh;
+        const BridgeInput in{gap, radi, radj, 0.0};
+        switch (law_in_use) {
+          case LAW_RADIUS: pf = bridge<Features<true, true, true, MaugisRadius>>(p, in, fresh); break;
+          case LAW_WILLETT: pf = bridge<Features<true, true, true, Willett>>(p, in, fresh); break;
+          default: pf = bridge<Features<true, true, true, MaugisDiameter>>(p, in, fresh); break;
+        }
+      }
+    }
   }
+  const double time = current_time();
   fforce = -pf.normal() / r;
   svector[0] = pf.elastic;
   svector[1] = pf.viscous;
@@ -638,9 +636,71 @@ double PairGranularWet::single(int i, int j, int itype, int jtype, double rsq, d
   svector[4] = pf.tangential.x;
   svector[5] = pf.tangential.y;
   svector[6] = pf.tangential.z;
-  svector[8] = pf.category == Category::None ? 0.0 : s.bridge;
-  svector[9] = pf.category == Category::Contact ? 1.0 : 0.0;
+  const bool bridged = pf.category != Category::None && s.bridge != 0.0;
+  const bool touching = pf.category == Category::Contact;
+  svector[8] = bridged ? 1.0 : 0.0;
+  svector[9] = touching ? 1.0 : 0.0;
+  svector[10] = bridged ? time - s.bridge_birth : 0.0;
+  svector[11] = touching ? time - s.contact_birth : 0.0;
   return gap < 0.0 ? elastic_normal_energy(pf.elastic, -gap) : 0.0;
+}
+
+double PairGranularWet::current_time() const
+{
+  return update->atime + (update->ntimestep - update->atimestep) * update->dt;
+}
+
+PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairState &s) const
+{
+  const PairParams &p = params[atom->type[i]][atom->type[j]];
+  double **x = atom->x;
+  const Vec3 n{(x[j][0] - x[i][0]) / r, (x[j][1] - x[i][1]) / r, (x[j][2] - x[i][2]) / r};
+  const double time = current_time();
+  PairForce pf;
+  auto run = [&](auto features) {
+    using F = decltype(features);
+    const Category c = classify<F>(p, gap, s);
+    if (c == Category::Contact) {
+      ContactInput in;
+      in.n = n;
+      in.gap = gap;
+      in.radius_i = atom->radius[i];
+      in.radius_j = atom->radius[j];
+      double **v = atom->v, **w = atom->omega;
+      in.relative_velocity = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
+      in.omega_i = {w[i][0], w[i][1], w[i][2]};
+      in.omega_j = {w[j][0], w[j][1], w[j][2]};
+      in.reduced_mass = atom->rmass[i] * atom->rmass[j] / (atom->rmass[i] + atom->rmass[j]);
+      in.dt = 0.0;
+      in.time = time;
+      pf = contact<F>(p, in, s);
+    } else if (c == Category::Bridge) {
+      pf = bridge<F>(p, BridgeInput{gap, atom->radius[i], atom->radius[j], time}, s);
+    }
+  };
+  switch (law_in_use) {
+    case LAW_RADIUS: run(Features<true, true, true, MaugisRadius>{}); break;
+    case LAW_WILLETT: run(Features<true, true, true, Willett>{}); break;
+    default: run(Features<true, true, true, MaugisDiameter>{}); break;
+  }
+  return pf;
+}
+
+void PairGranularWet::report_endings(const PairState &before, const PairState &after, double time,
+                                     double weight) const
+{
+  for (LifetimeSink *sink : lifetime_sinks) {
+    if (before.bridge != 0.0 && after.bridge == 0.0)
+      sink->pair_ended(true, time - before.bridge_birth, weight);
+    if (before.contact != 0.0 && after.contact == 0.0)
+      sink->pair_ended(false, time - before.contact_birth, weight);
+  }
+}
+
+void PairGranularWet::remove_lifetime_sink(LifetimeSink *s)
+{
+  lifetime_sinks.erase(std::remove(lifetime_sinks.begin(), lifetime_sinks.end(), s),
+                       lifetime_sinks.end());
 }
 
 /* ---------------------------------------------------------------------- */

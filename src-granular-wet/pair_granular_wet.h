@@ -55,6 +55,22 @@ class PairGranularWet : public Pair {
     bigint step;                // timestep of the last accumulation (-1 = never)
   };
   void request_tally(int delta) { tally_clients += delta; }
+
+  // Clients told about every bridge that breaks and every contact that ends (on the rare steps
+  // where a pair changes state; nothing is done when there are none).
+  struct LifetimeSink {
+    virtual void pair_ended(bool bridge, double lifetime, double weight) = 0;
+
+   protected:
+    ~LifetimeSink() = default;    // not owned through this interface
+  };
+  void add_lifetime_sink(LifetimeSink *s) { lifetime_sinks.push_back(s); }
+  void remove_lifetime_sink(LifetimeSink *s);
+
+  // Forces of local pair (i, j) with state s, without advancing s (single(), computes).
+  granular_wet::PairForce evaluate(int i, int j, double r, double gap, granular_wet::PairState &s) const;
+  class NeighList *neighbor_list() const { return list; }
+  double current_time() const;
   const Tally &tally() const { return tallies; }
   const char *bridge_law_name() const;
   class FixGranularWetState *state_store() const { return store; }
@@ -73,6 +89,9 @@ class PairGranularWet : public Pair {
   class FixGranularWetState *store;
   int tally_clients;
   Tally tallies;
+  std::vector<LifetimeSink *> lifetime_sinks;
+  void report_endings(const granular_wet::PairState &before, const granular_wet::PairState &after,
+                      double time, double weight) const;
 
   using Kernel = void (PairGranularWet::*)();
   Kernel kernel[2][2];    // [evflag][tally]

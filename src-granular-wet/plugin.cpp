@@ -7,6 +7,11 @@
    Not compiled for in-tree builds, where the PairStyle/FixStyle macros register the styles.
 ------------------------------------------------------------------------- */
 
+#include "compute_granular_wet_clusters.h"
+#include "compute_granular_wet_coordination.h"
+#include "compute_granular_wet_equilibrium.h"
+#include "compute_granular_wet_lifetimes.h"
+#include "compute_granular_wet_pairs.h"
 #include "compute_granular_wet_stress.h"
 #include "fix_granular_wet_state.h"
 #include "lammps.h"
@@ -43,9 +48,9 @@ static void *create_pair(void *lmp)
   return new PairGranularWet(static_cast<LAMMPS *>(lmp));
 }
 
-static void *create_stress_compute(void *lmp, int argc, char **argv)
+template <class T> static void *create_compute(void *lmp, int argc, char **argv)
 {
-  return new ComputeGranularWetStress(static_cast<LAMMPS *>(lmp), argc, argv);
+  return new T(static_cast<LAMMPS *>(lmp), argc, argv);
 }
 
 static void *create_state_fix(void *lmp, int argc, char **argv)
@@ -73,9 +78,28 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.creator.v2 = &create_state_fix;
   (*reg)(&plugin, lmp);
 
+  const struct {
+    const char *name, *info;
+    lammpsplugin_factory2 *creator;
+  } computes[] = {
+      {"granular/wet/stress", "GRANULAR-WET: stress decompositions of SPEC section 3",
+       &create_compute<ComputeGranularWetStress>},
+      {"granular/wet/coordination", "GRANULAR-WET: z_c, z_d, z and the bridged fraction",
+       &create_compute<ComputeGranularWetCoordination>},
+      {"granular/wet/equilibrium", "GRANULAR-WET: unbalanced forces and torques",
+       &create_compute<ComputeGranularWetEquilibrium>},
+      {"granular/wet/clusters", "GRANULAR-WET: bridge-connected clusters",
+       &create_compute<ComputeGranularWetClusters>},
+      {"granular/wet/lifetimes", "GRANULAR-WET: lifetimes of broken bridges and contacts",
+       &create_compute<ComputeGranularWetLifetimes>},
+      {"granular/wet/pairs", "GRANULAR-WET: per-pair local output",
+       &create_compute<ComputeGranularWetPairs>},
+  };
   plugin.style = "compute";
-  plugin.name = "granular/wet/stress";
-  plugin.info = "GRANULAR-WET: stress decompositions (contact normal, tangential, capillary)";
-  plugin.creator.v2 = &create_stress_compute;
-  (*reg)(&plugin, lmp);
+  for (const auto &c : computes) {
+    plugin.name = c.name;
+    plugin.info = c.info;
+    plugin.creator.v2 = c.creator;
+    (*reg)(&plugin, lmp);
+  }
 }

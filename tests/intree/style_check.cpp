@@ -3,6 +3,11 @@
 // once with <KIND>_CLASS defined inside the registration functions of force.cpp/modify.cpp,
 // where the PairStyle/FixStyle/ComputeStyle macros expand to map insertions. Built by CMake
 // (target intree_style_check) with the plugin's flags but without plugin.cpp.
+#include "compute_granular_wet_clusters.h"
+#include "compute_granular_wet_coordination.h"
+#include "compute_granular_wet_equilibrium.h"
+#include "compute_granular_wet_lifetimes.h"
+#include "compute_granular_wet_pairs.h"
 #include "compute_granular_wet_stress.h"
 #include "fix_granular_wet_state.h"
 #include "pair_granular_wet.h"
@@ -45,6 +50,11 @@ std::map<std::string, ComputeCreator> in_tree_compute_styles()
   std::map<std::string, ComputeCreator> m;
 #define COMPUTE_CLASS
 #define ComputeStyle(key, Class) m[#key] = &compute_creator<Class>;
+#include "compute_granular_wet_clusters.h"
+#include "compute_granular_wet_coordination.h"
+#include "compute_granular_wet_equilibrium.h"
+#include "compute_granular_wet_lifetimes.h"
+#include "compute_granular_wet_pairs.h"
 #include "compute_granular_wet_stress.h"
 #undef ComputeStyle
 #undef COMPUTE_CLASS

@@ -1,0 +1,47 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   GRANULAR-WET package: compute granular/wet/lifetimes.
+
+   Histogram of the lifetimes of the bridges that broke and of the contacts that ended since
+   the compute was defined. Global array of NBINS rows:
+     1 bin centre (time, or strain with 'strain RATE': lifetime x RATE)
+     2 bridges broken in the bin   3 contacts ended in the bin
+   Bins are uniform on [0, MAX); longer lifetimes are counted in the last bin.
+     compute ID all granular/wet/lifetimes NBINS MAX [strain RATE]
+------------------------------------------------------------------------- */
+
+#ifdef COMPUTE_CLASS
+// clang-format off
+ComputeStyle(granular/wet/lifetimes,ComputeGranularWetLifetimes);
+// clang-format on
+#else
+
+#ifndef LMP_COMPUTE_GRANULAR_WET_LIFETIMES_H
+#define LMP_COMPUTE_GRANULAR_WET_LIFETIMES_H
+
+#include "compute.h"
+#include "pair_granular_wet.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class ComputeGranularWetLifetimes : public Compute, public PairGranularWet::LifetimeSink {
+ public:
+  ComputeGranularWetLifetimes(class LAMMPS *, int, char **);
+  ~ComputeGranularWetLifetimes() override;
+  void init() override;
+  void compute_array() override;
+  void pair_ended(bool bridge, double lifetime, double weight) override;
+
+ private:
+  int nbins;
+  double max_lifetime, scale;
+  PairGranularWet *pair;
+  std::vector<double> local;    // nbins x 2 (bridges, contacts)
+  double **table;
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

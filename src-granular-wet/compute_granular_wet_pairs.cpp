@@ -1,0 +1,106 @@
+/* ----------------------------------------------------------------------
+   GRANULAR-WET package: compute granular/wet/pairs (see the header).
+------------------------------------------------------------------------- */
+
+#include "compute_granular_wet_pairs.h"
+
+#include "atom.h"
+#include "error.h"
+#include "fix_granular_wet_state.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "pair_granular_wet.h"
+#include "update.h"
+
+#include <cmath>
+
+using namespace LAMMPS_NS;
+using namespace granular_wet;
+
+static constexpr int NCOLS = 10;
+
+ComputeGranularWetPairs::ComputeGranularWetPairs(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), pair(nullptr), nmax(0), rows(nullptr)
+{
+  if (narg != 3) error->all(FLERR, "Compute granular/wet/pairs takes no arguments: compute ID all granular/wet/pairs");
+  if (igroup != 0) error->all(FLERR, "Compute granular/wet/pairs must use group all");
+  local_flag = 1;
+  size_local_rows = 0;
+  size_local_cols = NCOLS;
+}
+
+ComputeGranularWetPairs::~ComputeGranularWetPairs()
+{
+  memory->destroy(rows);
+}
+
+void ComputeGranularWetPairs::init()
+{
+  pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
+  if (!pair) error->all(FLERR, "Compute granular/wet/pairs requires pair style granular/wet");
+}
+
+void ComputeGranularWetPairs::compute_local()
+{
+  invoked_local = update->ntimestep;
+  NeighList *list = pair->neighbor_list();
+  FixGranularWetState *store = pair->state_store();
+  if (store && !store->slots_valid())
+    error->all(FLERR, "Compute granular/wet/pairs can only be invoked during a run");
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const double time = pair->current_time();
+
+  int n = 0;
+  for (int pass = 0; pass < 2; pass++) {    // count, then fill
+    n = 0;
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      const int *jlist = list->firstneigh[i];
+      for (int jj = 0; jj < list->numneigh[i]; jj++) {
+        const int j = jlist[jj] & NEIGHMASK;
+        if (!newton_pair && j >= nlocal && tag[i] > tag[j]) continue;    // the other rank has it
+        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+        const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+        const double gap = r - radius[i] - radius[j];
+        PairState s;
+        if (store) s = store->slots_of(i)[jj];
+        if (gap > 0.0 && s.bridge == 0.0) continue;
+        const PairForce pf = pair->evaluate(i, j, r, gap, s);
+        if (pf.category == Category::None) continue;
+        if (pass == 1) {
+          double *row = rows[n];
+          const bool bridged = s.bridge != 0.0;
+          const bool touching = pf.category == Category::Contact;
+          row[0] = tag[i];
+          row[1] = tag[j];
+          row[2] = gap;
+          row[3] = pf.elastic;
+          row[4] = pf.capillary;
+          row[5] = std::sqrt(dot(pf.tangential, pf.tangential));
+          row[6] = bridged ? 1.0 : 0.0;
+          row[7] = touching ? 1.0 : 0.0;
+          row[8] = bridged ? time - s.bridge_birth : 0.0;
+          row[9] = touching ? time - s.contact_birth : 0.0;
+        }
+        n++;
+      }
+    }
+    if (pass == 0 && n > nmax) {
+      nmax = n;
+      memory->destroy(rows);
+      memory->create(rows, nmax, NCOLS, "granular/wet/pairs:rows");
+    }
+  }
+  size_local_rows = n;
+  array_local = rows;
+}
+
+double ComputeGranularWetPairs::memory_usage()
+{
+  return static_cast<double>(nmax) * NCOLS * sizeof(double);
+}
