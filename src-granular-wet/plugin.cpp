@@ -13,6 +13,7 @@
 #include "compute_granular_wet_lifetimes.h"
 #include "compute_granular_wet_pairs.h"
 #include "compute_granular_wet_stress.h"
+#include "fix_granular_wet_pbc.h"
 #include "fix_granular_wet_state.h"
 #include "lammps.h"
 #include "pair_granular_wet.h"
@@ -53,6 +54,11 @@ template <class T> static void *create_compute(void *lmp, int argc, char **argv)
   return new T(static_cast<LAMMPS *>(lmp), argc, argv);
 }
 
+static void *create_pbc_fix(void *lmp, int argc, char **argv)
+{
+  return new FixGranularWetPbc(static_cast<LAMMPS *>(lmp), argc, argv);
+}
+
 static void *create_state_fix(void *lmp, int argc, char **argv)
 {
   return new FixGranularWetState(static_cast<LAMMPS *>(lmp), argc, argv);
@@ -76,6 +82,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "GRANULAR/WET/STATE";
   plugin.info = "GRANULAR-WET: per-pair bridge and contact state (internal to granular/wet)";
   plugin.creator.v2 = &create_state_fix;
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "granular/wet/pbc";
+  plugin.info = "GRANULAR-WET: wrap grains with remap-v velocity shifts before fix deform flips";
+  plugin.creator.v2 = &create_pbc_fix;
   (*reg)(&plugin, lmp);
 
   const struct {

@@ -136,11 +136,25 @@ def test_state_survives_box_flip(prep):
     rebuilt), with flip no it keeps tilting. Same physics: same bridges, contacts, energy, stress.
 
     Grains are held at their y so that none crosses the y boundary on the flip step: in LAMMPS
-    22 Jul 2025 fix deform's flip wraps such a grain without the 'remap v' velocity shift (seen
-    here on a free packing; see docs/known-issues.md), which would change the physics."""
+    22 Jul 2025 fix deform's flip wraps such a grain without the 'remap v' velocity shift (see
+    docs/known-issues.md and the next test)."""
     _, flipped = _run(prep, "flip_yes", nrun=400, motion="shear_plane", erate=2.0, flip="yes")
     _, tilted = _run(prep, "flip_no", nrun=400, motion="shear_plane", erate=2.0, flip="no")
     assert abs(flipped[9]) <= 0.5 * flipped[10] < tilted[9], "one box flipped, the other did not"
     assert flipped[6:8].tolist() == tilted[6:8].tolist()
     assert flipped[8] == pytest.approx(tilted[8], rel=1e-8)
     assert np.allclose(flipped[:6], tilted[:6], rtol=1e-8, atol=1e-10 * np.abs(tilted[:6]).max())
+
+
+def test_pbc_guard_makes_flips_exact_in_free_shear(prep):
+    """Free shear through a flip: with fix granular/wet/pbc ahead of fix deform the flipped and
+    unflipped runs agree; without it LAMMPS's flip drops the velocity shift of a grain crossing
+    the y boundary on the flip step and the two runs part (the bug the guard works around)."""
+    run = lambda name, flip, guard: _run(prep, name, nrun=400, motion="shear", erate=2.0,
+                                         flip=flip, guard=guard)[1]
+    flipped, tilted = run("g_yes", "yes", "yes"), run("g_no", "no", "yes")
+    assert abs(flipped[9]) <= 0.5 * flipped[10] < tilted[9]
+    assert flipped[6:8].tolist() == tilted[6:8].tolist()
+    assert np.allclose(flipped[:6], tilted[:6], rtol=1e-8, atol=1e-10 * np.abs(tilted[:6]).max())
+    unguarded = run("u_yes", "yes", "no")
+    assert not np.allclose(unguarded[:6], tilted[:6], rtol=1e-6, atol=0)
