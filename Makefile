@@ -39,7 +39,7 @@ test-lammps: build
 	$(PY) -m pytest tests $(PYTEST_ARGS)
 
 demo: build
-	$(VENV)/bin/lmp -in inputs/demo_aggregation.in -log build/demo.log
+	$(PY) -m granular_wet.demo --out build/demo
 
 clean:
 	rm -rf build build.log

@@ -1,0 +1,111 @@
+"""The protocol decks A-C on tiny packings: each does what SPEC 5 says and reports honestly."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from granular_wet.protocols import read_levels, read_series
+from helpers import run_lmp
+
+INPUTS = Path(__file__).resolve().parents[2] / "inputs"
+N = 150
+
+
+def _deck(name, cwd, **variables):
+    v = {"inputs": INPUTS}
+    v.update(variables)
+    return run_lmp(INPUTS / name, v, cwd=cwd, timeout=900)
+
+
+def _fields(out, tag):
+    line = [l for l in out.splitlines() if l.startswith(tag)][-1].split()
+    return dict(zip(line[1::2], line[2::2]))
+
+
+@pytest.fixture(scope="module")
+def assembled(tmp_path_factory):
+    d = tmp_path_factory.mktemp("protocols")
+    r = _deck("assemble.in", d, N=N, seed=7, out="asm")
+    assert r.returncode == 0, r.stdout[-3000:]
+    return d, _fields(r.stdout, "ASSEMBLED")
+
+
+@pytest.fixture(scope="module")
+def compressed(assembled):
+    d, _ = assembled
+    r = _deck("compress.in", d, **{"in": "asm.restart", "out": "cmp", "Pmin": 0.1, "Pmax": 1,
+                                   "Imax": 0.01, "maxsteps": 200000})
+    assert r.returncode == 0, r.stdout[-3000:]
+    return d, read_levels(d / "cmp.levels")
+
+
+def test_assembly_is_one_cluster_in_equilibrium(assembled):
+    d, f = assembled
+    assert f["status"] == "reached"
+    assert float(f["clusters"]) == 1
+    assert float(f["maxF/F0"]) < 1e-4 and float(f["maxT/aF0"]) < 1e-4
+    assert float(f["phi"]) == pytest.approx(0.3, rel=1e-9)  # fixed cell
+    series = np.loadtxt(d / "asm.series")
+    assert series[0, 4] > series[-1, 4] == 1  # clusters merge over time
+    assert (d / "asm.restart").exists()
+
+
+def test_compression_cycle(compressed):
+    _, lv = compressed
+    load = lv["phase"] == "load"
+    unload = lv["phase"] == "unload"
+    assert load.sum() == 5 and unload.sum() == 4
+    assert np.all(lv["status"] == "ok"), lv["status"]
+    assert np.all(np.diff(lv["phi"][load]) > 0), "solid fraction must rise with P* on loading"
+    assert np.all(np.diff(lv["Pstar"][load]) > 0) and np.all(np.diff(lv["Pstar"][unload]) < 0)
+    assert np.allclose(np.diff(np.log10(lv["Pstar"][load])), 0.25)
+    # unloading from the top is nearly reversible: far less change than on loading
+    de_unload = abs(lv["e"][unload][-1] - lv["e"][load][-1])
+    de_load = abs(lv["e"][load][0] - lv["e"][load][-1])
+    assert de_unload < 0.1 * de_load
+    # the decomposition is of the stress that was reached: sum of parts ~ P (kinetic part small)
+    total = lv["sNc"] + lv["sT"] + lv["sd"]
+    assert np.allclose(total, 1.0, atol=2e-3)
+    assert np.allclose(lv["sNe"] + lv["scap"], total, atol=1e-3)  # printed to 5 digits
+
+
+def test_shear_holds_normal_stress_with_linear_profile(compressed):
+    d, _ = compressed
+    r = _deck("shear.in", d, **{"in": "cmp.restart", "out": "sh", "I": 0.1, "strain": 2.0})
+    assert r.returncode == 0, r.stdout[-3000:]
+    s = read_series(d / "sh.series")
+    late = s["strain"] > 1.0
+    assert s["syy"][late].mean() == pytest.approx(1.0, abs=0.05)
+    assert s["mu"][late].mean() > 0.1
+    # velocity profile from fix ave/chunk: Chunk Coord1 Ncount vx, last block
+    rows = [l.split() for l in (d / "sh.profile").read_text().splitlines()
+            if l.strip() and not l.startswith("#")]
+    blocks, cur = [], []
+    for row in rows:
+        if len(row) == 3:
+            if cur:
+                blocks.append(cur)
+            cur = []
+        else:
+            cur.append([float(v) for v in row])
+    blocks.append(cur)
+    prof = np.mean([np.array(b) for b in blocks[len(blocks) // 2:]], axis=0)
+    y, vx = prof[:, 1], prof[:, 3]
+    slope, icpt = np.polyfit(y, vx, 1)
+    resid = vx - (slope * y + icpt)
+    assert slope > 0
+    assert 1 - resid.var() / vx.var() > 0.9, "mean velocity profile should be linear"
+
+
+@pytest.mark.parametrize("deck", ["compress.in", "shear.in"])
+def test_decks_need_their_input_state(tmp_path, deck):
+    r = _deck(deck, tmp_path)
+    assert r.returncode != 0
+    assert f"ERROR: {deck} needs -var in FILE" in r.stdout
+
+
+def test_assembly_of_dry_grains_is_refused(tmp_path):
+    r = _deck("assemble.in", tmp_path, Pstar="inf", N=20)
+    assert r.returncode != 0
+    assert "needs a wet material" in r.stdout
