@@ -109,3 +109,24 @@ def test_assembly_of_dry_grains_is_refused(tmp_path):
     r = _deck("assemble.in", tmp_path, Pstar="inf", N=20)
     assert r.returncode != 0
     assert "needs a wet material" in r.stdout
+
+
+def test_reload_subcycle_and_drying(assembled, tmp_path):
+    d, _ = assembled
+    common = {"in": "asm.restart", "Imax": 0.01, "maxsteps": 100000, "tolF": 1e-3}
+    r = _deck("compress.in", d, out="rl", Pmin=0.1, Pmax=1, reload_from=0.562, reload_to=0.178,
+              **common)
+    assert r.returncode == 0, r.stdout[-3000:]
+    lv = read_levels(d / "rl.levels")
+    phases = [f"{p}:{q:.3g}" for p, q in zip(lv["phase"], lv["Pstar"])]
+    assert phases == ["load:0.1", "load:0.178", "load:0.316", "load:0.562", "unload_sub:0.316",
+                      "unload_sub:0.178", "reload:0.316", "reload:0.562", "load:1",
+                      "unload:0.562", "unload:0.316", "unload:0.178", "unload:0.1"], phases
+    r = _deck("compress.in", d, out="dry", Pmin=0.316, Pmax=1, dry_at=0.562, **common)
+    assert r.returncode == 0, r.stdout[-3000:]
+    lv = read_levels(d / "dry.levels")
+    phases = [f"{p}:{q:.3g}" for p, q in zip(lv["phase"], lv["Pstar"])]
+    assert phases == ["load:0.316", "load:0.562", "dry:0.562", "unload_dry:0.316"], phases
+    wet, dried = lv["phase"] == "load", np.isin(lv["phase"], ["dry", "unload_dry"])
+    assert np.all(lv["scap"][wet] < 0) and np.all(lv["scap"][dried] == 0)
+    assert np.all(lv["z_d"][dried] == 0)
