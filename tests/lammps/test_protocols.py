@@ -130,3 +130,22 @@ def test_reload_subcycle_and_drying(assembled, tmp_path):
     wet, dried = lv["phase"] == "load", np.isin(lv["phase"], ["dry", "unload_dry"])
     assert np.all(lv["scap"][wet] < 0) and np.all(lv["scap"][dried] == 0)
     assert np.all(lv["z_d"][dried] == 0)
+
+
+def test_si_variant_is_the_same_dimensionless_run(tmp_path):
+    """assemble.in in units si (glass beads in water) against units lj with the same kappa."""
+    kappa = (77e9 / (3.141592653589793 * 0.073 / 1.15e-4)) ** (2 / 3)
+    runs = {}
+    for units in ("lj", "si"):
+        r = _deck("assemble.in", tmp_path, units=units, kappa=kappa, N=100, chunk=500,
+                  maxchunks=2, out=f"u{units}")
+        assert r.returncode == 0, r.stdout[-2000:]
+        runs[units] = (np.loadtxt(tmp_path / f"u{units}.series"), _fields(r.stdout, "ASSEMBLED"))
+    lj, si = runs["lj"][0], runs["si"][0]
+    a, m = 1.15e-4, 2500 * np.pi / 6 * 1.15e-4**3
+    F0 = np.pi * 0.073 * a
+    t0 = np.sqrt(m * a / F0)
+    assert np.allclose(si[:, 0] / t0, lj[:, 0], rtol=1e-6)          # time in sqrt(m a / F0)
+    assert np.allclose(si[:, 1:5], lj[:, 1:5], rtol=1e-9)           # phi, z_c, z_d, clusters
+    assert np.allclose(si[:, 5:7], lj[:, 5:7], rtol=1e-3, atol=1e-9)  # force/torque ratios
+    assert np.allclose(si[:, 7] / (F0 * a), lj[:, 7], rtol=1e-3)    # kinetic energy
