@@ -1,0 +1,229 @@
+"""Campaign runner: a sweep of protocol decks described in one small TOML file.
+
+A campaign file looks like::
+
+    [campaign]
+    name = "small"
+    dir = "runs/small"        # relative to the campaign file
+    nprocs = 1                # MPI ranks per run (mpirun -np)
+    jobs = 2                  # runs at a time; jobs x nprocs is capped at the core count
+
+    [stages.assemble]         # one run per combination of its grid
+    deck = "assemble.in"
+    vars = { N = 500, V = 1e-3 }
+    grid = { seed = [1] }
+
+    [stages.shear]
+    deck = "shear.in"
+    after = "assemble"        # runs from the restart of every run of that stage
+    vars = { strain = 2.0 }
+    grid = { Pstar = ["inf", 1], I = [0.1, 0.0316] }
+
+Every run gets its own folder named from its parameters. A run that finished writes
+``done.json`` (parameters, wall time, return code, versions, git commit); ``run`` skips those,
+so an interrupted campaign resumes where it stopped and never repeats a finished run. A run
+that failed writes ``failed.json`` and is retried on the next ``run``.
+"""
+
+import itertools
+import json
+import os
+import platform
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+INPUTS = REPO / "inputs"
+
+
+@dataclass(eq=False)
+class Run:
+    stage: str
+    deck: str
+    params: dict
+    folder: Path
+    after: "Run | None" = None
+    restart_in: str | None = None
+    command: list = field(default_factory=list)
+
+    @property
+    def done(self):
+        return (self.folder / "done.json").exists()
+
+    @property
+    def label(self):
+        return f"{self.stage}/{self.folder.name}"
+
+
+def _slug(params):
+    return "_".join(f"{k}{v}" for k, v in sorted(params.items())).replace("/", "-") or "default"
+
+
+def load(path):
+    """Parse a campaign file into (settings, list of Run in dependency order)."""
+    path = Path(path)
+    try:
+        spec = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as e:
+        raise ValueError(f"{path}: not a valid campaign file: {e}") from None
+    except FileNotFoundError:
+        raise ValueError(f"{path}: no such campaign file") from None
+    settings = dict(spec.get("campaign", {}))
+    if "stages" not in spec or not spec["stages"]:
+        raise ValueError(f"{path}: no [stages.NAME] sections")
+    settings.setdefault("name", path.stem)
+    settings["dir"] = (path.parent / settings.get("dir", f"runs/{settings['name']}")).resolve()
+    settings.setdefault("nprocs", 1)
+    settings.setdefault("jobs", 1)
+    runs, by_stage = [], {}
+    for name, st in spec["stages"].items():
+        if "deck" not in st:
+            raise ValueError(f"{path}: stage '{name}' has no deck")
+        if not (INPUTS / st["deck"]).exists():
+            raise ValueError(f"{path}: stage '{name}': no deck inputs/{st['deck']}")
+        grid = st.get("grid", {})
+        keys = sorted(grid)
+        combos = [dict(zip(keys, vals)) for vals in itertools.product(*(grid[k] for k in keys))]
+        parents = [None]
+        if "after" in st:
+            if st["after"] not in by_stage:
+                raise ValueError(f"{path}: stage '{name}' comes after unknown or later stage '{st['after']}'")
+            parents = by_stage[st["after"]]
+        by_stage[name] = []
+        for parent in parents:
+            for combo in combos:
+                params = {**st.get("vars", {}), **combo}
+                tag = _slug(combo) + (f"__{parent.folder.name}" if parent else "")
+                run = Run(name, st["deck"], params, settings["dir"] / name / tag, parent)
+                if parent:
+                    run.restart_in = str(parent.folder / "state.restart")
+                by_stage[name].append(run)
+                runs.append(run)
+    return settings, runs
+
+
+def _versions():
+    out = {"python": platform.python_version()}
+    try:
+        from importlib.metadata import version
+
+        for pkg in ("lammps", "numpy", "scipy", "MDAnalysis", "matplotlib"):
+            out[pkg] = version(pkg)
+    except Exception:
+        pass
+    try:
+        out["git_commit"] = subprocess.run(["git", "-C", str(REPO), "rev-parse", "HEAD"],
+                                           capture_output=True, text=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True).stdout.strip()
+        out["git_dirty"] = bool(dirty)
+    except OSError:
+        pass
+    return out
+
+
+def command_for(run, settings, lmp=None):
+    # GRANULAR_WET_LMP: another LAMMPS executable (an in-tree build, or a stub in tests)
+    lmp = lmp or os.environ.get("GRANULAR_WET_LMP") or str(Path(sys.prefix) / "bin" / "lmp")
+    cmd = []
+    if int(settings["nprocs"]) > 1:
+        cmd += [str(Path(sys.prefix) / "bin" / "mpirun"), "-np", str(settings["nprocs"])]
+    cmd += [lmp, "-in", str(INPUTS / run.deck), "-log", "log.lammps", "-var", "inputs", str(INPUTS),
+            "-var", "out", "state"]
+    if run.restart_in:
+        cmd += ["-var", "in", run.restart_in]
+    for k, v in run.params.items():
+        cmd += ["-var", k, str(v)]
+    return cmd
+
+
+def _fmt(seconds):
+    return f"{seconds / 60:.1f} min" if seconds >= 60 else f"{seconds:.0f} s"
+
+
+def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
+    """Run every unfinished run, at most `jobs` at a time, dependencies first.
+
+    Returns the number of runs that failed. max_runs (for tests) stops after starting that many.
+    """
+    cores = os.cpu_count() or 1
+    jobs = max(1, min(int(settings["jobs"]), cores // max(1, int(settings["nprocs"]))))
+    todo = [r for r in runs if not r.done]
+    total, finished = len(runs), len(runs) - len(todo)
+    print(f"[campaign {settings['name']}] {total} runs, {finished} already done, "
+          f"{jobs} at a time x {settings['nprocs']} rank(s)", file=out, flush=True)
+    running, durations, failed, started = {}, {}, 0, 0
+    versions = _versions()
+
+    def finish(run, proc, t0):
+        nonlocal finished, failed
+        wall = time.time() - t0
+        record = {"stage": run.stage, "deck": run.deck, "params": run.params,
+                  "restart_in": run.restart_in, "returncode": proc.returncode,
+                  "wall_seconds": round(wall, 2), "command": run.command, "versions": versions}
+        if proc.returncode == 0:
+            (run.folder / "done.json").write_text(json.dumps(record, indent=1))
+            (run.folder / "failed.json").unlink(missing_ok=True)
+            durations.setdefault(run.deck, []).append(wall)
+            finished += 1
+            state = "done"
+        else:
+            (run.folder / "failed.json").write_text(json.dumps(record, indent=1))
+            failed += 1
+            state = f"FAILED (exit {proc.returncode}, see {run.folder / 'log.lammps'})"
+        left = [r for r in todo if not r.done and r not in running]
+        eta = sum(sum(durations.get(r.deck, [wall])) / len(durations.get(r.deck, [wall]))
+                  for r in left) / jobs
+        print(f"[{finished}/{total}] {run.label} {state} in {_fmt(wall)}; "
+              f"{len(running)} running, ETA {_fmt(eta)}", file=out, flush=True)
+
+    try:
+        while todo or running:
+            for run, (proc, t0) in list(running.items()):
+                if proc.poll() is not None:
+                    del running[run]
+                    finish(run, proc, t0)
+            ready = [r for r in todo if r not in running and (r.after is None or r.after.done)
+                     and not (r.after is not None and (r.after.folder / "failed.json").exists())]
+            blocked = [r for r in todo if r.after is not None and (r.after.folder / "failed.json").exists()]
+            for r in blocked:
+                todo.remove(r)
+                failed += 1
+                print(f"[skip] {r.label}: its input run {r.after.label} failed", file=out, flush=True)
+            while ready and len(running) < jobs and (max_runs is None or started < max_runs):
+                run = ready.pop(0)
+                todo.remove(run)
+                run.folder.mkdir(parents=True, exist_ok=True)
+                run.command = command_for(run, settings, lmp)
+                log = open(run.folder / "stdout.txt", "w")
+                proc = subprocess.Popen(run.command, cwd=run.folder, stdout=log, stderr=subprocess.STDOUT,
+                                        env=dict(os.environ, OMP_NUM_THREADS="1"), start_new_session=True)
+                running[run] = (proc, time.time())
+                started += 1
+                print(f"[start] {run.label}", file=out, flush=True)
+            if max_runs is not None and started >= max_runs and not running:
+                break
+            if not ready and not running and todo:
+                waiting = [r for r in todo if r.after is not None and not r.after.done]
+                if not waiting:
+                    break
+            time.sleep(0.2)
+    except KeyboardInterrupt:
+        for run, (proc, _) in running.items():
+            os.killpg(proc.pid, signal.SIGTERM)
+        print(f"[campaign] interrupted: {len(running)} run(s) stopped; rerun to resume",
+              file=out, flush=True)
+        raise
+    return failed
+
+
+def status(settings, runs, out=sys.stdout):
+    for r in runs:
+        state = "done" if r.done else ("FAILED" if (r.folder / "failed.json").exists() else "todo")
+        print(f"{state:7s} {r.label}", file=out)
+    return sum(r.done for r in runs), len(runs)

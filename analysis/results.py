@@ -1,0 +1,94 @@
+"""Collect a campaign's finished shear runs into one results table (CSV + JSON).
+
+One row per shear run: its parameters, then for each quantity the steady-state mean and its
+standard error (``stats.steady_mean``: transient cut, correlated-error bar), whether a steady
+state was reached, and the shear-band index of the mean velocity profile.
+"""
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+from .protocols import read_series
+
+QUANTITIES = ["mu", "syy", "phi", "z_c", "z_d", "bridged", "sxyNc", "sxyT", "sxyd", "sxycap",
+              "syyNc", "syyT", "syyd", "syycap"]
+
+
+def summarize_shear(folder):
+    """Steady-state summary of one shear run folder (files written by inputs/shear.in)."""
+    from .stats import steady_mean
+
+    folder = Path(folder)
+    series = read_series(folder / "state.series")
+    done = json.loads((folder / "done.json").read_text())
+    row = {"run": folder.name, **{k: v for k, v in done["params"].items()}}
+    strain = series["strain"]
+    steady_all = True
+    for q in QUANTITIES:
+        s = steady_mean(strain, series[q])
+        row[q] = s["mean"]
+        row[q + "_err"] = s["stderr"]
+        steady_all &= bool(s["steady"])
+        if q == "mu":
+            row["transient_strain"] = float(strain[s["start"]])
+    row["steady"] = steady_all
+    # beta = -sigma22^cap / sigma22 (compression positive, capillary part negative)
+    row["beta"] = -row["syycap"] / row["syy"]
+    row["beta_err"] = abs(row["beta"]) * np.hypot(row["syycap_err"] / row["syycap"] if row["syycap"] else 0.0,
+                                                   row["syy_err"] / row["syy"])
+    row["strain"] = float(strain[-1])
+    row["wall_seconds"] = done["wall_seconds"]
+    row["git_commit"] = done["versions"].get("git_commit", "")
+    try:
+        from .fits import shear_band_index
+        from .readers import read_ave_chunk
+
+        prof = read_ave_chunk(folder / "state.profile")
+        steps, blocks, cols = prof["steps"], prof["data"], prof["columns"]
+        late = blocks[len(blocks) // 2:]
+        mean = late.mean(axis=0)
+        y = mean[:, cols.index("Coord1")]
+        vx = mean[:, cols.index("vx")]
+        row["band_index"] = float(shear_band_index(y, vx))
+    except Exception as e:  # profile missing or unreadable: say so in the table
+        row["band_index"] = float("nan")
+        row["band_note"] = f"profile: {e}"
+    return row
+
+
+def collect(settings, runs, stage="shear"):
+    """Summaries of every finished run of `stage`; writes results.csv and results.json."""
+    rows = [summarize_shear(r.folder) for r in runs if r.stage == stage and r.done]
+    if not rows:
+        raise ValueError(f"campaign {settings['name']}: no finished '{stage}' runs to collect")
+    out_dir = Path(settings["dir"])
+    keys = []
+    for r in rows:
+        keys += [k for k in r if k not in keys]
+    with open(out_dir / "results.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    meta = {"campaign": settings["name"], "runs": rows}
+    (out_dir / "results.json").write_text(json.dumps(meta, indent=1, default=str))
+    return rows
+
+
+def read_results(path):
+    """A results.csv as a list of dicts with numbers converted."""
+    rows = []
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            out = {}
+            for k, v in r.items():
+                try:
+                    out[k] = float(v)
+                except (TypeError, ValueError):
+                    out[k] = v
+            rows.append(out)
+    if not rows:
+        raise ValueError(f"{path}: empty results table")
+    return rows

@@ -1,0 +1,120 @@
+"""The campaign runner: dependency order, resume after an interruption, each run exactly once."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from granular_wet import campaign
+
+STUB = textwrap.dedent('''\
+    #!/usr/bin/env python3
+    """Stands in for lmp: writes the files a deck would, logs each start, sleeps."""
+    import sys, time, os
+    args = sys.argv[1:]
+    v = {args[i + 1]: args[i + 2] for i in range(len(args)) if args[i] == "-var"}
+    with open(os.environ["STUB_LOG"], "a") as f:
+        f.write(os.getcwd() + "\\n")
+    if "in" in v and not os.path.exists(v["in"]):
+        print("ERROR: no input state", v["in"]); sys.exit(1)
+    time.sleep(float(os.environ.get("STUB_SLEEP", "0.2")))
+    open("state.restart", "w").write("stub")
+    with open("state.series", "w") as f:
+        f.write("# step strain mu* syy/P phi z_c z_d bridged sxyNc sxyT sxyd sxyNe sxycap syyNc syyT syyd syyNe syycap\\n")
+        for k in range(200):
+            vals = [k, 0.02 * k] + [0.5 + 0.001 * ((k * 7919) % 13 - 6)] * 16
+            f.write(" ".join(str(x) for x in vals) + "\\n")
+    open("state.profile", "w").write("")
+    ''')
+
+
+@pytest.fixture
+def sweep(tmp_path):
+    stub = tmp_path / "lmp_stub"
+    stub.write_text(STUB)
+    stub.chmod(0o755)
+    spec = tmp_path / "sweep.toml"
+    spec.write_text(textwrap.dedent('''\
+        [campaign]
+        name = "t"
+        dir = "out"
+        jobs = 2
+        [stages.assemble]
+        deck = "assemble.in"
+        grid = { seed = [1, 2] }
+        [stages.shear]
+        deck = "shear.in"
+        after = "assemble"
+        grid = { Pstar = ["inf", 1], I = [0.1] }
+        '''))
+    log = tmp_path / "starts.log"
+    env = dict(os.environ, GRANULAR_WET_LMP=str(stub), STUB_LOG=str(log))
+    return spec, log, env
+
+
+def _starts(log):
+    return log.read_text().splitlines() if log.exists() else []
+
+
+def test_dependency_order_and_each_run_once(sweep, monkeypatch, capsys):
+    spec, log, env = sweep
+    for k, v in env.items():
+        monkeypatch.setenv(k, v)
+    settings, runs = campaign.load(spec)
+    assert [r.stage for r in runs] == ["assemble"] * 2 + ["shear"] * 4
+    assert campaign.execute(settings, runs) == 0
+    starts = _starts(log)
+    assert len(starts) == len(set(starts)) == 6
+    # every shear run read the restart of its own assembly
+    for r in runs[2:]:
+        assert json.loads((r.folder / "done.json").read_text())["restart_in"].startswith(str(r.after.folder))
+    assert campaign.execute(settings, runs) == 0  # nothing left: nothing rerun
+    assert len(_starts(log)) == 6
+
+
+def test_interrupt_and_resume_runs_each_case_once(sweep):
+    spec, log, env = sweep
+    env["STUB_SLEEP"] = "1.0"
+    cmd = [sys.executable, "-m", "granular_wet", "campaign", "run", str(spec)]
+    p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    t0 = time.time()
+    while len(_starts(log)) < 3 and time.time() - t0 < 30:   # assemblies done, shears started
+        time.sleep(0.1)
+    p.send_signal(signal.SIGINT)
+    out = p.communicate(timeout=30)[0]
+    assert p.returncode != 0 and "interrupted" in out
+    settings, runs = campaign.load(spec)
+    done_before = sum(r.done for r in runs)
+    assert 2 <= done_before < 6
+    r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=60)
+    assert "already done" in r.stdout
+    settings, runs = campaign.load(spec)
+    assert all(r.done for r in runs)
+    starts = _starts(log)
+    # finished runs never restart; only the runs stopped mid-way start a second time
+    finished_first = {str(r.folder) for r in runs} & set(starts[:done_before])
+    assert all(starts.count(f) == 1 for f in finished_first)
+    assert len(set(starts)) == 6
+
+
+def test_bad_campaign_files(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[campaign\nname=")
+    with pytest.raises(ValueError, match="not a valid campaign file"):
+        campaign.load(bad)
+    bad.write_text('[stages.x]\ndeck = "nosuch.in"\n')
+    with pytest.raises(ValueError, match="no deck inputs/nosuch.in"):
+        campaign.load(bad)
+    bad.write_text('[stages.x]\ndeck = "shear.in"\nafter = "y"\n')
+    with pytest.raises(ValueError, match="unknown or later stage"):
+        campaign.load(bad)
+    r = subprocess.run([sys.executable, "-m", "granular_wet", "campaign", "status", str(tmp_path / "none.toml")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "no such campaign file" in r.stderr
