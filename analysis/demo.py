@@ -66,7 +66,9 @@ def main(argv=None):
               f"{int(levels['steps'][k]):6d} {levels['status'][k]}")
     half = series["strain"] >= 0.5 * series["strain"].max()
     print("\nProtocol C (shear, I = 0.1, P* = 1), means over the second half of the strain:")
-    for name, key in [("mu*", "mu"), ("sigma_yy/P", "syy"), ("Phi", "phi"), ("z_c", "z_c"),
+    print(f"  {'mu*':>11} {series['sxy'][half].mean() / series['syy'][half].mean():8.4f}"
+          "  (<sigma12>/<sigma22>)")
+    for name, key in [("sigma_yy/P", "syy"), ("Phi", "phi"), ("z_c", "z_c"),
                       ("z_d", "z_d")]:
         v = series[key][half]
         print(f"  {name:>11} {v.mean():8.4f} +- {v.std(ddof=1) / np.sqrt(max(len(v) - 1, 1)):.4f}"

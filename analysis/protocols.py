@@ -13,7 +13,8 @@ import numpy as np
 LEVEL_COLUMNS = ["Pstar", "phase", "phi", "e", "z_c", "z_d", "bridged", "sNc", "sT", "sd",
                  "sNe", "scap", "steps", "status"]
 SERIES_COLUMNS = ["step", "strain", "mu", "syy", "phi", "z_c", "z_d", "bridged", "sxyNc",
-                  "sxyT", "sxyd", "sxyNe", "sxycap", "syyNc", "syyT", "syyd", "syyNe", "syycap"]
+                  "sxyT", "sxyd", "sxyNe", "sxycap", "syyNc", "syyT", "syyd", "syyNe", "syycap",
+                  "sxy"]
 
 
 def read_levels(path):

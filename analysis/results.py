@@ -13,7 +13,7 @@ import numpy as np
 
 from .protocols import read_series
 
-QUANTITIES = ["mu", "syy", "phi", "z_c", "z_d", "bridged", "sxyNc", "sxyT", "sxyd", "sxycap",
+QUANTITIES = ["sxy", "syy", "phi", "z_c", "z_d", "bridged", "sxyNc", "sxyT", "sxyd", "sxycap",
               "syyNc", "syyT", "syyd", "syycap"]
 
 
@@ -32,9 +32,13 @@ def summarize_shear(folder):
         row[q] = s["mean"]
         row[q + "_err"] = s["stderr"]
         steady_all &= bool(s["steady"])
-        if q == "mu":
+        if q == "sxy":
             row["transient_strain"] = float(strain[s["start"]])
     row["steady"] = steady_all
+    # mu* = <sigma12>/<sigma22>: the ratio of the mean stresses (a mean of the instantaneous
+    # ratio is biased by the noise of the denominator)
+    row["mu"] = row["sxy"] / row["syy"]
+    row["mu_err"] = abs(row["mu"]) * np.hypot(row["sxy_err"] / row["sxy"], row["syy_err"] / row["syy"])
     # beta = -sigma22^cap / sigma22 (compression positive, capillary part negative)
     row["beta"] = -row["syycap"] / row["syy"]
     row["beta_err"] = abs(row["beta"]) * np.hypot(row["syycap_err"] / row["syycap"] if row["syycap"] else 0.0,

@@ -27,9 +27,9 @@ STUB = textwrap.dedent('''\
     time.sleep(float(os.environ.get("STUB_SLEEP", "0.2")))
     open("state.restart", "w").write("stub")
     with open("state.series", "w") as f:
-        f.write("# step strain mu* syy/P phi z_c z_d bridged sxyNc sxyT sxyd sxyNe sxycap syyNc syyT syyd syyNe syycap\\n")
+        f.write("# step strain mu* syy/P phi z_c z_d bridged sxyNc sxyT sxyd sxyNe sxycap syyNc syyT syyd syyNe syycap sxy\\n")
         for k in range(200):
-            vals = [k, 0.02 * k] + [0.5 + 0.001 * ((k * 7919) % 13 - 6)] * 16
+            vals = [k, 0.02 * k] + [0.5 + 0.001 * ((k * 7919) % 13 - 6)] * 17
             f.write(" ".join(str(x) for x in vals) + "\\n")
     open("state.profile", "w").write("")
     ''')
