@@ -732,8 +732,8 @@ def fit_exponential_decay(ages, counts=None, *, tmin=None, tmax=None, censored=N
     * ``ages`` = bin centres (length len(counts)): ``mu_k = A e^{-(t_k-t0)/tau}`` (exact for
       equal-width bins; A = counts per bin at t0),
 
-    with t0 the first bin kept.  Bins below ``tmin`` are dropped (use it to skip a
-    non-exponential short-age part).  Counts must be raw counts (not densities).  The
+    with t0 the first bin kept.  Bins whose lower edge (or centre) is below ``tmin`` are
+    dropped (use it to skip a non-exponential short-age part).  Counts must be raw counts (not densities).  The
     covariance is the inverse Poisson Fisher information ``(sum_k J_k J_k^T / mu_k)^-1``
     (Poisson weights 1/mu_k) times the residual scale ``chi2_Pearson / dof`` (module
     docstring), which absorbs over-dispersion; ``absolute_sigma=True`` keeps pure Poisson

@@ -259,7 +259,8 @@ def read_thermo_log(path):
     ``run.messages``; any other line there raises (``fix print ... screen yes`` output inside
     a run is not supported). Only the default one-line thermo style is read: ``thermo_modify
     line multi`` or ``line yaml`` raises. Text outside the tables is ignored, but a "Loop
-    time" line outside a table raises. A log without any thermo table raises.
+    time" line outside a table raises (so does a run with ``pre no`` whose thermo_style has no
+    ``step``: nothing marks its header). A log without any thermo table raises.
     """
     lines, terminated = _read_lines(path)
     n = len(lines)
@@ -539,6 +540,9 @@ def _scan_dump(path, lines, terminated, kind):
         if head[:2] != ["ITEM:", kind]:
             raise _err(path, k + 1, f"expected 'ITEM: {kind} <columns>'", lines[k])
         columns = _names(path, k + 1, lines[k], head[2:], f"ITEM: {kind} line")
+        if snaps and columns != snaps[0].columns:
+            raise _err(path, k + 1, f"the columns change from {snaps[0].columns} (not "
+                       f"supported)", lines[k])
         k += 1
         if k + count > n:
             raise _err(path, n, f"file ends inside the snapshot of step {step} (line {start}): "
@@ -565,7 +569,8 @@ def read_dump_local(path):
 
     Each snapshot is ``ITEM: TIMESTEP`` / ``ITEM: NUMBER OF ENTRIES`` / ``ITEM: BOX BOUNDS``
     (orthogonal or ``xy xz yz``) / ``ITEM: ENTRIES <columns>`` and exactly that many rows of
-    numbers (``ITEM: UNITS`` / ``ITEM: TIME`` of dump_modify units/time yes are accepted).
+    numbers (``ITEM: UNITS`` / ``ITEM: TIME`` of dump_modify units/time yes are accepted). The
+    columns must be the same in every snapshot.
     """
     lines, terminated = _read_lines(path)
     out = []
@@ -638,8 +643,6 @@ def read_dump_atoms(path):
         if s.time is not None or s.units is not None:
             raise _err(path, s.line - 2, "dump_modify time/units yes: MDAnalysis expects 9 "
                        "header lines per frame and cannot read this file")
-        if s.columns != first.columns:
-            raise _err(path, s.first, f"the columns change from {first.columns} to {s.columns}")
         if s.count != first.count:
             raise _err(path, s.line + 3, f"the number of atoms changes from {first.count} to "
                        f"{s.count} (MDAnalysis needs a fixed number of atoms)")

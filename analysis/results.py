@@ -54,9 +54,13 @@ def summarize_shear(folder):
         steps, blocks, cols = prof["steps"], prof["data"], prof["columns"]
         late = blocks[len(blocks) // 2:]
         mean = late.mean(axis=0)
-        y = mean[:, cols.index("Coord1")]
+        y = mean[:, cols.index("Coord1")]    # reduced units: the period is 1
         vx = mean[:, cols.index("vx")]
-        row["band_index"] = float(shear_band_index(y, vx))
+        sheared = [l.split() for l in (folder / "stdout.txt").read_text().splitlines()
+                   if l.startswith("SHEARED")][-1]
+        info = dict(zip(sheared[1::2], sheared[2::2]))
+        jump = float(info["gdot"]) * float(info["ly"])    # Lees-Edwards velocity jump
+        row["band_index"] = float(shear_band_index(y, vx, period=1.0, jump=jump))
     except Exception as e:  # profile missing or unreadable: say so in the table
         row["band_index"] = float("nan")
         row["band_note"] = f"profile: {e}"

@@ -91,19 +91,23 @@ def block_average(x, nblocks=None, *, test_level=0.01, min_blocks=16, correct=Tr
 
     is chi-square with (number of levels >= j) degrees of freedom if the block means of all
     levels >= j are uncorrelated.  The chosen level is the first ``j`` with ``M_j`` below the
-    ``1 - test_level`` quantile.  The mean is the mean of all samples.
+    ``1 - test_level`` quantile.  If no level passes, the largest error among the levels with
+    at least 4 blocks is returned (a lower bound) with ``converged = False``.  The mean is the
+    mean of all samples.
 
     Residual-correlation correction (``correct=True``, automatic mode only): at the accepted
-    block size ``m`` the block means still carry a small lag-1 correlation
-    ``r1 = g_k / s_k^2``, and for ``m >> tau`` the variance of a block mean is low by the
-    factor ``1 - 2 S / (m g)`` with ``S = sum_k k rho(k)``, while ``r1 = S / (m g)`` to the same
-    order.  The returned error is therefore
+    block size ``m`` the block means still carry a small lag-1 correlation ``r1(m)``, and for
+    ``m >> tau`` the variance of a block mean is low by the factor ``1 - 2 S / (m g)``
+    (``S = sum_k k rho(k)``, ``g`` = tau), while ``r1(m) = S / (m g)`` to the same order.  As
+    ``r1`` scales as 1/m, it is estimated from the previous level, which has twice as many
+    blocks (less noise): ``r1 = g_{k-1} / (2 s_{k-1}^2)`` (from level k itself if k = 0).
+    The returned error is
 
         stderr = sqrt( s_k^2 / (n_k - 1) ) * sqrt(1 + 2 r1),   r1 clipped to [-0.25, 0.5].
 
     Without it the accepted-level error is 5-10 % low for AR(1) series with tau ~ 20 and
-    n ~ 1e4-1e5 (15-20 % low for tau ~ 200); with it, the bias is within a few percent
-    (tested on AR(1) series), at the price of a slightly noisier error bar.
+    n ~ 1e4-1e5 (15-20 % low for tau ~ 200); with it the mean bias is within about 2 % in
+    those cases (300 AR(1) series each), and the scatter is almost unchanged.
 
     Fixed number of blocks (``nblocks`` given): the first ``n mod nblocks`` samples are dropped
     (the oldest, the least likely to be in steady state) and ``nblocks`` equal blocks are used;
@@ -176,16 +180,18 @@ def block_average(x, nblocks=None, *, test_level=0.01, min_blocks=16, correct=Tr
     if ok.size:
         k = int(ok[0])
         passed = True
-    else:  # never decorrelated: report the largest blocks that still give a variance
-        k = int(ns.size - 1)
+    else:  # never decorrelated: largest error among levels with >= 4 blocks (a lower bound)
+        cand = np.nonzero(ns >= 4)[0]
+        k = int(cand[np.argmax(se_levels[cand])]) if cand.size else int(ns.size - 1)
         passed = False
     mean = float(x.mean())
     stderr = float(se_levels[k])
     stderr_err = float(se_err[k])
-    r1 = float(g[k] / s2[k]) if s2[k] > 0 else 0.0
+    kr = k - 1 if k >= 1 else k
+    r1 = float(g[kr] / s2[kr]) / (2.0 if kr < k else 1.0) if s2[kr] > 0 else 0.0
     if correct:
         stderr *= math.sqrt(1.0 + 2.0 * min(max(r1, -0.25), 0.5))
-        stderr_err = stderr * math.sqrt(1.0 / (2.0 * (ns[k] - 1)) + 1.0 / ns[k])
+        stderr_err = stderr * math.sqrt(1.0 / (2.0 * (ns[k] - 1)) + 1.0 / (8.0 * ns[k]))
     info = dict(method="jonsson", block_size=int(sizes[k]), nblocks=int(ns[k]),
                 n=int(ns[k] * sizes[k]), converged=bool(passed and ns[k] >= min_blocks),
                 stderr_err=stderr_err, r1=r1, corrected=bool(correct),
@@ -238,8 +244,9 @@ def integrated_autocorrelation_time(x, c=5.0, full_output=False):
     info : dict, only if ``full_output``
         ``window`` (W), ``converged`` (False if no window satisfied the rule), ``reliable``
         (``n >= 50 tau`` and converged; the window rule can be satisfied by a series much
-        shorter than its correlation time, whose tau is then underestimated), ``tau_err`` (Sokal's large-n estimate
-        ``tau sqrt(2 (2W + 1) / n)``), ``rho`` (the autocorrelation up to W).
+        shorter than its correlation time, whose tau is then underestimated), ``tau_err``
+        (Sokal's large-n estimate ``tau sqrt(2 (2W + 1) / n)``), ``rho`` (the autocorrelation
+        up to W).
 
     References
     ----------

@@ -25,7 +25,7 @@ static constexpr int record_doubles = pair_state_size;
 
 FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), npartner(nullptr), partner(nullptr), record(nullptr), list(nullptr),
-    valid(false), nlocal_built(0), nghost_built(0)
+    valid(false), per_atom_current(true), nlocal_built(0), nghost_built(0)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix {} command: expected one argument (max_partners)", style);
   maxpartner = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -76,6 +76,20 @@ void FixGranularWetState::append(int i, tagint other, const PairState &s)
 void FixGranularWetState::pre_exchange()
 {
   if (!valid) return;
+  gather();
+  valid = false;
+}
+
+// Between runs the per-atom lists are already current (post_run) and atoms may have been
+// reordered since, so the slots are only gathered if a run advanced them without a post_run.
+void FixGranularWetState::setup_pre_exchange()
+{
+  if (valid && !per_atom_current) gather();
+  valid = false;
+}
+
+void FixGranularWetState::gather()
+{
   // The slots index the atoms and ghosts of the last neighbour build: nothing may have moved
   // or dropped atoms since (fixes that migrate atoms in pre_exchange must come after this one).
   const int nlocal = atom->nlocal;
@@ -105,7 +119,7 @@ void FixGranularWetState::pre_exchange()
     }
   }
   if (newton_pair) comm->reverse_comm_variable(this);
-  valid = false;
+  per_atom_current = true;
 }
 
 /* ----------------------------------------------------------------------
@@ -155,10 +169,12 @@ void FixGranularWetState::post_neighbor()
 }
 
 // After a run the per-atom lists are made current, so that write_restart, write_data and
-// commands that move or delete atoms between runs carry the state.
+// commands that move or delete atoms between runs carry the state. The slots stay valid for a
+// following 'run N pre no', which reuses the neighbour list, until atoms are moved or reordered
+// (copy_arrays/set_arrays below).
 void FixGranularWetState::post_run()
 {
-  pre_exchange();
+  if (valid) gather();
 }
 
 const PairState *FixGranularWetState::find(int i, int j) const
@@ -204,6 +220,8 @@ void FixGranularWetState::grow_arrays(int nmax)
 
 void FixGranularWetState::copy_arrays(int i, int j, int /*delflag*/)
 {
+  valid = false;    // atom indices change: the slots no longer match
+
   npartner[j] = npartner[i];
   for (int k = 0; k < npartner[i]; k++) partner[j][k] = partner[i][k];
   std::memcpy(record[j], record[i], sizeof(double) * npartner[i] * record_doubles);
@@ -211,6 +229,7 @@ void FixGranularWetState::copy_arrays(int i, int j, int /*delflag*/)
 
 void FixGranularWetState::set_arrays(int i)
 {
+  valid = false;
   npartner[i] = 0;
 }
 

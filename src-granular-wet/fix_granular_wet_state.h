@@ -38,7 +38,7 @@ class FixGranularWetState : public Fix {
   ~FixGranularWetState() override;
   int setmask() override;
 
-  void setup_pre_exchange() override { pre_exchange(); }
+  void setup_pre_exchange() override;
   void pre_exchange() override;
   void min_pre_exchange() override { pre_exchange(); }
   void setup_post_neighbor() override { post_neighbor(); }
@@ -64,6 +64,8 @@ class FixGranularWetState : public Fix {
   // post_neighbor() and the next pre_exchange().
   granular_wet::PairState *slots_of(int i) { return slots.data() + first_slot[i]; }
   bool slots_valid() const { return valid; }
+  // Called by the pair style when a step advanced the slots past the per-atom lists.
+  void mark_advanced() { per_atom_current = false; }
   // The record of pair (i, j) seen from i, for local i (nullptr if none is stored): from the
   // slots during a run, from the per-atom lists between runs.
   const granular_wet::PairState *find(int i, int j) const;
@@ -99,10 +101,12 @@ class FixGranularWetState : public Fix {
   class NeighList *list;   // the pair style's list the slots are aligned with
   std::vector<granular_wet::PairState> slots;
   std::vector<bigint> first_slot;
-  bool valid;
+  bool valid;               // slots aligned with the current list and atom order
+  bool per_atom_current;    // per-atom lists hold the latest state (after post_run)
   int nlocal_built, nghost_built;    // atom counts when the slots were built
 
   void append(int i, tagint other, const granular_wet::PairState &s);
+  void gather();
 };
 
 }    // namespace LAMMPS_NS

@@ -417,7 +417,10 @@ void PairGranularWet::compute(int eflag, int vflag)
     tallies.step = update->ntimestep;
   }
   if (store && !store->slots_valid())
-    error->all(FLERR, "Pair granular/wet: per-pair state is not aligned with the neighbour list");
+    error->all(FLERR,
+               "Pair granular/wet: per-pair state is not aligned with the neighbour list (atoms "
+               "were moved, added or reordered since the last neighbour build): use 'run N pre yes'");
+  if (store && !update->setupflag) store->mark_advanced();
   (this->*kernel[evflag ? 1 : 0][do_tally])();
   if (vflag_fdotr) virial_fdotr_compute();
 }

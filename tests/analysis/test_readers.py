@@ -132,6 +132,7 @@ velocity all create 1.0 87287 loop geom
 pair_style lj/cut 2.5
 pair_coeff 1 1 1.0 1.0 2.5
 fix 1 all nve
+thermo_style custom step pe ke
 thermo 5
 run 10
 run 10 pre no
@@ -208,7 +209,7 @@ def test_thermo_log_runs_flags_and_values(runs):
     assert [r.nsteps for r in out] == SHEARED_RUNS
     assert all(r.natoms == 108 and r.nprocs == 1 for r in out[:4])
     assert [list(r["Step"][[0, -1]]) for r in out] == [[0, 100], [100, 160], [160, 180],
-                                                        [180, 220], [220, 220]]
+                                                        [180, 220], [220, 230]]
     assert out[0]["Step"].dtype == np.int64 and out[0]["Time"].dtype == np.float64
     assert list(out[0]) == ["Step", "Time", "v_phi", "c_co[1]", "c_co[2]", "Xy", "Lx",
                             "KinEng", "v_n", "c_s[2]", "c_s[3]"]
@@ -223,7 +224,7 @@ def test_thermo_log_runs_flags_and_values(runs):
     printed = np.loadtxt(d / "printed.txt")
     th = thermo_rows(out)
     n = len(th["Step"])
-    assert n == 25 and len(printed) == n + 1 and printed[-1, 0] == 240
+    assert n == 11 + 7 + 3 + 5 + 2 and len(printed) == n + 1 and printed[-1, 0] == 240
     assert np.array_equal(printed[:n, 0], th["Step"])
     for j, name in [(1, "Time"), (3, "c_co[1]"), (4, "Xy"), (5, "Lx")]:
         assert np.array_equal(printed[:n, j], th[name]), name
@@ -321,8 +322,8 @@ def test_protocol_deck_outputs(runs):
     assert len(th) == 4 and all(r.complete for r in th)
     assert "v_mustar" in th[0] and th[-1]["Xy"][-1] > th[0]["Xy"][0]
     series = R.read_ave_time(d / "sh.series")
-    assert list(series)[:4] == ["step", "strain", "mu*", "syy/P"] and len(series) == 18
     ref = read_series(d / "sh.series")
+    assert list(series)[:4] == ["step", "strain", "mu*", "syy/P"] and len(series) == len(ref)
     for mine, theirs in zip(series.values(), ref.values()):
         assert np.array_equal(mine, theirs)
     assert np.all(series["step"] % 20 == 0) and len(series["step"]) > 10
@@ -371,7 +372,9 @@ def test_dump_local_empty_snapshots(runs):
     assert all(v.shape == (0,) and v.dtype == np.float64 for v in empty.values())
     _, last = snaps[-1]
     assert sorted([last["c_pp[1]"][0], last["c_pp[2]"][0]]) == [1.0, 2.0]
-    assert last["c_pp[7]"][0] == 1.0 and last["c_pp[3]"][0] < 0          # bridged, overlapping
+    # the grains bounced: bridged (flag 1), apart (gap > 0, contact flag 0) but within D0 = 0.1
+    assert last["c_pp[7]"][0] == 1.0 and last["c_pp[8]"][0] == 0 and 0 < last["c_pp[3]"][0] < 0.1
+    assert any(e["c_pp[8]"][0] == 1 and e["c_pp[3]"][0] < 0 for _, e in snaps[7:])
     assert np.array_equal(last.box["lo"], [1, -2, 0.5]) and not last.box["triclinic"]
 
 
@@ -596,6 +599,8 @@ def prefix_ok(kind, res, orig):
         n = len(next(iter(res.values())))
         return canon(res) == canon({k: v[:n] for k, v in orig.items()})
     if kind in ("ave_time_vector", "ave_chunk"):
+        if isinstance(res, dict):       # cut after two header lines: an empty scalar-mode file
+            return kind == "ave_time_vector" and all(len(v) == 0 for v in res.values())
         m = len(res.steps)
         data = orig.data[:m] if m else np.empty((0, 0, orig.data.shape[2]))
         rest = [orig.total_count[:m]] if kind == "ave_chunk" else []
@@ -635,17 +640,30 @@ def test_damaged_files(kind, runs, tmp_path):
         numeric = {k for _, rows, _ in tables for k in rows}
         numeric |= {end for _, _, end in tables if end is not None
                     and lines[end].startswith("Loop time")}
+        headers = {h for h, _, _ in tables}
     else:
         data_lines = list(range(len(lines)))
         numeric = {k for k in data_lines if NUMERIC_LINE.fullmatch(lines[k])}
+    # line indices where a record (snapshot, block) starts: clean cuts there lose whole records
+    if kind.startswith("dump"):
+        starts = [k for k, l in enumerate(lines) if l == "ITEM: TIMESTEP" and k > 0]
+    elif kind == "ave_time_vector":
+        starts = [k for k, l in enumerate(lines) if k > 3 and len(l.split()) == 2]
+    elif kind == "ave_chunk":
+        starts = [k for k, l in enumerate(lines) if k > 3 and not l.startswith((" ", "#"))]
+    else:
+        starts = list(range(1, len(lines)))
     rng = random.Random(f"readers-{kind}")
     ncase = 25 if kind in ("dump_atoms", "dump_local_big") else 60
     p = tmp_path / f"damaged.{kind}"
     tally = {"raised": 0, "accepted": 0}
 
     for _ in range(ncase):
-        # 1. cut at a random byte (half of the cuts at a line end)
-        if rng.random() < 0.5:
+        # 1. cut at a random byte (a quarter at a record start, a quarter at a line end)
+        u = rng.random()
+        if u < 0.25:
+            b = int(offsets[rng.choice(starts)])
+        elif u < 0.5:
             b = int(offsets[rng.randrange(1, len(lines))])
         else:
             b = rng.randrange(1, len(src) - 1)
@@ -676,7 +694,11 @@ def test_damaged_files(kind, runs, tmp_path):
         b = int(offsets[k]) + rng.randrange(len(lines[k]) + 1)       # the newline included
         bad = src[:b] + rng.choice(BAD_CHARS).encode() + src[b + 1:]
         p.write_bytes(bad)
-        tally[check(kind, reader, p, k in numeric, lambda r: canon(r) == canon(orig),
+        # a changed column name (ITEM: ATOMS, a thermo header: 'St#p' is no longer Step)
+        # changes what the columns mean: anything goes
+        names = lines[k].startswith("ITEM: ATOMS") or (kind == "log" and k in headers)
+        tally[check(kind, reader, p, k in numeric,
+                    lambda r: names or canon(r) == canon(orig),
                     f"byte {b} (line {k + 1}) replaced")] += 1
     assert tally["raised"] > ncase                 # most damage is seen
 

@@ -23,7 +23,8 @@ def ar1(n, phi, rng, sigma=1.0):
 
 def ar1_stderr(n, phi, sigma=1.0):
     v = sigma**2 / (1.0 - phi**2)
-    return math.sqrt(v / n * ((1 + phi) / (1 - phi) - 2 * phi * (1 - phi**n) / (n * (1 - phi) ** 2)))
+    g = (1 + phi) / (1 - phi) - 2 * phi * (1 - phi**n) / (n * (1 - phi) ** 2)
+    return math.sqrt(v / n * g)
 
 
 # ------------------------------------------------------------------ autocorrelation time
@@ -71,16 +72,18 @@ def test_block_average_matches_ar1_stderr(phi):
 
 
 def test_block_average_coverage():
-    """Over 50 AR(1) series (phi = 0.9, tau = 19): |mean - 0| < stderr in >= 60 % of them."""
+    """Over 100 AR(1) series (phi = 0.9, tau = 19, n = 2^14) the true mean 0 lies within
+    1 stderr in 55-85 % and within 2 stderr in >= 85 % of them (ideal 68 / 95 %; the bounds
+    are 2-3 binomial standard deviations away)."""
     n = 2**14
     z = []
-    for seed in range(50):
+    for seed in range(100):
         x = ar1(n, 0.9, np.random.default_rng(200 + seed))
         m, se, _ = S.block_average(x)
         z.append(abs(m) / se)
     z = np.array(z)
-    assert np.mean(z < 1) >= 0.6
-    assert np.mean(z < 2) >= 0.88
+    assert 0.55 <= np.mean(z < 1) <= 0.85
+    assert np.mean(z < 2) >= 0.85
 
 
 def test_block_average_fixed_blocks():

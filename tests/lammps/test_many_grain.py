@@ -158,3 +158,22 @@ def test_pbc_guard_makes_flips_exact_in_free_shear(prep):
     assert np.allclose(flipped[:6], tilted[:6], rtol=1e-8, atol=1e-10 * np.abs(tilted[:6]).max())
     unguarded = run("u_yes", "yes", "no")
     assert not np.allclose(unguarded[:6], tilted[:6], rtol=1e-6, atol=0)
+
+
+def test_runs_with_pre_no_continue_exactly(prep):
+    """'run N pre no' reuses the neighbour list and the state slots: same as one long run."""
+    def final(commands):
+        lmp = new_lammps()
+        lmp.command("comm_modify vel yes")
+        lmp.command(f"read_restart {prep / 'prep.restart'}")
+        lmp.command("fix 1 all nve/sphere")
+        for c in commands:
+            lmp.command(c)
+        x = np.array(lmp.numpy.extract_atom("x")).copy()
+        ids = np.array(lmp.numpy.extract_atom("id")).copy()
+        lmp.close()
+        return x[np.argsort(ids)]
+
+    one = final(["run 300"])
+    split = final(["run 100", "run 100 pre no", "run 100 pre no post no"])
+    assert np.abs(one - split).max() < 1e-12
