@@ -53,7 +53,13 @@ def _figures(args):
     return 0
 
 
+PASSTHROUGH = {"demo": "granular_wet.demo", "restitution": "granular_wet.restitution"}
+
+
 def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] in PASSTHROUGH:    # these have their own parsers (and --help)
+        return __import__(PASSTHROUGH[argv[0]], fromlist=["main"]).main(argv[1:]) or 0
     p = argparse.ArgumentParser(prog="python -m granular_wet",
                                 description="GRANULAR-WET analysis: campaigns, results, figures, reports.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -73,16 +79,12 @@ def main(argv=None):
     f.add_argument("results", type=Path)
     f.add_argument("--out", type=Path)
     f.set_defaults(func=_figures)
-    d = sub.add_parser("demo", help="the make demo pipeline", add_help=False)
-    d.set_defaults(func=lambda a: __import__("granular_wet.demo", fromlist=["main"]).main(a.rest))
-    d.add_argument("rest", nargs=argparse.REMAINDER)
-    e = sub.add_parser("restitution", help="restitution coefficient of the damping keyword", add_help=False)
-    e.set_defaults(func=lambda a: __import__("granular_wet.restitution", fromlist=["main"]).main(a.rest))
-    e.add_argument("rest", nargs=argparse.REMAINDER)
+    sub.add_parser("demo", help="the make demo pipeline (see its --help)")
+    sub.add_parser("restitution", help="restitution coefficient of the damping keyword (see its --help)")
     args = p.parse_args(argv)
     try:
         return args.func(args) or 0
-    except ValueError as err:
+    except (ValueError, OSError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
 

@@ -79,7 +79,94 @@ def figure_coordination(rows, path):
     return _save(fig, path)
 
 
-ALL = {"mu_of_I": figure_mu_of_I, "phi_of_I": figure_phi_of_I, "coordination": figure_coordination}
+def figure_capillary_share(rows, path):
+    """beta = -sigma22^cap / sigma22, the capillary share of the normal stress, against I."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for p, rs in _by_pstar(rows):
+        if p == "inf":
+            continue
+        I = np.array([r["I"] for r in rs])
+        ax.errorbar(I, [r["beta"] for r in rs], yerr=[r["beta_err"] for r in rs], marker="o",
+                    capsize=3, label=rf"$P^*={p}$")
+    ax.set_xscale("log")
+    ax.set_xlabel(r"inertial number $I$")
+    ax.set_ylabel(r"$\beta = -\sigma_{22}^{cap}/\sigma_{22}$")
+    ax.legend()
+    return _save(fig, path)
+
+
+def figure_mu0_vs_inverse_pstar(mu0, path, mu0_inf=None, beta=None, mohr_coulomb=None):
+    """Quasistatic friction mu0* against 1/P*, with the effective-pressure prediction
+    (1 + beta) mu0^inf and the Mohr-Coulomb line mu1* + (a^2 c/F0)/P* when given.
+
+    mu0: dict P* -> (mu0, err); beta: dict P* -> beta; mohr_coulomb: dict with mu1, c_reduced.
+    """
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5, 4))
+    p = np.array(sorted(k for k in mu0 if np.isfinite(k)))
+    ax.errorbar(1 / p, [mu0[k][0] for k in p], yerr=[mu0[k][1] for k in p], fmt="o", capsize=3,
+                label=r"$\mu_0^*$ (fits of $\mu^*(I)$)")
+    if mu0_inf is not None:
+        ax.axhline(mu0_inf, color="gray", lw=0.8, label=r"dry $\mu_0^\infty$")
+        if beta:
+            q = np.array(sorted(k for k in beta if np.isfinite(k)))
+            ax.plot(1 / q, [(1 + beta[k]) * mu0_inf for k in q], "s--",
+                    label=r"$(1+\beta)\mu_0^\infty$")
+    if mohr_coulomb:
+        x = np.linspace(0, 1 / p.min() if len(p) else 1, 50)
+        ax.plot(x, mohr_coulomb["mu1"] + mohr_coulomb["c_reduced"] * x, ":",
+                label="Mohr-Coulomb fit")
+    ax.set_xlabel(r"$1/P^*$")
+    ax.set_ylabel(r"$\mu_0^*$")
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def figure_lifetimes(ages, path, tau=None, title=None):
+    """Histograms of the lifetimes (in strain) of broken bridges and ended contacts.
+
+    ages: array with columns bin centre, bridges, contacts (the shear deck's .ages file);
+    tau: optional dict kind -> decay time for the exponential lines."""
+    plt = _plt()
+    ages = np.asarray(ages, float)
+    fig, ax = plt.subplots(figsize=(5, 4))
+    width = ages[1, 0] - ages[0, 0] if len(ages) > 1 else 1.0
+    for col, kind in [(1, "bridges"), (2, "contacts")]:
+        n = ages[:, col]
+        if n.sum() == 0:
+            continue
+        dens = n / (n.sum() * width)
+        ax.semilogy(ages[:, 0], np.where(dens > 0, dens, np.nan), "o", label=kind)
+        if tau and kind in tau and np.isfinite(tau[kind]):
+            ax.semilogy(ages[:, 0], np.exp(-ages[:, 0] / tau[kind]) / tau[kind], "-",
+                        label=rf"$\tau_{{{kind}}}$ = {tau[kind]:.3g}")
+    ax.set_xlabel("lifetime (strain units)")
+    ax.set_ylabel("probability density")
+    ax.legend()
+    if title:
+        ax.set_title(title)
+    return _save(fig, path)
+
+
+def figure_compression_coordination(levels, path):
+    """z_c and z_d along an isotropic compression cycle (loading and unloading)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for phase, style in [("load", "-"), ("unload", "--"), ("unload_dry", ":")]:
+        sel = levels["phase"] == phase
+        if sel.any():
+            lp = np.log10(levels["Pstar"][sel])
+            ax.plot(lp, levels["z_c"][sel], "o" + style, label=f"$z_c$ {phase}")
+            ax.plot(lp, levels["z_d"][sel], "^" + style, label=f"$z_d$ {phase}")
+    ax.set_xlabel(r"$\log_{10} P^*$")
+    ax.set_ylabel("per grain")
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+ALL = {"mu_of_I": figure_mu_of_I, "phi_of_I": figure_phi_of_I, "coordination": figure_coordination,
+       "capillary_share": figure_capillary_share}
 
 
 def make_all(rows, out_dir):

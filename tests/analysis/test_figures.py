@@ -1,0 +1,60 @@
+"""Figure functions and the report produce files from a small results table."""
+
+import numpy as np
+
+from granular_wet import figures
+from granular_wet.protocols import read_levels
+from granular_wet.report import write_report
+from granular_wet.results import read_results
+
+
+def _rows():
+    rows = []
+    for pstar in ("inf", 1.0):
+        for I in (0.1, 0.0316, 0.01):
+            base = 0.3 if pstar == "inf" else 0.6
+            rows.append({"Pstar": pstar, "I": I, "mu": base + 0.5 * I**0.5, "mu_err": 0.01,
+                         "phi": 0.6 - 0.2 * I**0.5, "phi_err": 0.001, "z_c": 4.0, "z_c_err": 0.05,
+                         "z_d": 0.0 if pstar == "inf" else 1.5, "z_d_err": 0.05,
+                         "beta": 0.0 if pstar == "inf" else 0.9, "beta_err": 0.02,
+                         "band_index": 0.21, "steady": True, "git_commit": "abc"})
+    return rows
+
+
+def test_every_figure_and_the_report(tmp_path):
+    out = figures.make_all(_rows(), tmp_path)
+    for name, png in out.items():
+        assert png.exists() and png.stat().st_size > 1000, name
+        assert png.with_suffix(".svg").exists()
+    report = write_report(_rows(), tmp_path)
+    text = report.read_text()
+    assert "| inf | 0.1 |" in text and "![mu_of_I](mu_of_I.png)" in text
+
+
+def test_results_table_round_trip(tmp_path):
+    import csv
+
+    path = tmp_path / "results.csv"
+    rows = _rows()
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    back = read_results(path)
+    assert back[0]["Pstar"] == float("inf") and back[3]["Pstar"] == 1.0
+    assert figures.figure_mu_of_I(back, tmp_path / "m").exists()
+
+
+def test_other_figures(tmp_path):
+    p = figures.figure_mu0_vs_inverse_pstar({1.0: (0.5, 0.02), 2.0: (0.42, 0.02), 10.0: (0.34, 0.01)},
+                                            tmp_path / "mu0", mu0_inf=0.3, beta={1.0: 0.9, 2.0: 0.5},
+                                            mohr_coulomb={"mu1": 0.32, "c_reduced": 0.18})
+    assert p.exists()
+    t = np.linspace(0.02, 1.98, 50)
+    ages = np.column_stack([t, 1000 * np.exp(-t / 0.3), 5000 * np.exp(-t / 0.1)])
+    assert figures.figure_lifetimes(ages, tmp_path / "ages", tau={"bridges": 0.3}).exists()
+    lv = tmp_path / "c.levels"
+    lv.write_text("# h\n0.1 load 0.4 1.5 4 0.1 0.9 1 0 0 2 -1 100 ok\n"
+                  "1 load 0.5 1.0 4.5 0.5 0.9 1 0 0 1.5 -0.5 100 ok\n"
+                  "0.1 unload 0.52 0.92 4.4 1.0 0.9 1 0 -0.1 3 -2 100 ok\n")
+    assert figures.figure_compression_coordination(read_levels(lv), tmp_path / "zc").exists()
