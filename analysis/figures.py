@@ -165,6 +165,24 @@ def figure_compression_coordination(levels, path):
     return _save(fig, path)
 
 
+def figure_e0_vs_eiso(e0, levels, path):
+    """Critical-state void ratio e0(P*) (from the shear fits, e0 = 1/Phi0 - 1) against the
+    isotropic loading curve e_iso(P*) of a compression cycle.
+
+    e0: dict P* -> (e0, err); levels: read_levels() of a compression run."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5, 4))
+    load = levels["phase"] == "load"
+    ax.plot(np.log10(levels["Pstar"][load]), levels["e"][load], "o-", label=r"$e_{iso}$ (loading)")
+    p = np.array(sorted(k for k in e0 if np.isfinite(k)))
+    ax.errorbar(np.log10(p), [e0[k][0] for k in p], yerr=[e0[k][1] for k in p], fmt="s",
+                capsize=3, label=r"$e_0$ (critical state, shear)")
+    ax.set_xlabel(r"$\log_{10} P^*$")
+    ax.set_ylabel("void ratio")
+    ax.legend()
+    return _save(fig, path)
+
+
 ALL = {"mu_of_I": figure_mu_of_I, "phi_of_I": figure_phi_of_I, "coordination": figure_coordination,
        "capillary_share": figure_capillary_share}
 

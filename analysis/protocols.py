@@ -52,8 +52,10 @@ def read_assembly_series(path):
     return _read_numeric(path, ["time", "phi", "z_c", "z_d", "clusters", "maxF", "maxT", "ke"])
 
 
-def plot_compression(levels, path, title=None):
-    """Void ratio against log10 P*, loading and unloading branches."""
+def plot_compression(levels, path, title=None, dry=None):
+    """Void ratio against log10 P*, all branches of the cycle (loading, unloading, sub-cycles,
+    drying), with an optional dry comparison cycle (``dry`` = read_levels of a dry run).
+    Writes PNG and SVG."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -65,6 +67,8 @@ def plot_compression(levels, path, title=None):
         sel = levels["phase"] == phase
         if sel.any():
             ax.plot(np.log10(levels["Pstar"][sel]), levels["e"][sel], style, label=phase)
+    if dry is not None:
+        ax.plot(np.log10(dry["Pstar"]), dry["e"], "k.-", lw=0.8, label="dry")
     ax.set_xlabel(r"$\log_{10} P^*$  ($P^* = a^2 P / F_0$)")
     ax.set_ylabel(r"void ratio $e = 1/\Phi - 1$")
     ax.legend()
@@ -72,6 +76,7 @@ def plot_compression(levels, path, title=None):
         ax.set_title(title)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
+    fig.savefig(Path(path).with_suffix(".svg"))
     plt.close(fig)
     return path
 

@@ -18,6 +18,25 @@ def _cell(row, key):
     return str(v)
 
 
+def fit_table(rows):
+    """mu*(I) fits per P* for the P* with at least three inertial numbers."""
+    from .fits import fit_mu_of_I
+
+    import numpy as np
+
+    out = {}
+    groups = {}
+    for r in rows:
+        groups.setdefault(str(r.get("Pstar")), []).append(r)
+    for p, rs in groups.items():
+        if len({r["I"] for r in rs}) < 3:
+            continue
+        I = np.array([r["I"] for r in rs])
+        out[p] = fit_mu_of_I(I, np.array([r["mu"] for r in rs]),
+                             np.array([r["mu_err"] for r in rs]))
+    return out
+
+
 def write_report(rows, out_dir, title="GRANULAR-WET campaign report"):
     out_dir = Path(out_dir)
     figs = make_all(rows, out_dir)
@@ -29,6 +48,14 @@ def write_report(rows, out_dir, title="GRANULAR-WET campaign report"):
         steady = r.get("steady")
         lines.append("| " + " | ".join(_cell(r, k) for k, _ in COLUMNS) + f" | {steady} |")
     lines.append("")
+    fits = fit_table(rows)
+    if fits:
+        lines += ["Fits per P* of mu* = mu0* + C I^alpha (three or more inertial numbers):", "",
+                  "| P* | μ0* | C | α |", "|---|---|---|---|"]
+        for p, f in fits.items():
+            lines.append(f"| {p} | {f['mu0']:.4g} ± {f['mu0_err']:.2g} | {f['C']:.3g} ± "
+                         f"{f['C_err']:.2g} | {f['alpha']:.3g} ± {f['alpha_err']:.2g} |")
+        lines.append("")
     for name, png in figs.items():
         lines += [f"![{name}]({png.name})", ""]
     commits = sorted({str(r.get("git_commit", "")) for r in rows})

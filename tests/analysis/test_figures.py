@@ -58,3 +58,14 @@ def test_other_figures(tmp_path):
                   "1 load 0.5 1.0 4.5 0.5 0.9 1 0 0 1.5 -0.5 100 ok\n"
                   "0.1 unload 0.52 0.92 4.4 1.0 0.9 1 0 -0.1 3 -2 100 ok\n")
     assert figures.figure_compression_coordination(read_levels(lv), tmp_path / "zc").exists()
+    assert figures.figure_e0_vs_eiso({1.0: (0.7, 0.01), 10.0: (0.6, 0.01)}, read_levels(lv),
+                                     tmp_path / "e0").exists()
+    from granular_wet.protocols import plot_compression
+
+    plot_compression(read_levels(lv), tmp_path / "cc.png", dry=read_levels(lv))
+    assert (tmp_path / "cc.svg").exists()
+
+
+def test_report_fits_mu_of_I(tmp_path):
+    text = write_report(_rows(), tmp_path).read_text()
+    assert "Fits per P*" in text and "| inf |" in text.split("Fits per P*")[1]
