@@ -47,7 +47,7 @@ def main(argv=None):
     line = [l for l in out.splitlines() if l.startswith("ASSEMBLED")][-1].split()
     assembled = dict(zip(line[1::2], line[2::2]))
     run_deck("compress.in", a.out, {"in": "assembled.restart", "out": "compression", "Pmin": 0.1,
-                                    "Pmax": a.Pmax, "Imax": 0.01, "maxsteps": 20000},
+                                    "Pmax": a.Pmax, "Imax": 0.01, "maxsteps": 20000, "quench": 0.05},
              "compress")
     levels = read_levels(a.out / "compression.levels")
     run_deck("shear.in", a.out, {"in": "compression.restart", "out": "shear", "I": 0.1,

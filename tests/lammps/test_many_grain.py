@@ -169,11 +169,35 @@ def test_runs_with_pre_no_continue_exactly(prep):
         lmp.command("fix 1 all nve/sphere")
         for c in commands:
             lmp.command(c)
-        x = np.array(lmp.numpy.extract_atom("x")).copy()
-        ids = np.array(lmp.numpy.extract_atom("id")).copy()
+        n = lmp.extract_setting("nlocal")
+        x = np.array(lmp.numpy.extract_atom("x"))[:n].copy()
+        ids = np.array(lmp.numpy.extract_atom("id"))[:n].copy()
         lmp.close()
         return x[np.argsort(ids)]
 
     one = final(["run 300"])
     split = final(["run 100", "run 100 pre no", "run 100 pre no post no"])
-    assert np.abs(one - split).max() < 1e-12
+    length = 6 * (4 / 1.47) ** (1 / 3) * 1.02
+    assert np.abs(_min_image(one - split, length)).max() < 1e-12
+
+
+def test_consecutive_runs_continue_exactly(prep):
+    """Chunked runs (each with its setup and neighbour rebuild) equal one long undamped run."""
+    def final(commands):
+        lmp = new_lammps()
+        lmp.command("comm_modify vel yes")
+        lmp.command(f"read_restart {prep / 'prep.restart'}")
+        lmp.command("pair_coeff * * young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3")
+        lmp.command("fix 1 all nve/sphere")
+        for c in commands:
+            lmp.command(c)
+        n = lmp.extract_setting("nlocal")
+        x = np.array(lmp.numpy.extract_atom("x"))[:n].copy()
+        ids = np.array(lmp.numpy.extract_atom("id"))[:n].copy()
+        lmp.close()
+        return x[np.argsort(ids)]
+
+    one = final(["run 300"])
+    chunks = final(["run 100", "run 100 post no", "run 100"])
+    length = 6 * (4 / 1.47) ** (1 / 3) * 1.02
+    assert np.abs(_min_image(one - chunks, length)).max() < 1e-10
