@@ -20,19 +20,16 @@ ComputeStyle(granular/wet/coordination,ComputeGranularWetCoordination);
 #ifndef LMP_COMPUTE_GRANULAR_WET_COORDINATION_H
 #define LMP_COMPUTE_GRANULAR_WET_COORDINATION_H
 
-#include "compute.h"
+#include "compute_granular_wet_tally_client.h"
 
 namespace LAMMPS_NS {
 
-class ComputeGranularWetCoordination : public Compute {
+class ComputeGranularWetCoordination : public ComputeGranularWetTallyClient {
  public:
   ComputeGranularWetCoordination(class LAMMPS *, int, char **);
-  ~ComputeGranularWetCoordination() override;
-  void init() override;
   void compute_vector() override;
 
  private:
-  class PairGranularWet *pair;
   double values[7];
 };
 

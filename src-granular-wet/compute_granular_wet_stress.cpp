@@ -19,48 +19,25 @@ using namespace LAMMPS_NS;
 static constexpr int NROWS = 6;
 
 ComputeGranularWetStress::ComputeGranularWetStress(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), pair(nullptr), table(nullptr)
+    ComputeGranularWetTallyClient(lmp, narg, arg), table(nullptr)
 {
-  if (narg != 3) error->all(FLERR, "Compute granular/wet/stress takes no arguments: compute ID all granular/wet/stress");
-  if (igroup != 0) error->all(FLERR, "Compute granular/wet/stress must use group all (the pair sums are global)");
   array_flag = 1;
   size_array_rows = NROWS;
   size_array_cols = 6;
   extarray = 0;
-  // ask the integrator for the virial on the steps this compute is invoked: the pair style
-  // tallies its parts only then
-  pressflag = 1;
-  timeflag = 1;
   memory->create(table, NROWS, 6, "granular/wet/stress:array");
   array = table;
 }
 
 ComputeGranularWetStress::~ComputeGranularWetStress()
 {
-  if (pair) pair->request_tally(-1);
   memory->destroy(table);
-}
-
-void ComputeGranularWetStress::init()
-{
-  auto *p = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
-  if (!p) error->all(FLERR, "Compute granular/wet/stress requires pair style granular/wet");
-  if (p != pair) {
-    if (pair) pair->request_tally(-1);
-    pair = p;
-    pair->request_tally(+1);
-  }
 }
 
 void ComputeGranularWetStress::compute_array()
 {
   invoked_array = update->ntimestep;
-  const PairGranularWet::Tally &t = pair->tally();
-  if (t.step != update->ntimestep)
-    error->all(FLERR,
-               "Compute granular/wet/stress: no pair tallies on step {} (invoke it only on "
-               "steps where output or a fix asks for it, like compute pressure)",
-               update->ntimestep);
+  const PairGranularWet::Tally &t = current_tally();
 
   double local[NROWS * 6] = {0.0};
   for (int c = 0; c < 6; c++) {

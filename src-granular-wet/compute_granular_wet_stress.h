@@ -20,19 +20,17 @@ ComputeStyle(granular/wet/stress,ComputeGranularWetStress);
 #ifndef LMP_COMPUTE_GRANULAR_WET_STRESS_H
 #define LMP_COMPUTE_GRANULAR_WET_STRESS_H
 
-#include "compute.h"
+#include "compute_granular_wet_tally_client.h"
 
 namespace LAMMPS_NS {
 
-class ComputeGranularWetStress : public Compute {
+class ComputeGranularWetStress : public ComputeGranularWetTallyClient {
  public:
   ComputeGranularWetStress(class LAMMPS *, int, char **);
   ~ComputeGranularWetStress() override;
-  void init() override;
   void compute_array() override;
 
  private:
-  class PairGranularWet *pair;
   double **table;
 };
 
