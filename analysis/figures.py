@@ -31,34 +31,30 @@ def _save(fig, path):
     return path.with_suffix(".png")
 
 
-def figure_mu_of_I(rows, path):
-    """Steady-state friction coefficient mu* = sigma12/sigma22 against the inertial number."""
+def _against_I(rows, path, key, ylabel, marker, xlabel=r"inertial number $I$"):
+    """One steady-state quantity with its error bar against I, one line per P*."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5, 4))
     for p, rs in _by_pstar(rows):
         I = np.array([r["I"] for r in rs])
-        ax.errorbar(I, [r["mu"] for r in rs], yerr=[r["mu_err"] for r in rs], marker="o",
+        ax.errorbar(I, [r[key] for r in rs], yerr=[r[key + "_err"] for r in rs], marker=marker,
                     capsize=3, label=rf"$P^*={p}$" if p != "inf" else r"dry ($P^*=\infty$)")
     ax.set_xscale("log")
-    ax.set_xlabel(r"inertial number $I = \dot\gamma\sqrt{m/(aP)}$")
-    ax.set_ylabel(r"$\mu^* = \sigma_{12}/\sigma_{22}$")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
     ax.legend()
     return _save(fig, path)
+
+
+def figure_mu_of_I(rows, path):
+    """Steady-state friction coefficient mu* = sigma12/sigma22 against the inertial number."""
+    return _against_I(rows, path, "mu", r"$\mu^* = \sigma_{12}/\sigma_{22}$", "o",
+                      r"inertial number $I = \dot\gamma\sqrt{m/(aP)}$")
 
 
 def figure_phi_of_I(rows, path):
     """Steady-state solid fraction against the inertial number."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(5, 4))
-    for p, rs in _by_pstar(rows):
-        I = np.array([r["I"] for r in rs])
-        ax.errorbar(I, [r["phi"] for r in rs], yerr=[r["phi_err"] for r in rs], marker="s",
-                    capsize=3, label=rf"$P^*={p}$" if p != "inf" else r"dry ($P^*=\infty$)")
-    ax.set_xscale("log")
-    ax.set_xlabel(r"inertial number $I$")
-    ax.set_ylabel(r"solid fraction $\Phi$")
-    ax.legend()
-    return _save(fig, path)
+    return _against_I(rows, path, "phi", r"solid fraction $\Phi$", "s")
 
 
 def figure_coordination(rows, path):
@@ -81,19 +77,8 @@ def figure_coordination(rows, path):
 
 def figure_capillary_share(rows, path):
     """beta = -sigma22^cap / sigma22, the capillary share of the normal stress, against I."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(5, 4))
-    for p, rs in _by_pstar(rows):
-        if p == "inf":
-            continue
-        I = np.array([r["I"] for r in rs])
-        ax.errorbar(I, [r["beta"] for r in rs], yerr=[r["beta_err"] for r in rs], marker="o",
-                    capsize=3, label=rf"$P^*={p}$")
-    ax.set_xscale("log")
-    ax.set_xlabel(r"inertial number $I$")
-    ax.set_ylabel(r"$\beta = -\sigma_{22}^{cap}/\sigma_{22}$")
-    ax.legend()
-    return _save(fig, path)
+    wet = [r for r in rows if str(r.get("Pstar")) != "inf"]
+    return _against_I(wet, path, "beta", r"$\beta = -\sigma_{22}^{cap}/\sigma_{22}$", "o")
 
 
 def figure_mu0_vs_inverse_pstar(mu0, path, mu0_inf=None, beta=None, mohr_coulomb=None):

@@ -55,13 +55,10 @@ def read_assembly_series(path):
 def plot_compression(levels, path, title=None, dry=None):
     """Void ratio against log10 P*, all branches of the cycle (loading, unloading, sub-cycles,
     drying), with an optional dry comparison cycle (``dry`` = read_levels of a dry run).
-    Writes PNG and SVG."""
-    import matplotlib
+    Writes PNG and SVG; returns the PNG path."""
+    from .figures import _plt, _save
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(5, 4))
+    fig, ax = _plt().subplots(figsize=(5, 4))
     for phase, style in [("load", "o-"), ("unload", "s--"), ("unload_sub", "v:"),
                          ("reload", "^:"), ("dry", "x-"), ("unload_dry", "x--")]:
         sel = levels["phase"] == phase
@@ -74,28 +71,18 @@ def plot_compression(levels, path, title=None, dry=None):
     ax.legend()
     if title:
         ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    fig.savefig(Path(path).with_suffix(".svg"))
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_shear(series, path, title=None):
-    """Friction coefficient mu* and normal stress against shear strain."""
-    import matplotlib
+    """Friction coefficient mu* and normal stress against shear strain (PNG and SVG)."""
+    from .figures import _plt, _save
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(5, 4))
+    fig, ax = _plt().subplots(figsize=(5, 4))
     ax.plot(series["strain"], series["mu"], label=r"$\mu^* = \sigma_{12}/\sigma_{22}$")
     ax.plot(series["strain"], series["syy"], label=r"$\sigma_{22}/P$")
     ax.set_xlabel(r"shear strain $\dot\gamma t$")
     ax.legend()
     if title:
         ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)

@@ -76,13 +76,12 @@ def test_restart_split_on_other_rank_count_matches_unsplit_run(prep):
     _run(prep, "first", nrun=200, motion="still", restart_out="mid_restart", damping=0)
     got, g = _run(prep, "second", nprocs=2, restart_in="mid_restart", nrun=200, motion="still",
                   damping=0)
-    length = 6 * (4 / 1.47) ** (1 / 3) * 1.02
     pos = lambda a: np.column_stack([a["x"], a["y"], a["z"]])
-    assert np.abs(_min_image(pos(got) - pos(ref), length)).max() < 1e-10
+    assert np.abs(_min_image(pos(got) - pos(ref), PREP_BOX)).max() < 1e-10
     assert g[6:8].tolist() == gref[6:8].tolist()
     assert np.allclose(g[:6], gref[:6], rtol=1e-10, atol=1e-12)
     first, _ = _run(prep, "first", nrun=0, motion="still", damping=0)
-    assert np.abs(_min_image(pos(first) - pos(ref), length)).max() > 1e-4, "grains should move"
+    assert np.abs(_min_image(pos(first) - pos(ref), PREP_BOX)).max() > 1e-4, "grains should move"
 
 
 def test_bridges_survive_migration_across_ranks(prep):
@@ -160,44 +159,36 @@ def test_pbc_guard_makes_flips_exact_in_free_shear(prep):
     assert not np.allclose(unguarded[:6], tilted[:6], rtol=1e-6, atol=0)
 
 
+def _positions_after(prep, commands, coeff=None):
+    """Positions (by id) after reading the prepared packing and running `commands`."""
+    lmp = new_lammps()
+    lmp.command("comm_modify vel yes")
+    lmp.command(f"read_restart {prep / 'prep.restart'}")
+    if coeff:
+        lmp.command(f"pair_coeff * * {coeff}")
+    lmp.command("fix 1 all nve/sphere")
+    for c in commands:
+        lmp.command(c)
+    n = lmp.extract_setting("nlocal")
+    x = np.array(lmp.numpy.extract_atom("x"))[:n].copy()
+    ids = np.array(lmp.numpy.extract_atom("id"))[:n].copy()
+    lmp.close()
+    return x[np.argsort(ids)]
+
+
+PREP_BOX = 6 * (4 / 1.47) ** (1 / 3) * 1.02  # edge of the prepared cubic cell
+
+
 def test_runs_with_pre_no_continue_exactly(prep):
     """'run N pre no' reuses the neighbour list and the state slots: same as one long run."""
-    def final(commands):
-        lmp = new_lammps()
-        lmp.command("comm_modify vel yes")
-        lmp.command(f"read_restart {prep / 'prep.restart'}")
-        lmp.command("fix 1 all nve/sphere")
-        for c in commands:
-            lmp.command(c)
-        n = lmp.extract_setting("nlocal")
-        x = np.array(lmp.numpy.extract_atom("x"))[:n].copy()
-        ids = np.array(lmp.numpy.extract_atom("id"))[:n].copy()
-        lmp.close()
-        return x[np.argsort(ids)]
-
-    one = final(["run 300"])
-    split = final(["run 100", "run 100 pre no", "run 100 pre no post no"])
-    length = 6 * (4 / 1.47) ** (1 / 3) * 1.02
-    assert np.abs(_min_image(one - split, length)).max() < 1e-12
+    one = _positions_after(prep, ["run 300"])
+    split = _positions_after(prep, ["run 100", "run 100 pre no", "run 100 pre no post no"])
+    assert np.abs(_min_image(one - split, PREP_BOX)).max() < 1e-12
 
 
 def test_consecutive_runs_continue_exactly(prep):
     """Chunked runs (each with its setup and neighbour rebuild) equal one long undamped run."""
-    def final(commands):
-        lmp = new_lammps()
-        lmp.command("comm_modify vel yes")
-        lmp.command(f"read_restart {prep / 'prep.restart'}")
-        lmp.command("pair_coeff * * young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3")
-        lmp.command("fix 1 all nve/sphere")
-        for c in commands:
-            lmp.command(c)
-        n = lmp.extract_setting("nlocal")
-        x = np.array(lmp.numpy.extract_atom("x"))[:n].copy()
-        ids = np.array(lmp.numpy.extract_atom("id"))[:n].copy()
-        lmp.close()
-        return x[np.argsort(ids)]
-
-    one = final(["run 300"])
-    chunks = final(["run 100", "run 100 post no", "run 100"])
-    length = 6 * (4 / 1.47) ** (1 / 3) * 1.02
-    assert np.abs(_min_image(one - chunks, length)).max() < 1e-10
+    undamped = "young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3"
+    one = _positions_after(prep, ["run 300"], undamped)
+    chunks = _positions_after(prep, ["run 100", "run 100 post no", "run 100"], undamped)
+    assert np.abs(_min_image(one - chunks, PREP_BOX)).max() < 1e-10
