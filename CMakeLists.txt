@@ -73,6 +73,23 @@ target_compile_definitions(granularwetplugin PRIVATE
   $<TARGET_PROPERTY:LAMMPS::lammps,INTERFACE_COMPILE_DEFINITIONS>)
 target_link_libraries(granularwetplugin PRIVATE MPI::MPI_CXX)
 target_compile_options(granularwetplugin PRIVATE -Wall -Wextra -Wno-unused-parameter)
+# The values are unchanged (sqrt of a negative is NaN either way); only errno is no longer set,
+# which lets GCC inline sqrt as one instruction instead of guarding it with a libm call.
+target_compile_options(granularwetplugin PRIVATE -fno-math-errno)
+# The plugin is compiled where it runs, so by default it may use every instruction of this CPU
+# (AVX2/AVX-512, FMA): bench/throughput.py measured the dry kernel ~20 % faster than with the
+# generic x86-64 baseline of the LAMMPS wheel. Turn off for a plugin shared between machines.
+option(GRANULAR_WET_NATIVE "compile the plugin and the law tests with -march=native" ON)
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native GRANULAR_WET_HAVE_MARCH_NATIVE)
+set(GRANULAR_WET_ARCH_FLAGS "")
+if(GRANULAR_WET_NATIVE)
+  if(NOT GRANULAR_WET_HAVE_MARCH_NATIVE)
+    message(FATAL_ERROR "GRANULAR_WET_NATIVE=ON but the compiler rejects -march=native: configure with -DGRANULAR_WET_NATIVE=OFF")
+  endif()
+  set(GRANULAR_WET_ARCH_FLAGS -march=native)
+endif()
+target_compile_options(granularwetplugin PRIVATE ${GRANULAR_WET_ARCH_FLAGS})
 set_target_properties(granularwetplugin PROPERTIES
   PREFIX "" SUFFIX ".so"
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}"
@@ -86,7 +103,7 @@ foreach(t ${LAW_TESTS})
   get_filename_component(name "${t}" NAME_WE)
   add_executable(${name} "${t}")
   target_include_directories(${name} PRIVATE src-granular-wet tests/law)
-  target_compile_options(${name} PRIVATE -Wall -Wextra)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -fno-math-errno ${GRANULAR_WET_ARCH_FLAGS})
   add_test(NAME law.${name} COMMAND ${name})
 endforeach()
 

@@ -1,8 +1,17 @@
-"""Single-rank throughput of granular/wet against stock LAMMPS granular styles.
+"""Throughput of granular/wet against stock LAMMPS granular styles, and of its feature variants.
 
-Runs bench/throughput.in for each style on the same dense sheared fcc packing, in interleaved
-repeats (so machine noise hits every style alike), and prints particle-steps per second (median
-of the repeats) and the ratios to the stock styles measured in the same run.
+Runs bench/throughput.in for each style on the same dense sheared packing, in interleaved
+repeats (so that machine noise hits every style alike), and prints particle-steps per second
+(median of the repeats, with min and max) and the ratios to the stock styles measured in the
+same run. Packings: random ones written once by bench/packing.in into build/bench/ (default), or
+the fcc lattice of the deck (--packing fcc). Variants:
+  dry, wet, frictionless, undamped   granular/wet with features on or off
+  tally                              dry plus the stress tallies on every step
+  generic                            dry with the plugin built without -march=native
+                                     (build/generic, made by 'make bench')
+  granular, hertz                    pair granular (hertz/material + mindlin_rescale/force) and
+                                     gran/hertz/history with the same stiffness, friction, dt
+--ranks 1 2 adds the parallel efficiency t(1 rank) / (k t(k ranks)) of each style.
 """
 
 import argparse
@@ -12,68 +21,150 @@ import re
 import statistics
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-LMP = Path(sys.prefix) / "bin" / "lmp"
-STYLES = ["dry", "wet", "frictionless", "undamped", "granular", "hertz"]
+REPO = HERE.parent
+VENV = Path(sys.prefix)
+STYLES = ["dry", "wet", "frictionless", "undamped", "tally", "generic", "granular", "hertz"]
 LABELS = {
     "dry": "granular/wet dry (Hertz-Mindlin, damped)",
     "wet": "granular/wet wet (V = 1e-3 a^3, P* = 1)",
     "frictionless": "granular/wet dry, friction 0",
     "undamped": "granular/wet dry, damping 0",
+    "tally": "granular/wet dry + stress tallies every step",
+    "generic": "granular/wet dry, generic x86-64 build",
     "granular": "pair granular hertz/material + mindlin_rescale/force",
     "hertz": "gran/hertz/history",
 }
 
 
-def run(style, n, steps, warmup):
-    cmd = [str(LMP), "-in", str(HERE / "throughput.in"), "-log", "none", "-var", "style", style,
-           "-var", "n", str(n), "-var", "steps", str(steps), "-var", "warmup", str(warmup)]
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    out = subprocess.run(cmd, capture_output=True, text=True, env=env, check=True).stdout
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on 1 procs for (\d+) steps with (\d+) atoms", out)
-    t, nsteps, natoms = loops[-1]
-    neigh = re.findall(r"Ave neighs/atom = ([0-9.]+)", out)[-1]
-    return int(natoms) * int(nsteps) / float(t), float(neigh), int(natoms)
+def lammps_binary():
+    """The real lmp executable of the wheel (the .venv/bin/lmp launcher adds plugin paths)."""
+    import lammps
+
+    return Path(lammps.__file__).resolve().parent / "lmp"
+
+
+def plugin_dir(style):
+    return REPO / "build" / ("generic" if style == "generic" else "")
+
+
+def packing_file(natoms, out_dir):
+    """Random dense packing of natoms grains, made once with bench/packing.in."""
+    path = out_dir / f"packing_{natoms}.data"
+    if not path.exists():
+        out_dir.mkdir(parents=True, exist_ok=True)
+        print(f"  making the random packing of {natoms} grains ({path})", file=sys.stderr, flush=True)
+        cmd = [str(VENV / "bin" / "lmp"), "-in", str(HERE / "packing.in"), "-log", "none",
+               "-var", "N", str(natoms), "-var", "out", str(path)]
+        subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=out_dir)
+    return path
+
+
+def run(style, data, ranks, steps, warmup, n_fcc=10):
+    """One run; returns particle-steps/s of the timed run, neighbours/atom, natoms, z_c, z_d."""
+    deck_style = {"tally": "dry", "generic": "dry"}.get(style, style)
+    cmd = [str(lammps_binary()), "-in", str(HERE / "throughput.in"), "-log", "none",
+           "-var", "style", deck_style, "-var", "data", str(data), "-var", "n", str(n_fcc),
+           "-var", "steps", str(steps), "-var", "warmup", str(warmup),
+           "-var", "tally", "yes" if style == "tally" else "no"]
+    if ranks > 1:
+        cmd = [str(VENV / "bin" / "mpirun"), "-np", str(ranks)] + cmd
+    env = dict(os.environ, OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(plugin_dir(style)),
+               LD_LIBRARY_PATH=f"{VENV / 'lib'}:{os.environ.get('LD_LIBRARY_PATH', '')}")
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    if proc.returncode != 0:
+        tail = (proc.stdout + proc.stderr).strip().splitlines()[-5:]
+        raise RuntimeError(f"{style} on {ranks} rank(s) failed:\n  " + "\n  ".join(tail))
+    out = proc.stdout
+    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", out)
+    t, _, nsteps, natoms = loops[-1]
+    neigh = float(re.findall(r"Ave neighs/atom = ([0-9.]+)", out)[-1])
+    zc = zd = float("nan")
+    thermo = re.findall(r"^\s*\d+\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s*$", out, re.M)
+    if thermo and style not in ("granular", "hertz"):
+        zc, zd = map(float, thermo[-1])
+    return int(natoms) * int(nsteps) / float(t), neigh, int(natoms), zc, zd
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(prog="python bench/throughput.py", description=__doc__)
+    p = argparse.ArgumentParser(prog="python bench/throughput.py", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--packing", choices=["random", "fcc"], default="random")
+    p.add_argument("--natoms", type=int, nargs="+", default=[4000],
+                   help="grains of the random packings (default 4000); fcc uses --n")
     p.add_argument("--n", type=int, default=10, help="fcc cells per side (N = 4 n^3; default 10)")
     p.add_argument("--steps", type=int, default=2000, help="timed steps per run")
     p.add_argument("--warmup", type=int, default=300, help="untimed steps before")
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--ranks", type=int, nargs="+", default=[1])
     p.add_argument("--styles", nargs="+", default=STYLES, choices=STYLES)
+    p.add_argument("--data-dir", type=Path, default=REPO / "build" / "bench",
+                   help="where the random packings are cached")
     p.add_argument("--csv", type=Path, help="also write the table to this CSV file")
     a = p.parse_args(argv)
+    if "generic" in a.styles and not (plugin_dir("generic") / "granularwetplugin.so").exists():
+        p.error("style 'generic' needs build/generic/granularwetplugin.so: run 'make bench' "
+                "(or cmake -S . -B build/generic -DGRANULAR_WET_NATIVE=OFF)")
 
-    rates = {s: [] for s in a.styles}
-    info = {}
+    if a.packing == "fcc":
+        cases = [("fcc", "fcc")]
+    else:
+        cases = [(str(n), packing_file(n, a.data_dir)) for n in a.natoms]
+    rates, info = {}, {}
+    t0 = time.time()
+    total = a.repeats * len(cases) * len(a.ranks) * len(a.styles)
+    done = 0
     for r in range(a.repeats):
-        for s in a.styles:
-            rate, neigh, natoms = run(s, a.n, a.steps, a.warmup)
-            rates[s].append(rate)
-            info[s] = (neigh, natoms)
-            print(f"  repeat {r + 1}/{a.repeats} {s:13s} {rate / 1e6:6.2f} M particle-steps/s",
-                  file=sys.stderr, flush=True)
-    med = {s: statistics.median(v) for s, v in rates.items()}
+        for case, data in cases:
+            for k in a.ranks:
+                for s in a.styles:
+                    rate, neigh, natoms, zc, zd = run(s, data, k, a.steps, a.warmup, a.n)
+                    rates.setdefault((case, k, s), []).append(rate)
+                    info[(case, k, s)] = (neigh, natoms, zc, zd)
+                    done += 1
+                    eta = (time.time() - t0) / done * (total - done)
+                    print(f"  [{done}/{total}, ETA {eta:.0f} s] repeat {r + 1} N={natoms} "
+                          f"ranks={k} {s:12s} {rate / 1e6:6.2f} M particle-steps/s",
+                          file=sys.stderr, flush=True)
+
+    med = {key: statistics.median(v) for key, v in rates.items()}
     rows = []
-    print(f"\nN = {info[a.styles[0]][1]}, {a.steps} steps, 1 rank, median of {a.repeats}")
-    print(f"{'style':55s} {'M p-steps/s':>11s} {'min':>6s} {'max':>6s} {'neigh/atom':>10s}"
-          f" {'vs granular':>11s} {'vs hertz':>9s}")
-    for s in a.styles:
-        vs_g = med[s] / med["granular"] if "granular" in med else float("nan")
-        vs_h = med[s] / med["hertz"] if "hertz" in med else float("nan")
-        rows.append([s, LABELS[s], med[s], min(rates[s]), max(rates[s]), info[s][0], vs_g, vs_h])
-        print(f"{LABELS[s]:55s} {med[s] / 1e6:11.2f} {min(rates[s]) / 1e6:6.2f} "
-              f"{max(rates[s]) / 1e6:6.2f} {info[s][0]:10.1f} {vs_g:11.2f} {vs_h:9.2f}")
+    for case, _ in cases:
+        for k in a.ranks:
+            natoms = info[(case, k, a.styles[0])][1]
+            print(f"\nN = {natoms} ({a.packing}), {a.steps} steps, {k} rank(s), median of {a.repeats}")
+            print(f"{'style':48s} {'M p-steps/s':>11s} {'min':>6s} {'max':>6s} {'neigh':>6s} "
+                  f"{'z_c':>5s} {'z_d':>5s} {'vs dry':>6s} {'vs granular':>11s} {'vs hertz':>8s} "
+                  f"{'par.eff':>7s}")
+            for s in a.styles:
+                key = (case, k, s)
+                ref = lambda name: med.get((case, k, name), float("nan"))
+                one = med.get((case, 1, s))
+                eff = med[key] / (k * one) if one else float("nan")
+                neigh, _, zc, zd = info[key]
+                row = {"packing": a.packing, "natoms": natoms, "ranks": k, "style": s,
+                       "label": LABELS[s], "median_particle_steps_per_s": med[key],
+                       "min": min(rates[key]), "max": max(rates[key]), "repeats": a.repeats,
+                       "steps": a.steps, "neighbours_per_atom": neigh, "z_c": zc, "z_d": zd,
+                       "ratio_vs_dry": med[key] / ref("dry"),
+                       "ratio_vs_pair_granular": med[key] / ref("granular"),
+                       "ratio_vs_gran_hertz_history": med[key] / ref("hertz"),
+                       "parallel_efficiency": eff}
+                rows.append(row)
+                print(f"{LABELS[s]:48s} {med[key] / 1e6:11.2f} {row['min'] / 1e6:6.2f} "
+                      f"{row['max'] / 1e6:6.2f} {neigh:6.1f} {zc:5.2f} {zd:5.2f} "
+                      f"{row['ratio_vs_dry']:6.2f} {row['ratio_vs_pair_granular']:11.2f} "
+                      f"{row['ratio_vs_gran_hertz_history']:8.2f} {eff:7.2f}")
     if a.csv:
+        a.csv.parent.mkdir(parents=True, exist_ok=True)
         with open(a.csv, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["style", "label", "median_particle_steps_per_s", "min", "max",
-                        "neighbours_per_atom", "ratio_vs_pair_granular", "ratio_vs_gran_hertz_history"])
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
             w.writerows(rows)
+        print(f"\nwrote {a.csv}")
 
 
 if __name__ == "__main__":

@@ -264,12 +264,17 @@ int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
   return m;
 }
 
+// Version of the per-atom restart record. 2: the pair state keeps K_N (not F_N^e) for the
+// Elata-Berryman rescale. Files of another version are refused, never reinterpreted.
+static constexpr int restart_format = 2;
+
 int FixGranularWetState::pack_restart(int i, double *buf)
 {
   // first value is the count of values LAMMPS skips over for this fix
-  const int m = pack_partners(npartner[i], partner[i], record[i], buf + 1);
-  buf[0] = m + 1;
-  return m + 1;
+  buf[1] = restart_format;
+  const int m = pack_partners(npartner[i], partner[i], record[i], buf + 2);
+  buf[0] = m + 2;
+  return m + 2;
 }
 
 void FixGranularWetState::unpack_restart(int nlocal, int nth)
@@ -278,8 +283,15 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
   int m = 0;
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
   const int size = static_cast<int>(extra[nlocal][m++]);
+  const double format = extra[nlocal][m++];
   const int n = static_cast<int>(extra[nlocal][m++]);
-  if (n < 0 || n > maxpartner || size != 2 + n * (1 + record_doubles))
+  if (format != restart_format || size != 3 + n * (1 + record_doubles))
+    error->one(FLERR,
+               "Restart file holds granular/wet pair states in another format than version {} "
+               "of this build (written by an older version, or corrupt): start from a data file "
+               "or rerun with the version that wrote it",
+               restart_format);
+  if (n < 0 || n > maxpartner)
     error->one(FLERR,
                "Restart file holds {} granular/wet partners for atom {} (max_partners {}): "
                "file is corrupt or max_partners was lowered",
@@ -294,12 +306,12 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
 
 int FixGranularWetState::size_restart(int i)
 {
-  return 2 + npartner[i] * (1 + record_doubles);
+  return 3 + npartner[i] * (1 + record_doubles);
 }
 
 int FixGranularWetState::maxsize_restart()
 {
-  return 2 + maxpartner * (1 + record_doubles);
+  return 3 + maxpartner * (1 + record_doubles);
 }
 
 /* ----------------------------------------------------------------------

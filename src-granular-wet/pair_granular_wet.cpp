@@ -483,8 +483,14 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
       const double gap = r - radsum;
       const Vec3 n{-delx * rinv, -dely * rinv, -delz * rinv};
 
-      PairState s;
-      if constexpr (F::stateful) s = slot[jj];
+      // Advancing steps update the stored record in place; setup forces work on a copy.
+      PairState scratch;
+      PairState *sp = &scratch;
+      if constexpr (F::stateful) {
+        if (advance) sp = &slot[jj];
+        else scratch = slot[jj];
+      }
+      PairState &s = *sp;
       const Category category = classify<F>(p, gap, s);
       if constexpr (TALLY)
         if (gap > 0.0 && gap <= p.rupture_distance)
@@ -494,11 +500,14 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
           if (advance && !s.empty()) {
             if (!lifetime_sinks.empty())
               report_endings(s, PairState{}, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
-            separate(slot[jj]);
+            separate(s);
           }
         continue;
       }
 
+      PairState before;
+      if constexpr (F::stateful)
+        if (advance && !lifetime_sinks.empty()) before = s;
       PairForce pf;
       if (category == Category::Contact) {
         ContactInput in;
@@ -514,16 +523,14 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
         if constexpr (F::damped) in.reduced_mass = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
         in.dt = dt;
         in.time = time;
+        in.inverse_distance = rinv;
         pf = contact<F>(p, in, s);
       } else {
         pf = bridge<F>(p, BridgeInput{gap, radi, radius[j], time}, s);
       }
       if constexpr (F::stateful)
-        if (advance) {
-          if (!lifetime_sinks.empty() && slot[jj].contact != s.contact)
-            report_endings(slot[jj], s, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
-          slot[jj] = s;
-        }
+        if (advance && !lifetime_sinks.empty() && before.contact != s.contact)
+          report_endings(before, s, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
 
       const double fn = pf.normal();
       const Vec3 fij = fn * n + pf.tangential;

@@ -58,6 +58,7 @@ struct ContactInput {
   Vec3 omega_i, omega_j;
   double dt;               // 0 = evaluate without advancing the state
   double time;             // for contact and bridge birth times
+  double inverse_distance = 0.0;    // 1/|x_j - x_i| when the caller has it; 0 = compute it
 };
 
 // What the adapter needs of a bridge between separated grains.
@@ -85,7 +86,9 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
 {
   PairForce out;
   out.category = Category::Contact;
-  const double Rstar = effective_radius(in.radius_i, in.radius_j);
+  // One division serves R* = R_i R_j / (R_i + R_j) and the lever arms.
+  const double inverse_radius_sum = 1.0 / (in.radius_i + in.radius_j);
+  const double Rstar = in.radius_i * in.radius_j * inverse_radius_sum;
   const double overlap = -in.gap;
   const HertzResult hertz = elastic_normal_force(p.effective_modulus, Rstar, overlap);
   out.elastic = hertz.force;
@@ -94,21 +97,22 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
     // Lever arms split the centre distance r in the ratio of the radii (l_i + l_j = r), so a
     // rigid rotation of the pair has zero sliding velocity and the pair torques balance the
     // moment of the tangential forces exactly (angular momentum is conserved).
-    const double scale = 1.0 + in.gap / (in.radius_i + in.radius_j);
+    const double r = in.radius_i + in.radius_j + in.gap;
+    const double scale = r * inverse_radius_sum;
     out.lever_i = scale * in.radius_i;
     out.lever_j = scale * in.radius_j;
     const Vec3 lever = out.lever_i * in.omega_i + out.lever_j * in.omega_j;
     const Vec3 vc = in.relative_velocity + cross(lever, in.n);
     const Vec3 vt = vc - dot(vc, in.n) * in.n;
     // the pair axis turns at n x dn/dt = -(n x (v_i - v_j)) / r, and spins about n
-    const double r = in.radius_i + in.radius_j + in.gap;
+    const double inverse_distance = in.inverse_distance > 0.0 ? in.inverse_distance : 1.0 / r;
     const Vec3 rotation = (0.5 * dot(in.omega_i + in.omega_j, in.n)) * in.n -
-        (1.0 / r) * cross(in.n, in.relative_velocity);
-    const double previous = s.contact != 0.0 ? s.elastic_normal_force : hertz.force;
+        inverse_distance * cross(in.n, in.relative_velocity);
+    const double previous = s.contact != 0.0 ? s.normal_stiffness : hertz.stiffness;
     const Vec3 stored = s.contact != 0.0 ? s.tangential_force : Vec3{};
     const TangentialResult t =
-        tangential_force(stored, in.n, vt, rotation, in.dt, p.stiffness_ratio * hertz.stiffness,
-                         hertz.force, previous, p.friction);
+        tangential_force(stored, in.n, vt, rotation, in.dt, p.stiffness_ratio, hertz.stiffness,
+                         previous, hertz.force, p.friction);
     out.tangential = t.force;
     out.sliding = t.sliding;
     s.tangential_force = t.force;
@@ -133,7 +137,7 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
     s.contact = 1.0;
     s.contact_birth = in.time;
   }
-  s.elastic_normal_force = hertz.force;
+  s.normal_stiffness = hertz.stiffness;
   return out;
 }
 
@@ -155,7 +159,7 @@ inline PairForce bridge(const PairParams &p, const BridgeInput &in, PairState &s
     }
   }
   s.tangential_force = Vec3{};
-  s.elastic_normal_force = 0.0;
+  s.normal_stiffness = 0.0;
   s.contact = 0.0;
   s.contact_birth = 0.0;
   return out;

@@ -6,7 +6,9 @@
 //     then project onto the current tangent plane and restore its magnitude (objectivity: a
 //     rigidly rotating pair keeps its force, and the force turns with it);
 //  2. if the elastic normal force decreased, scale by (F_new/F_old)^(1/3) (Elata & Berryman
-//     1996) so that no elastic energy is created in a load-unload cycle;
+//     1996) so that no elastic energy is created in a load-unload cycle. For one pair (fixed E*,
+//     R*) F_N^e ~ overlap^(3/2) and K_N ~ overlap^(1/2), so (F_new/F_old)^(1/3) = K_new/K_old:
+//     the state keeps K_N and the rescale costs one division instead of a cube root;
 //  3. add -K_T v_t dt, v_t the tangential velocity of i's contact point relative to j's;
 //  4. Coulomb: |F_T| <= mu F_N^e with the ELASTIC normal force only (capillarity not included).
 // dt = 0 evaluates the current force without advancing it (used for setup forces).
@@ -14,6 +16,7 @@
 
 #include "vec3.h"
 
+#include <cfloat>
 #include <cmath>
 
 namespace granular_wet {
@@ -28,7 +31,9 @@ inline Vec3 turn_with_pair(Vec3 f, Vec3 n, Vec3 theta)
   Vec3 g = f + tf + 0.5 * cross(theta, tf);
   g = g - dot(g, n) * n;
   const double after = dot(g, g);
-  if (after == 0.0) return Vec3{};
+  // a force (almost) along n has no tangential part left: what remains of it is rounding
+  // noise, which must not be blown up to the old magnitude
+  if (after <= 1e-20 * before) return Vec3{};
   return std::sqrt(before / after) * g;
 }
 
@@ -38,11 +43,16 @@ inline Vec3 turn_with_pair(Vec3 f, Vec3 n, double spin_angle)
   return turn_with_pair(f, n, spin_angle * n);
 }
 
-// Step 2.
-inline double elata_berryman_factor(double elastic_force_new, double elastic_force_old)
+// Step 2, from the normal stiffnesses K_N (not the forces) of the same pair at the two steps:
+// K_new / max(K_old, K_new), which is 1 on loading. Written without a branch because loading
+// and unloading alternate at random in a packing (a mispredicted branch costs more than the
+// division); the DBL_MIN floor makes a pair at exactly zero overlap twice give 0, not 0/0.
+inline double elata_berryman_factor(double normal_stiffness_new, double normal_stiffness_old)
 {
-  if (elastic_force_new >= elastic_force_old || elastic_force_old <= 0.0) return 1.0;
-  return std::cbrt(elastic_force_new / elastic_force_old);
+  double larger = normal_stiffness_old > normal_stiffness_new ? normal_stiffness_old
+                                                               : normal_stiffness_new;
+  larger = larger > DBL_MIN ? larger : DBL_MIN;    // (std::fmax is a libm call, not maxsd)
+  return normal_stiffness_new / larger;
 }
 
 // Step 4: returns the force clipped to the Coulomb cone; *sliding tells whether it was.
@@ -64,15 +74,16 @@ struct TangentialResult {
   bool sliding;    // the Coulomb bound was active
 };
 
-// rotation_rate: the pair's angular velocity, n x dn/dt + spin n.
+// rotation_rate: the pair's angular velocity, n x dn/dt + spin n. The tangential stiffness is
+// K_T = stiffness_ratio * K_N (new).
 inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_velocity,
-                                         Vec3 rotation_rate, double dt, double stiffness,
-                                         double elastic_force_new, double elastic_force_old,
-                                         double friction)
+                                         Vec3 rotation_rate, double dt, double stiffness_ratio,
+                                         double normal_stiffness_new, double normal_stiffness_old,
+                                         double elastic_force_new, double friction)
 {
   Vec3 f = turn_with_pair(stored, n, dt * rotation_rate);
-  f = elata_berryman_factor(elastic_force_new, elastic_force_old) * f;
-  f = f - (stiffness * dt) * tangential_velocity;
+  f = elata_berryman_factor(normal_stiffness_new, normal_stiffness_old) * f;
+  f = f - (stiffness_ratio * normal_stiffness_new * dt) * tangential_velocity;
   TangentialResult r;
   r.force = coulomb_limit(f, friction, elastic_force_new, &r.sliding);
   return r;
@@ -80,12 +91,12 @@ inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_ve
 
 // Variant for a pair whose normal does not turn: spin_rate about n only.
 inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_velocity,
-                                         double spin_rate, double dt, double stiffness,
-                                         double elastic_force_new, double elastic_force_old,
-                                         double friction)
+                                         double spin_rate, double dt, double stiffness_ratio,
+                                         double normal_stiffness_new, double normal_stiffness_old,
+                                         double elastic_force_new, double friction)
 {
-  return tangential_force(stored, n, tangential_velocity, spin_rate * n, dt, stiffness,
-                          elastic_force_new, elastic_force_old, friction);
+  return tangential_force(stored, n, tangential_velocity, spin_rate * n, dt, stiffness_ratio,
+                          normal_stiffness_new, normal_stiffness_old, elastic_force_new, friction);
 }
 
 }    // namespace granular_wet

@@ -14,7 +14,7 @@ namespace granular_wet {
 
 struct PairState {
   Vec3 tangential_force;            // elastic tangential force on i, in the current tangent plane
-  double elastic_normal_force = 0;  // last F_N^e, for the Elata-Berryman rescale
+  double normal_stiffness = 0;      // last K_N, for the Elata-Berryman rescale (mindlin.h)
   double bridge = 0;                // exactly 0 or 1: a capillary bridge exists
   double contact = 0;               // exactly 0 or 1: the grains touched at the last update
   double bridge_birth = 0;          // time at which the bridge formed

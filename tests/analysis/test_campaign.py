@@ -83,7 +83,10 @@ def test_interrupt_and_resume_runs_each_case_once(sweep):
     spec, log, env = sweep
     env["STUB_SLEEP"] = "1.0"
     cmd = [sys.executable, "-m", "granular_wet", "campaign", "run", str(spec)]
-    p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    # a shell that starts pytest in the background ignores SIGINT, and the child would inherit
+    # that: restore the default so that Python turns the signal into KeyboardInterrupt
+    p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     t0 = time.time()
     while len(_starts(log)) < 3 and time.time() - t0 < 30:   # assemblies done, shears started
         time.sleep(0.1)

@@ -32,7 +32,7 @@ bool same_state(const PairState &a, const PairState &b)
   return a.tangential_force.x == b.tangential_force.x &&
          a.tangential_force.y == b.tangential_force.y &&
          a.tangential_force.z == b.tangential_force.z &&
-         a.elastic_normal_force == b.elastic_normal_force && a.bridge == b.bridge &&
+         a.normal_stiffness == b.normal_stiffness && a.bridge == b.bridge &&
          a.contact == b.contact && a.bridge_birth == b.bridge_birth &&
          a.contact_birth == b.contact_birth;
 }
@@ -116,7 +116,7 @@ int main()
     f = step(-d, {0.3, 0.0, 0.0});
     CHECK(s.bridge_birth == t_touch && s.contact_birth == t_touch);    // births are not reset
     CHECK(std::fabs(s.tangential_force.x) > 0.0);
-    CHECK(s.elastic_normal_force > 0.0);
+    CHECK(s.normal_stiffness > 0.0);
 
     // 3. pull apart: the bridge holds at gaps up to D0 with the paper law, contact part reset
     for (double g : {1e-6, 0.02, 0.0999, D0}) {
@@ -130,7 +130,7 @@ int main()
       CHECK(s.bridge_birth == t_touch);
       CHECK(s.tangential_force.x == 0.0 && s.tangential_force.y == 0.0 &&
             s.tangential_force.z == 0.0);
-      CHECK(s.elastic_normal_force == 0.0);
+      CHECK(s.normal_stiffness == 0.0);
     }
     // 4. beyond D0: broken and cleared
     f = step(D0 * 1.001, {0, 0, -1.0});

@@ -112,7 +112,7 @@ int main()
     CHECK(flag_ok);
     CHECK(us > 100 * v * dt && us < 500 * v * dt);    // the run covers both regimes
     CHECK_NEAR(norm(s.tangential_force), mu * Fe, 1e-12, 0.0);
-    CHECK_NEAR(s.elastic_normal_force, Fe, 1e-13, 0.0);
+    CHECK_NEAR(s.normal_stiffness, hertz_stiffness(d), 1e-13, 0.0);
   }
 
   // --- wet pair: the Coulomb bound uses the ELASTIC normal force, not elastic - capillary ------
@@ -178,9 +178,15 @@ int main()
   {
     CHECK(elata_berryman_factor(8.0, 1.0) == 1.0);
     CHECK(elata_berryman_factor(1.0, 1.0) == 1.0);
-    CHECK_NEAR(elata_berryman_factor(1.0, 8.0), 0.5, 1e-15, 0.0);
+    CHECK_NEAR(elata_berryman_factor(1.0, 8.0), 0.125, 1e-15, 0.0);
     CHECK_NEAR(elata_berryman_factor(0.0, 8.0), 0.0, 0.0, 1e-300);
     CHECK(elata_berryman_factor(1.0, 0.0) == 1.0);
+    // the stiffness ratio is the cube root of the Hertz force ratio of the same pair
+    for (double ratio_of_overlaps : {0.999, 0.7, 0.25, 1e-3}) {
+      const double d_old = 1e-3, d_new = ratio_of_overlaps * d_old;
+      CHECK_NEAR(elata_berryman_factor(hertz_stiffness(d_new), hertz_stiffness(d_old)),
+                 std::cbrt(hertz_force(d_new) / hertz_force(d_old)), 1e-14, 0.0);
+    }
 
     const PairParams p = params();
     const double d1 = 1e-3, d2 = 0.5e-3, KT1 = ratio * hertz_stiffness(d1);
@@ -286,8 +292,8 @@ int main()
       for (int k = 1; k <= nsteps; ++k) {
         const double dk = dstart + (dend - dstart) * k / nsteps;
         const Vec3 before = f;
-        f = tangential_force(f, n, v, 0.0, 1.0 / nsteps, ratio * hertz_stiffness(dk),
-                             hertz_force(dk), hertz_force(dk), mu)
+        f = tangential_force(f, n, v, 0.0, 1.0 / nsteps, ratio, hertz_stiffness(dk),
+                             hertz_stiffness(dk), hertz_force(dk), mu)
                 .force;
         W += dot(0.5 * (before + f), (1.0 / nsteps) * v);
       }

@@ -64,6 +64,8 @@ double hertz_force(double Rstar, double d)
   return (4.0 / 3.0) * Estar * std::sqrt(Rstar) * std::pow(d, 1.5);
 }
 
+double hertz_stiffness(double Rstar, double d) { return 2.0 * Estar * std::sqrt(Rstar * d); }
+
 }    // namespace
 
 int main()
@@ -90,7 +92,7 @@ int main()
                       {-0.7, 0.3, 1.2}, 1e-4, 2.0};
       PairState s;
       s.tangential_force = 0.2 * mu * Fe * t + 1e-3 * Fe * n0;    // slightly off-plane
-      s.elastic_normal_force = 1.2 * Fe;                           // unloading: EB active
+      s.normal_stiffness = 1.2 * hertz_stiffness(Ri * Rj / (Ri + Rj), d);    // unloading: EB on
       s.contact = 1;
       s.bridge = 1;
       PairState sr = s;
@@ -125,7 +127,7 @@ int main()
     const Vec3 f0 = 0.5 * mu * Fe * t;
     PairState s;
     s.tangential_force = f0;
-    s.elastic_normal_force = Fe;
+    s.normal_stiffness = hertz_stiffness(0.25, d);
     s.contact = 1;
     PairForce f;
     for (int k = 0; k < 1000; ++k) {
@@ -139,7 +141,7 @@ int main()
     // w = 0 leaves the force where it is
     PairState s0;
     s0.tangential_force = f0;
-    s0.elastic_normal_force = Fe;
+    s0.normal_stiffness = hertz_stiffness(0.25, d);
     s0.contact = 1;
     f = contact<Full>(p, ContactInput{n0, -d, R, R, 0.1, {}, {}, {}, dt, 0.0}, s0);
     check_vec(f.tangential, f0, 1e-15 * Fe);
@@ -160,7 +162,7 @@ int main()
       const double Rstar = Ri * Rj / (Ri + Rj);
       const double Fe = hertz_force(Rstar, d);
       PairState s;
-      s.elastic_normal_force = Fe;
+      s.normal_stiffness = hertz_stiffness(Rstar, d);
       s.contact = 1;
       PairForce f;
       const int steps = 1000;    // 0.1 rad
@@ -203,7 +205,7 @@ int main()
     const Vec3 f0 = 0.6 * mu * Fe * unit(cross(n0, {1.0, 0.3, 0.0}));
     PairState s;
     s.tangential_force = f0;
-    s.elastic_normal_force = Fe;
+    s.normal_stiffness = hertz_stiffness(Ri * Rj / (Ri + Rj), d);
     s.contact = 1;
     s.bridge = 1;
     PairForce f;

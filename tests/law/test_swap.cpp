@@ -43,7 +43,7 @@ void check_same_state(const PairState &a, const PairState &b, double atol)
   CHECK_NEAR(a.tangential_force.x, b.tangential_force.x, 0.0, atol);
   CHECK_NEAR(a.tangential_force.y, b.tangential_force.y, 0.0, atol);
   CHECK_NEAR(a.tangential_force.z, b.tangential_force.z, 0.0, atol);
-  CHECK_NEAR(a.elastic_normal_force, b.elastic_normal_force, 1e-14, 0.0);
+  CHECK_NEAR(a.normal_stiffness, b.normal_stiffness, 1e-14, 0.0);
   CHECK(a.bridge == b.bridge && a.contact == b.contact);
   CHECK(a.bridge_birth == b.bridge_birth && a.contact_birth == b.contact_birth);
 }
@@ -58,8 +58,7 @@ template <class F> void swap_symmetry(double speed)
                   {-0.5, 2.0, 1.5}, 2e-4, 5.0};
   PairState sij;
   sij.tangential_force = 0.3 * t;
-  sij.elastic_normal_force = 1.3 * (4.0 / 3.0) * 2.0e5 * std::sqrt(Ri * Rj / (Ri + Rj)) *
-                             std::pow(d, 1.5);
+  sij.normal_stiffness = 1.3 * 2.0 * 2.0e5 * std::sqrt(Ri * Rj / (Ri + Rj) * d);    // unloading
   sij.contact = 1;
   sij.bridge = 1;
   sij.bridge_birth = 1.0;
@@ -104,7 +103,7 @@ int main()
   {
     PairState s;
     s.tangential_force = {1.5, -2.5, 3.5};
-    s.elastic_normal_force = 4.5;
+    s.normal_stiffness = 4.5;
     s.bridge = 1;
     s.contact = 1;
     s.bridge_birth = 6.5;
@@ -112,7 +111,7 @@ int main()
     const PairState w = swapped(s);
     CHECK(w.tangential_force.x == -1.5 && w.tangential_force.y == 2.5 &&
           w.tangential_force.z == -3.5);
-    CHECK(w.elastic_normal_force == 4.5 && w.bridge == 1 && w.contact == 1);
+    CHECK(w.normal_stiffness == 4.5 && w.bridge == 1 && w.contact == 1);
     CHECK(w.bridge_birth == 6.5 && w.contact_birth == 7.5);
     check_same_state(swapped_by_factors(s), w, 0.0);
     check_same_state(swapped(w), s, 0.0);    // an involution
