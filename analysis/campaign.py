@@ -23,6 +23,9 @@ Every run gets its own folder named from its parameters. A run that finished wri
 ``done.json`` (parameters, wall time, return code, versions, git commit); ``run`` skips those,
 so an interrupted campaign resumes where it stopped and never repeats a finished run. A run
 that failed writes ``failed.json`` and is retried on the next ``run``.
+
+Environment: ``GRANULAR_WET_LMP`` runs another LAMMPS executable (an in-tree build),
+``GRANULAR_WET_INPUTS`` takes the decks from another folder (a frozen copy for a long campaign).
 """
 
 import itertools
@@ -130,10 +133,13 @@ def _versions():
 def command_for(run, settings, lmp=None):
     # GRANULAR_WET_LMP: another LAMMPS executable (an in-tree build, or a stub in tests)
     lmp = lmp or os.environ.get("GRANULAR_WET_LMP") or str(Path(sys.prefix) / "bin" / "lmp")
+    # GRANULAR_WET_INPUTS: a frozen copy of the decks, so that editing inputs/ cannot change a
+    # long campaign under way (LAMMPS rereads a deck at every 'jump SELF')
+    inputs = Path(os.environ.get("GRANULAR_WET_INPUTS") or INPUTS)
     cmd = []
     if int(settings["nprocs"]) > 1:
         cmd += [str(Path(sys.prefix) / "bin" / "mpirun"), "-np", str(settings["nprocs"])]
-    cmd += [lmp, "-in", str(INPUTS / run.deck), "-log", "log.lammps", "-var", "inputs", str(INPUTS),
+    cmd += [lmp, "-in", str(inputs / run.deck), "-log", "log.lammps", "-var", "inputs", str(inputs),
             "-var", "out", "state"]
     if run.restart_in:
         cmd += ["-var", "in", run.restart_in]

@@ -67,7 +67,8 @@ def run(style, data, ranks, steps, warmup, n_fcc=10):
     """One run; returns particle-steps/s of the timed run, neighbours/atom, natoms, z_c, z_d."""
     deck_style = {"tally": "dry", "generic": "dry"}.get(style, style)
     cmd = [str(lammps_binary()), "-in", str(HERE / "throughput.in"), "-log", "none",
-           "-var", "style", deck_style, "-var", "data", str(data), "-var", "n", str(n_fcc),
+           "-var", "style", deck_style, "-var", "packing", "fcc" if data == "fcc" else "data",
+           "-var", "data", str(data), "-var", "n", str(n_fcc),
            "-var", "steps", str(steps), "-var", "warmup", str(warmup),
            "-var", "tally", "yes" if style == "tally" else "no"]
     if ranks > 1:
