@@ -1,5 +1,6 @@
 # GRANULAR-WET top-level targets. Everything lives in .venv (Python, LAMMPS, MPICH) and build/.
 SHELL := /bin/bash
+.SHELLFLAGS := -o pipefail -c
 VENV    := .venv
 PY      := $(VENV)/bin/python
 STAMP   := $(VENV)/.requirements-installed
@@ -7,7 +8,7 @@ PLUGIN  := build/granularwetplugin.so
 JOBS    ?= 2
 PYTEST_ARGS ?=
 
-.PHONY: build venv test test-law test-lammps demo clean distclean
+.PHONY: build venv test test-law test-lammps demo bench bench-quick clean distclean
 
 build: $(PLUGIN)
 
@@ -40,6 +41,29 @@ test-lammps: build
 
 demo: build
 	$(PY) -m granular_wet.demo --out build/demo
+
+# Benchmarks (issue 5; about 45 min on 2 cores): tables go to results/bench/, figures to
+# docs/figures/, the Pareto runs to runs/pareto (resumable). See docs/benchmarks.md.
+GENERIC := build/generic/granularwetplugin.so
+$(GENERIC): build/CMakeCache.txt $(wildcard src-granular-wet/*.h src-granular-wet/*.cpp src-granular-wet/law/*.h)
+	cmake -S . -B build/generic -DCMAKE_BUILD_TYPE=Release -DGRANULAR_WET_NATIVE=OFF -DGRANULAR_WET_VENV=$(abspath $(VENV)) > build/generic.log 2>&1 || (cat build/generic.log; exit 1)
+	cmake --build build/generic --target granularwetplugin -j $(JOBS)
+	@touch $@
+
+BENCH_OUT := results/bench
+bench: build $(GENERIC)
+	@mkdir -p $(BENCH_OUT)
+	$(PY) bench/throughput.py --natoms 4000 32000 --ranks 1 2 --repeats 3 --steps 1000 --csv $(BENCH_OUT)/throughput.csv | tee $(BENCH_OUT)/throughput.txt
+	$(PY) bench/throughput.py --packing fcc --repeats 3 --steps 1000 --csv $(BENCH_OUT)/throughput_fcc.csv | tee $(BENCH_OUT)/throughput_fcc.txt
+	$(PY) bench/collision.py --csv $(BENCH_OUT)/collision.csv | tee $(BENCH_OUT)/collision.txt
+	$(PY) -m granular_wet campaign run bench/pareto.toml
+	$(PY) bench/pareto.py runs/pareto --csv $(BENCH_OUT)/pareto.csv --figure docs/figures/bench_pareto | tee $(BENCH_OUT)/pareto.txt
+	$(PY) bench/scaling.py --csv $(BENCH_OUT)/scaling.csv --figure docs/figures/bench_scaling | tee $(BENCH_OUT)/scaling.txt
+
+# a few minutes: every benchmark script once on small inputs (what the test suite also checks)
+bench-quick: build $(GENERIC)
+	$(PY) bench/throughput.py --natoms 500 --steps 100 --warmup 20 --repeats 1
+	$(PY) bench/collision.py --fractions 0.05 0.02
 
 clean:
 	rm -rf build build.log

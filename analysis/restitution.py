@@ -13,8 +13,13 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 
-def restitution(zeta, t_max=100.0):
-    """Restitution coefficient for damping ratio ``zeta`` (0 if the grains never separate)."""
+def collision(zeta, t_max=100.0):
+    """A head-on collision in units m* = K = impact speed = 1 (F = K d^(3/2)).
+
+    Returns a dict: e (restitution, 0 if the grains never separate), peak_overlap and
+    duration (of the contact). Physical values: overlap x L and time x L / v with
+    L = (m* v^2 / K)^(2/5), K = (4/3) E* sqrt(R*).
+    """
 
     def rhs(t, y):
         d, v = y
@@ -24,12 +29,23 @@ def restitution(zeta, t_max=100.0):
     def separated(t, y):
         return y[0]
 
+    def deepest(t, y):
+        return y[1]
+
     separated.terminal, separated.direction = True, -1
-    sol = solve_ivp(rhs, [1e-9, t_max], [0.0, 1.0], events=separated, rtol=1e-10, atol=1e-12,
-                    max_step=0.01)
+    deepest.direction = -1
+    sol = solve_ivp(rhs, [1e-9, t_max], [0.0, 1.0], events=[separated, deepest], rtol=1e-11,
+                    atol=1e-13, max_step=0.01)
+    peak = float(sol.y_events[1][0][0]) if len(sol.t_events[1]) else float(np.max(sol.y[0]))
     if len(sol.t_events[0]) == 0:
-        return 0.0
-    return float(-sol.y_events[0][0][1])
+        return {"e": 0.0, "peak_overlap": peak, "duration": math.inf}
+    return {"e": float(-sol.y_events[0][0][1]), "peak_overlap": peak,
+            "duration": float(sol.t_events[0][0])}
+
+
+def restitution(zeta, t_max=100.0):
+    """Restitution coefficient for damping ratio ``zeta`` (0 if the grains never separate)."""
+    return collision(zeta, t_max)["e"]
 
 
 def main(argv=None):

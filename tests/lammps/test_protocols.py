@@ -149,3 +149,29 @@ def test_si_variant_is_the_same_dimensionless_run(tmp_path):
     assert np.allclose(si[:, 1:5], lj[:, 1:5], rtol=1e-9)           # phi, z_c, z_d, clusters
     assert np.allclose(si[:, 5:7], lj[:, 5:7], rtol=1e-3, atol=1e-9)  # force/torque ratios
     assert np.allclose(si[:, 7] / (F0 * a), lj[:, 7], rtol=1e-3)    # kinetic energy
+
+
+@pytest.mark.parametrize("pstar", ["0.436", "1e-3", "inf"])
+def test_parameters_for_non_integer_and_infinite_pstar(tmp_path, pstar):
+    """The parameter include must accept P* such as 0.436 (a LAMMPS 'if' on x0.436 fails)."""
+    deck = tmp_path / "p.in"
+    deck.write_text(f"include {INPUTS / 'granular_wet_params.include'}\n"
+                    "print \"PARAMS wet ${wet} Gamma $(v_Gamma:%.12g) F0 $(v_F0:%.12g)\"\n")
+    r = run_lmp(deck, {"Pstar": pstar}, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout[-2000:]
+    f = _fields(r.stdout, "PARAMS")
+    if pstar == "inf":
+        assert f["wet"] == "no" and float(f["Gamma"]) == 0.0
+    else:
+        assert f["wet"] == "yes"
+        assert float(f["Gamma"]) == pytest.approx(1.0 / (np.pi * float(pstar)), rel=1e-10)
+        assert float(f["F0"]) == pytest.approx(1.0 / float(pstar), rel=1e-10)    # F0 / (a^2 P)
+
+
+def test_shear_takes_a_numeric_skin(assembled, tmp_path):
+    d, _ = assembled
+    r = _deck("shear.in", d, **{"in": "asm.restart", "out": "skin", "I": 0.3, "strain": 0.02,
+                                "chunkstrain": 0.02, "skin": 0.15, "every": 10})
+    assert r.returncode == 0, r.stdout[-2000:]
+    # largest diameter 1 + rupture distance D0 = 0.1 + skin
+    assert "master list distance cutoff = 1.25" in r.stdout

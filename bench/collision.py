@@ -1,0 +1,87 @@
+"""Time-step error of a two-grain collision: restitution and peak overlap against the exact
+solution of the contact law (granular_wet.restitution.collision), for a list of time steps given
+as fractions of the duration t_coll of the UNDAMPED collision at that impact speed (damping makes
+contacts last longer, not the elastic time scale shorter), undamped and at the default damping.
+
+Also gives each dt in the convention of the protocol decks, dtfrac = dt / t_c with
+t_c = pi sqrt(m* / K_N) at the peak force of the collision (inputs/granular_wet_params.include).
+"""
+
+import argparse
+import csv
+import math
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from granular_wet.restitution import collision
+
+HERE = Path(__file__).resolve().parent
+LMP = Path(sys.prefix) / "bin" / "lmp"
+
+
+def simulate(E, zeta, v, dt, nsteps):
+    cmd = [str(LMP), "-in", str(HERE / "collision.in"), "-log", "none", "-var", "E", repr(E),
+           "-var", "zeta", repr(zeta), "-var", "v", repr(v), "-var", "dt", repr(dt),
+           "-var", "nsteps", str(nsteps)]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s*$", out, re.M)
+    data = np.array([[float(x) for x in r] for r in rows])
+    return data[:, 1], data[:, 2]    # gap, approach speed per step
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python bench/collision.py", description=__doc__)
+    p.add_argument("--kappa", type=float, default=8400.0, help="Etilde = kappa^1.5 (lj units)")
+    p.add_argument("--v", type=float, default=0.1, help="impact speed (a sqrt(P/rho) units)")
+    p.add_argument("--zeta", type=float, nargs="+", default=[0.0, 0.8])
+    p.add_argument("--fractions", type=float, nargs="+",
+                   default=[0.2, 0.1, 0.05, 0.02, 0.01, 0.005], help="dt / collision duration")
+    p.add_argument("--csv", type=Path)
+    a = p.parse_args(argv)
+
+    nu = 0.3
+    Etilde = a.kappa**1.5
+    E = Etilde * (1 - nu**2)
+    Estar, Rstar, mstar = Etilde / 2.0, 0.25, 0.5
+    K = 4.0 / 3.0 * Estar * math.sqrt(Rstar)
+    L = (mstar * a.v**2 / K) ** 0.4
+    rows = []
+    print(f"kappa {a.kappa:g}, impact speed {a.v:g}: length scale L = {L:.4g} a")
+    print(f"{'zeta':>5s} {'dt/t_coll':>9s} {'dtfrac':>7s} {'e':>10s} {'e exact':>10s} {'de':>9s} "
+          f"{'peak/L':>8s} {'exact':>8s} {'rel.err':>9s}")
+    duration = collision(0.0)["duration"] * L / a.v
+    for zeta in a.zeta:
+        exact = collision(zeta)
+        peak_force = K * (exact["peak_overlap"] * L) ** 1.5
+        t_c = math.pi * math.sqrt(mstar / (1.5 * K * math.sqrt(exact["peak_overlap"] * L)))
+        for frac in a.fractions:
+            dt = frac * duration
+            nsteps = int(1.2 * exact["duration"] * L / a.v / dt) + 10
+            gap, approach = simulate(E, zeta, a.v, dt, nsteps)
+            sep = np.nonzero(gap > 0)[0]
+            sep = sep[sep > 1]
+            e = approach[sep[0]] / -a.v if len(sep) else 0.0
+            peak = -gap.min() / L
+            row = {"zeta": zeta, "dt_over_collision": frac, "dtfrac_deck": dt / t_c,
+                   "e": e, "e_exact": exact["e"], "e_error": e - exact["e"],
+                   "peak_overlap_over_L": peak, "peak_exact": exact["peak_overlap"],
+                   "peak_rel_error": peak / exact["peak_overlap"] - 1.0, "peak_force": peak_force}
+            rows.append(row)
+            print(f"{zeta:5.2f} {frac:9.3f} {row['dtfrac_deck']:7.4f} {e:10.6f} {exact['e']:10.6f} "
+                  f"{row['e_error']:+9.2e} {peak:8.5f} {exact['peak_overlap']:8.5f} "
+                  f"{row['peak_rel_error']:+9.2e}")
+    if a.csv:
+        a.csv.parent.mkdir(parents=True, exist_ok=True)
+        with open(a.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+        print(f"wrote {a.csv}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,184 @@
+"""Run time versus error of the shear protocol, from the runs of bench/pareto.toml.
+
+For every run: wall time per unit strain (sum of the LAMMPS loop times / strain) and the
+steady-state mu*, Phi and z_c with their correlated-error bars (granular_wet.results). Errors
+are differences to a reference run of the same group, with the two error bars combined, so a
+systematic error can be told from noise:
+  wet_dt, dry_dt   reference: the smallest dtfrac of the group
+  wet_kappa        reference: the stiffest grains (largest kappa, wet_kappa or wet_dt default)
+  wet_skin         reference: the default skin (wet_dt at dtfrac 0.02); skin changes only speed
+The replicas (wet_replica, dry_replica: the default settings from other assemblies) give the
+run-to-run scatter of a single run, printed as the standard deviation over the default run and
+its replicas, and drawn as a band: a deviation inside it is not a resolved systematic error.
+Prints a table, writes it as CSV and draws wall time against |error| (PNG and SVG).
+"""
+
+import argparse
+import csv
+import math
+import re
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from granular_wet.results import summarize_shear
+
+QUANTITIES = [("mu", "mu*"), ("phi", "Phi"), ("z_c", "z_c")]
+DEFAULTS = {"dtfrac": 0.02, "kappa": 8400.0}
+
+
+def loop_seconds(folder):
+    """Sum of the 'Loop time' of every run in a LAMMPS output."""
+    text = (Path(folder) / "stdout.txt").read_text()
+    return sum(float(t) for t in re.findall(r"^Loop time of ([0-9.eE+-]+)", text, re.M))
+
+
+def summarize(root):
+    """One dict per finished shear run under root (stage folders of bench/pareto.toml)."""
+    rows = []
+    for done in sorted(Path(root).glob("*/*/done.json")):
+        folder = done.parent
+        stage = folder.parent.name
+        if stage == "assemble":
+            continue
+        r = summarize_shear(folder)
+        r["stage"] = stage
+        r["dtfrac"] = float(r.get("dtfrac", DEFAULTS["dtfrac"]))
+        r["kappa"] = float(r.get("kappa", DEFAULTS["kappa"]))
+        r["skin"] = r.get("skin", "auto")
+        r["seconds_per_strain"] = loop_seconds(folder) / r["strain"]
+        rows.append(r)
+    if not rows:
+        raise SystemExit(f"error: no finished shear runs under {root}")
+    return rows
+
+
+def _reference(rows, r):
+    def pick(cands, key, fn):
+        cands = [c for c in cands if key(c) is not None]
+        return fn(cands, key=key) if cands else None
+
+    if r["stage"] in ("wet_dt", "dry_dt"):
+        return pick([c for c in rows if c["stage"] == r["stage"]], lambda c: c["dtfrac"], min)
+    default_wet = [c for c in rows if c["stage"] == "wet_dt" and c["dtfrac"] == DEFAULTS["dtfrac"]]
+    if r["stage"] == "wet_kappa":
+        return pick([c for c in rows if c["stage"] == "wet_kappa"] + default_wet,
+                    lambda c: c["kappa"], max)
+    if r["stage"] == "wet_skin":
+        return default_wet[0] if default_wet else None
+    return None    # replicas: reported as scatter, not as deviations
+
+
+def replica_scatter(rows):
+    """{'wet'|'dry': {q: sample standard deviation}} over the default run and its replicas."""
+    out = {}
+    for kind in ("wet", "dry"):
+        group = [r for r in rows if r["stage"] == f"{kind}_replica"] + [
+            r for r in rows if r["stage"] == f"{kind}_dt" and r["dtfrac"] == DEFAULTS["dtfrac"]]
+        if len(group) >= 2:
+            out[kind] = {q: float(np.std([r[q] for r in group], ddof=1)) for q, _ in QUANTITIES}
+            out[kind]["n"] = len(group)
+    return out
+
+
+def add_errors(rows):
+    for r in rows:
+        ref = _reference(rows, r)
+        r["reference"] = f"{ref['stage']}/{ref['run']}" if ref else ""
+        for q, _ in QUANTITIES:
+            if ref is None or ref is r:    # the reference itself, or a replica
+                r[q + "_dev"], r[q + "_dev_err"] = 0.0, r[q + "_err"]
+            else:
+                r[q + "_dev"] = r[q] - ref[q]
+                r[q + "_dev_err"] = math.hypot(r[q + "_err"], ref[q + "_err"])
+    return rows
+
+
+def print_table(rows, out=sys.stdout):
+    head = f"{'group':10s} {'dtfrac':>7s} {'kappa':>7s} {'skin':>5s} {'s/strain':>9s}"
+    for _, name in QUANTITIES:
+        head += f" {name:>17s} {'d' + name:>17s}"
+    print(head + "  steady", file=out)
+    for r in rows:
+        line = (f"{r['stage']:10s} {r['dtfrac']:7.3f} {r['kappa']:7.0f} {str(r['skin']):>5s} "
+                f"{r['seconds_per_strain']:9.1f}")
+        for q, _ in QUANTITIES:
+            line += (f" {r[q]:9.4f}±{r[q + '_err']:.4f} {r[q + '_dev']:+9.4f}±{r[q + '_dev_err']:.4f}")
+        print(line + f"  {'yes' if r['steady'] else 'NO'}", file=out)
+
+
+def print_scatter(scatter, out=sys.stdout):
+    for kind, sc in scatter.items():
+        print(f"run-to-run scatter at the defaults, {kind} ({sc['n']} runs): " +
+              ", ".join(f"{name} {sc[q]:.4f}" for q, name in QUANTITIES), file=out)
+
+
+def figure_pareto(rows, path, scatter=None):
+    """Wall time per unit strain against |deviation| of mu*, Phi, z_c, one panel each."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    style = {"wet_dt": ("o", "C0", "wet, dt"), "dry_dt": ("s", "C1", "dry, dt"),
+             "wet_kappa": ("^", "C2", "wet, kappa"), "wet_skin": ("D", "C3", "wet, skin")}
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
+    for ax, (q, name) in zip(axes, QUANTITIES):
+        for stage, (m, c, label) in style.items():
+            pts = [r for r in rows if r["stage"] == stage and r["reference"] != f"{stage}/{r['run']}"]
+            if not pts:
+                continue
+            ax.errorbar([p["seconds_per_strain"] for p in pts], [abs(p[q + "_dev"]) for p in pts],
+                        yerr=[p[q + "_dev_err"] for p in pts], fmt=m, color=c, label=label,
+                        capsize=3, ls="none")
+            for p in pts:
+                tag = {"wet_dt": f"{p['dtfrac']:g}", "dry_dt": f"{p['dtfrac']:g}",
+                       "wet_kappa": f"{p['kappa']:g}", "wet_skin": f"{p['skin']}"}[stage]
+                ax.annotate(tag, (p["seconds_per_strain"], abs(p[q + "_dev"])), fontsize=7,
+                            xytext=(3, 3), textcoords="offset points")
+        for kind, ls in (("wet", "--"), ("dry", ":")):
+            if scatter and kind in scatter:
+                ax.axhline(scatter[kind][q], color="gray", ls=ls, lw=1,
+                           label=f"run-to-run scatter, {kind}")
+        ax.set_xscale("log")
+        ax.set_xlabel("wall time per unit strain [s]")
+        ax.set_ylabel(f"|{name} - reference|")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle("shear at I = 0.0316, N = 1000: run time against error (labels: dtfrac, kappa, skin)")
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path.with_suffix(".png"), dpi=120)
+    fig.savefig(path.with_suffix(".svg"))
+    plt.close(fig)
+    return path.with_suffix(".png")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python bench/pareto.py", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("runs", type=Path, help="the campaign folder (runs/pareto)")
+    p.add_argument("--csv", type=Path, help="write the table here")
+    p.add_argument("--figure", type=Path, help="write the figure here (PNG and SVG)")
+    a = p.parse_args(argv)
+    rows = add_errors(summarize(a.runs))
+    scatter = replica_scatter(rows)
+    print_table([r for r in rows if not r["stage"].endswith("_replica")])
+    print_scatter(scatter)
+    if a.csv:
+        keys = ["stage", "run", "dtfrac", "kappa", "skin", "strain", "seconds_per_strain", "steady",
+                "reference"] + [k for q, _ in QUANTITIES for k in (q, q + "_err", q + "_dev", q + "_dev_err")]
+        a.csv.parent.mkdir(parents=True, exist_ok=True)
+        with open(a.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
+            w.writeheader()
+            w.writerows(rows)
+        print(f"wrote {a.csv}")
+    if a.figure:
+        print(f"wrote {figure_pareto(rows, a.figure, scatter)}")
+
+
+if __name__ == "__main__":
+    main()

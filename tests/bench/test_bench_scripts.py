@@ -1,0 +1,61 @@
+"""The benchmark scripts run from a fresh build and report sane physics (no timing checks)."""
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+PY = sys.executable
+
+
+def _rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_throughput_on_a_small_random_packing(tmp_path):
+    out = tmp_path / "t.csv"
+    r = subprocess.run([PY, str(REPO / "bench" / "throughput.py"), "--natoms", "400", "--steps", "50",
+                        "--warmup", "10", "--repeats", "1", "--styles", "dry", "wet", "tally", "hertz",
+                        "--data-dir", str(tmp_path), "--csv", str(out)],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = {row["style"]: row for row in _rows(out)}
+    assert set(rows) == {"dry", "wet", "tally", "hertz"}
+    for s in ("dry", "wet", "tally"):
+        assert float(rows[s]["median_particle_steps_per_s"]) > 0
+        assert 4.0 < float(rows[s]["z_c"]) < 8.0          # a jammed random packing
+    assert float(rows["dry"]["z_d"]) == 0.0               # no liquid, no distant bridges
+    assert int(rows["hertz"]["natoms"]) == 400
+    assert (tmp_path / "packing_400.data").exists()     # cached for the next call
+
+
+def test_collision_converges_to_the_exact_contact_law(tmp_path):
+    out = tmp_path / "c.csv"
+    r = subprocess.run([PY, str(REPO / "bench" / "collision.py"), "--zeta", "0", "0.8",
+                        "--fractions", "0.05", "0.01", "--csv", str(out)],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-2000:]
+    rows = _rows(out)
+    by = {(float(x["zeta"]), float(x["dt_over_collision"])): x for x in rows}
+    for zeta in (0.0, 0.8):
+        coarse, fine = by[(zeta, 0.05)], by[(zeta, 0.01)]
+        # the errors shrink with dt, and at dt = t_coll / 100 they are small
+        assert abs(float(fine["peak_rel_error"])) < abs(float(coarse["peak_rel_error"]))
+        assert abs(float(fine["peak_rel_error"])) < 0.01
+        assert abs(float(fine["e_error"])) < 2e-3
+    assert abs(float(by[(0.0, 0.01)]["e_error"])) < 1e-5   # elastic: energy is conserved
+
+
+def test_pareto_and_scaling_scripts_explain_their_use():
+    for script in ("pareto.py", "scaling.py"):
+        r = subprocess.run([PY, str(REPO / "bench" / script), "--help"], capture_output=True, text=True)
+        assert r.returncode == 0 and "usage" in r.stdout
+
+
+def test_pareto_without_runs_is_a_clear_error(tmp_path):
+    r = subprocess.run([PY, str(REPO / "bench" / "pareto.py"), str(tmp_path)], capture_output=True, text=True)
+    assert r.returncode != 0 and "no finished shear runs" in r.stderr
