@@ -67,11 +67,11 @@ def summarize_shear(folder):
     return row
 
 
-def collect(settings, runs, stage="shear"):
-    """Summaries of every finished run of `stage`; writes results.csv and results.json."""
-    rows = [summarize_shear(r.folder) for r in runs if r.stage == stage and r.done]
+def collect(settings, runs, deck="shear.in"):
+    """Summaries of every finished run of `deck` (any stage); writes results.csv and .json."""
+    rows = [{"stage": r.stage, **summarize_shear(r.folder)} for r in runs if r.deck == deck and r.done]
     if not rows:
-        raise ValueError(f"campaign {settings['name']}: no finished '{stage}' runs to collect")
+        raise ValueError(f"campaign {settings['name']}: no finished {deck} runs to collect")
     out_dir = Path(settings["dir"])
     keys = []
     for r in rows:

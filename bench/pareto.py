@@ -7,14 +7,16 @@ systematic error can be told from noise:
   wet_dt, dry_dt   reference: the smallest dtfrac of the group
   wet_kappa        reference: the stiffest grains (largest kappa, wet_kappa or wet_dt default)
   wet_skin         reference: the default skin (wet_dt at dtfrac 0.02); skin changes only speed
-The replicas (wet_replica, dry_replica: the default settings from other assemblies) give the
-run-to-run scatter of a single run, printed as the standard deviation over the default run and
-its replicas, and drawn as a band: a deviation inside it is not a resolved systematic error.
+The replicas (wet_replica, dry_replica: the default settings from other assemblies) and the skin
+runs give the run-to-run scatter of a single run, printed as the standard deviation over them
+and the default run, and drawn as a line: a deviation below it is not a resolved systematic
+error.
 Prints a table, writes it as CSV and draws wall time against |error| (PNG and SVG).
 """
 
 import argparse
 import csv
+import json
 import math
 import re
 import sys
@@ -40,7 +42,7 @@ def summarize(root):
     for done in sorted(Path(root).glob("*/*/done.json")):
         folder = done.parent
         stage = folder.parent.name
-        if stage == "assemble":
+        if json.loads(done.read_text()).get("deck") != "shear.in":
             continue
         r = summarize_shear(folder)
         r["stage"] = stage
@@ -71,10 +73,12 @@ def _reference(rows, r):
 
 
 def replica_scatter(rows):
-    """{'wet'|'dry': {q: sample standard deviation}} over the default run and its replicas."""
+    """{'wet'|'dry': {q: sample standard deviation}} over the default run, its replicas and
+    (wet) the skin runs: the skin changes only the order of the force sums, so a skin run is
+    another realisation of the same physics from the same start."""
     out = {}
     for kind in ("wet", "dry"):
-        group = [r for r in rows if r["stage"] == f"{kind}_replica"] + [
+        group = [r for r in rows if r["stage"] in (f"{kind}_replica", f"{kind}_skin")] + [
             r for r in rows if r["stage"] == f"{kind}_dt" and r["dtfrac"] == DEFAULTS["dtfrac"]]
         if len(group) >= 2:
             out[kind] = {q: float(np.std([r[q] for r in group], ddof=1)) for q, _ in QUANTITIES}
@@ -129,8 +133,10 @@ def figure_pareto(rows, path, scatter=None):
             pts = [r for r in rows if r["stage"] == stage and r["reference"] != f"{stage}/{r['run']}"]
             if not pts:
                 continue
-            ax.errorbar([p["seconds_per_strain"] for p in pts], [abs(p[q + "_dev"]) for p in pts],
-                        yerr=[p[q + "_dev_err"] for p in pts], fmt=m, color=c, label=label,
+            y = np.array([max(abs(p[q + "_dev"]), 1e-5) for p in pts])
+            err = np.array([p[q + "_dev_err"] for p in pts])
+            ax.errorbar([p["seconds_per_strain"] for p in pts], y,
+                        yerr=[np.minimum(err, 0.9 * y), err], fmt=m, color=c, label=label,
                         capsize=3, ls="none")
             for p in pts:
                 tag = {"wet_dt": f"{p['dtfrac']:g}", "dry_dt": f"{p['dtfrac']:g}",
@@ -142,11 +148,14 @@ def figure_pareto(rows, path, scatter=None):
                 ax.axhline(scatter[kind][q], color="gray", ls=ls, lw=1,
                            label=f"run-to-run scatter, {kind}")
         ax.set_xscale("log")
+        ax.set_yscale("log")    # kappa (a change of the material) dwarfs the numerical errors
         ax.set_xlabel("wall time per unit strain [s]")
         ax.set_ylabel(f"|{name} - reference|")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    fig.suptitle("shear at I = 0.0316, N = 1000: run time against error (labels: dtfrac, kappa, skin)")
+    fig.suptitle("shear at I = 0.0316, N = 1000, strain 4: run time against deviation from the "
+                 "reference (labels: dtfrac, kappa, skin; lower error bars clipped on the log axis)",
+                 fontsize=10)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

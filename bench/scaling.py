@@ -5,8 +5,9 @@ Wall time per unit strain = (steps per unit strain) x (wall time per step):
         bench/throughput.py (N = 1000 ... 32000, 1 rank), times the steps per unit strain of
         shear.in at I = 0.0316 and the default time step; linear cost means a constant
         particle-steps/s, and the fitted exponent of time ~ N^b is printed.
-  vs I  short runs of inputs/shear.in (wet, P* = 1, N = 1000) at several I from one assembled
-        state; at a fixed time step the steps per strain go as 1/I.
+  vs I  short runs of inputs/shear.in (wet, P* = 1, N = 1000) at several I from one sheared
+        state (bench/pareto.toml's default run); at a fixed time step the steps per strain go
+        as 1/I.
 Prints both tables, writes a CSV and a two-panel figure (PNG and SVG).
 """
 
@@ -37,9 +38,11 @@ def steps_per_strain(I, kappa=8400.0, dtfrac=0.02):
     return 1.0 / (I * dtfrac * tcoll)
 
 
-def assembled_state(work):
-    """A 1000-grain assembled wet state: the Pareto campaign's if present, else made here."""
-    ready = REPO / "runs" / "pareto" / "assemble" / "seed11" / "state.restart"
+def start_state(work):
+    """A 1000-grain wet state: the end of the Pareto campaign's default shear run (a steady
+    state at I = 0.0316) if present, else an assembled state made here (loose: the first
+    strain units are then compaction, cheaper per step than steady shear)."""
+    ready = REPO / "runs" / "pareto" / "wet_dt" / "dtfrac0.02__seed11" / "state.restart"
     if ready.exists():
         return ready
     work.mkdir(parents=True, exist_ok=True)
@@ -122,7 +125,8 @@ def main(argv=None):
                            "particle_steps_per_s": rate,
                            "seconds_per_strain": steps_per_strain(0.0316) * n / rate})
             print(f"  N {n:6d} {style}: {rate / 1e6:.2f} M particle-steps/s", file=sys.stderr, flush=True)
-    state = assembled_state(a.work)
+    state = start_state(a.work)
+    print(f"  shear runs start from {state}", file=sys.stderr, flush=True)
     rows_i = []
     for I in a.I:
         sec, steps = shear_seconds_per_strain(state, I, a.strain, a.work)

@@ -150,3 +150,41 @@ run 0
     r = run_lmp(deck, cwd=tmp_path)
     assert r.returncode == 0, r.stdout
     assert ("outside the pendular range" in r.stdout) == warn
+
+
+def test_restart_of_another_state_format_is_refused(tmp_path):
+    """Pair states of another format version (e.g. F_N^e instead of K_N) must not be misread."""
+    import struct
+
+    deck = tmp_path / "w.in"
+    deck.write_text(f"""
+units lj
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+boundary f f f
+region box block -5 5 -5 5 -5 5
+create_box 1 box
+create_atoms 1 single 0 0 0
+create_atoms 1 single 0.999 0 0
+set atom * diameter 1.0 density {DENSITY!r}
+pair_style granular/wet
+pair_coeff * * {GOOD} capillary 0.1 1e-3
+velocity all set 0 0 0
+set atom 1 vy 0.01
+fix 1 all nve/sphere
+run 10
+write_restart ${{out}}
+""")
+    read = tmp_path / "r.in"
+    read.write_text("read_restart ${in}\nfix 1 all nve/sphere\nrun 1\n")
+    assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
+    assert run_lmp(read, {"in": "good.restart"}, cwd=tmp_path).returncode == 0
+    # each grain carries [size 12, format 2, 1 partner, tag, 8 state values]: set format to 1
+    raw = (tmp_path / "good.restart").read_bytes()
+    mark = struct.pack("<ddd", 12.0, 2.0, 1.0)
+    assert raw.count(mark) == 2
+    (tmp_path / "old.restart").write_bytes(raw.replace(mark, struct.pack("<ddd", 12.0, 1.0, 1.0)))
+    r = run_lmp(read, {"in": "old.restart"}, cwd=tmp_path)
+    assert r.returncode != 0
+    assert "another format than version 2" in r.stdout + r.stderr
