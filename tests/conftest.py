@@ -10,8 +10,10 @@ import pytest
 REPO = Path(__file__).resolve().parent.parent
 VENV = Path(sys.prefix)
 PLUGIN = REPO / "build" / "granularwetplugin.so"
-LMP = VENV / "bin" / "lmp"
-MPIRUN = VENV / "bin" / "mpirun"
+# GRANULAR_WET_LMP / GRANULAR_WET_MPIRUN: run the deck-driven tests with another LAMMPS, e.g. the
+# in-tree Open MPI build of 'make cluster-check' (the Python-module tests keep the wheel+plugin)
+LMP = Path(os.environ.get("GRANULAR_WET_LMP") or VENV / "bin" / "lmp")
+MPIRUN = Path(os.environ.get("GRANULAR_WET_MPIRUN") or VENV / "bin" / "mpirun")
 
 # The lammps Python module (unlike the lmp launcher) does not put the mpich wheel's libmpi on
 # the loader path; load it globally before liblammps is opened.
