@@ -28,6 +28,12 @@ using namespace granular_wet;
 static constexpr char STATE_FIX_ID[] = "GRANULAR_WET_STATE";
 static constexpr char PLACEHOLDER_FIX_ID[] = "GRANULAR_WET_STATE_PLACEHOLDER";
 static constexpr int DEFAULT_MAX_PARTNERS = 32;
+// An overlap beyond this fraction of the smaller diameter stops the run: Hertz contact is long
+// invalid there, and it is what a too large time step (or overlapping input) produces first.
+static constexpr double DEFAULT_MAX_OVERLAP = 0.1;
+// Leads the pair style's restart settings (then a version): older files have none.
+static constexpr int RESTART_MAGIC = 0x67775754;    // "gwWT"
+static constexpr int RESTART_VERSION = 2;
 // Default fraction of critical damping; see doc/pair_granular_wet.md for the restitution.
 static constexpr double DEFAULT_DAMPING = 0.8;
 enum { LAW_PAPER = 0, LAW_RADIUS = 1, LAW_WILLETT = 2 };
@@ -38,7 +44,7 @@ static const char *const law_names[] = {"paper", "radius", "willett"};
 PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     Pair(lmp), young(nullptr), poisson(nullptr), friction(nullptr), damping(nullptr),
     surface_tension(nullptr), volume(nullptr), angle(nullptr), hysteresis(nullptr), law(nullptr),
-    explicit_coeff(nullptr), params(nullptr), cut_gap(nullptr), max_partners(DEFAULT_MAX_PARTNERS),
+    explicit_coeff(nullptr), params(nullptr), cut_gap(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
     any_wet(false), any_friction(false), any_damping(false), law_in_use(LAW_PAPER),
     store(nullptr), tally_clients(0)
 {
@@ -115,22 +121,52 @@ void PairGranularWet::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   pair_style granular/wet [max_partners N]
+   pair_style granular/wet [max_partners N] [max_overlap X]
 ------------------------------------------------------------------------- */
 
 void PairGranularWet::settings(int narg, char **arg)
 {
   max_partners = DEFAULT_MAX_PARTNERS;
+  max_overlap = DEFAULT_MAX_OVERLAP;
   for (int iarg = 0; iarg < narg; iarg += 2) {
+    const bool known = strcmp(arg[iarg], "max_partners") == 0 || strcmp(arg[iarg], "max_overlap") == 0;
+    if (!known)
+      error->all(FLERR, "Pair style granular/wet: unknown keyword '{}' (known: max_partners, max_overlap)",
+                 arg[iarg]);
+    if (iarg + 1 >= narg)
+      error->all(FLERR, "Pair style granular/wet: missing value after keyword {}", arg[iarg]);
     if (strcmp(arg[iarg], "max_partners") == 0) {
-      if (iarg + 1 >= narg) error->all(FLERR, "Pair style granular/wet: missing value after keyword max_partners");
       max_partners = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
       if (max_partners < 1)
         error->all(FLERR, "Pair style granular/wet: max_partners must be >= 1, got {}", max_partners);
     } else {
-      error->all(FLERR, "Pair style granular/wet: unknown keyword '{}' (known: max_partners)", arg[iarg]);
+      max_overlap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+      if (!(max_overlap > 0.0 && max_overlap <= 1.0))
+        error->all(FLERR, "Pair style granular/wet: max_overlap must be in (0, 1] (a fraction of "
+                   "the smaller diameter), got {}", arg[iarg + 1]);
     }
   }
+}
+
+void PairGranularWet::non_finite_force(int i) const
+{
+  const double *x = atom->x[i], *v = atom->v[i];
+  error->one(FLERR,
+             "Pair granular/wet: non-finite force on grain {} at step {} (position {} {} {}, "
+             "velocity {} {} {}): the input holds NaN/inf values, or the time step is far too "
+             "large (see max_overlap)",
+             atom->tag[i], update->ntimestep, x[0], x[1], x[2], v[0], v[1], v[2]);
+}
+
+void PairGranularWet::overlap_too_large(int i, int j, double overlap, double diameter) const
+{
+  error->one(FLERR,
+             "Pair granular/wet: grains {} and {} overlap by {:.4g} = {:.3g} of the smaller "
+             "diameter at step {} (limit max_overlap {}): the time step is too large for the "
+             "contact stiffness (reduce timestep / dtfrac), the grains were created overlapping, "
+             "or the loading is far beyond Hertz contact; raise max_overlap only if intended",
+             atom->tag[i], atom->tag[j], overlap, overlap / diameter, update->ntimestep,
+             max_overlap);
 }
 
 /* ----------------------------------------------------------------------
@@ -440,6 +476,7 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
   const bool advance = !update->setupflag;
   const double dt = advance ? update->dt : 0.0;
   const double time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  const double overlap_factor = 2.0 * max_overlap;    // times the smaller radius
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -510,6 +547,8 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
         if (advance && !lifetime_sinks.empty()) before = s;
       PairForce pf;
       if (category == Category::Contact) {
+        const double smaller = radi < radius[j] ? radi : radius[j];
+        if (-gap > overlap_factor * smaller) overlap_too_large(i, j, -gap, 2.0 * smaller);
         ContactInput in;
         in.n = n;
         in.gap = gap;
@@ -578,6 +617,9 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
         }
       }
     }
+    // one test per grain: a NaN or inf from any pair of i (or in its inputs) stops the run here,
+    // with the grain named, instead of spreading through the integrator
+    if (!std::isfinite(fxi + fyi + fzi)) non_finite_force(i);
     f[i][0] += fxi;
     f[i][1] += fyi;
     f[i][2] += fzi;
@@ -782,11 +824,26 @@ void PairGranularWet::read_restart(FILE *fp)
 
 void PairGranularWet::write_restart_settings(FILE *fp)
 {
-  fwrite(&max_partners, sizeof(int), 1, fp);
+  const int head[3] = {RESTART_MAGIC, RESTART_VERSION, max_partners};
+  fwrite(head, sizeof(int), 3, fp);
+  fwrite(&max_overlap, sizeof(double), 1, fp);
 }
 
 void PairGranularWet::read_restart_settings(FILE *fp)
 {
-  if (comm->me == 0) utils::sfread(FLERR, &max_partners, sizeof(int), 1, fp, nullptr, error);
-  MPI_Bcast(&max_partners, 1, MPI_INT, 0, world);
+  int head[3] = {0, 0, 0};
+  if (comm->me == 0) utils::sfread(FLERR, head, sizeof(int), 1, fp, nullptr, error);
+  MPI_Bcast(head, 1, MPI_INT, 0, world);
+  if (head[0] != RESTART_MAGIC)
+    error->all(FLERR, "Pair granular/wet: this restart file was written by a version older than "
+               "restart format {} (or is corrupt): start from a data file or rerun with the "
+               "version that wrote it", RESTART_VERSION);
+  if (comm->me == 0) utils::sfread(FLERR, &head[1], sizeof(int), 2, fp, nullptr, error);
+  MPI_Bcast(head, 3, MPI_INT, 0, world);
+  if (head[1] != RESTART_VERSION)
+    error->all(FLERR, "Pair granular/wet: restart format {} is not the {} of this build",
+               head[1], RESTART_VERSION);
+  max_partners = head[2];
+  if (comm->me == 0) utils::sfread(FLERR, &max_overlap, sizeof(double), 1, fp, nullptr, error);
+  MPI_Bcast(&max_overlap, 1, MPI_DOUBLE, 0, world);
 }

@@ -83,6 +83,7 @@ class PairGranularWet : public Pair {
   double **cut_gap;                    // largest gap of interest: D0 (wet) or 0 (dry)
   std::vector<double> maxrad;          // largest radius of each type at init
   int max_partners;
+  double max_overlap;       // largest overlap allowed, as a fraction of the smaller diameter
 
   bool any_wet, any_friction, any_damping;
   int law_in_use;
@@ -92,6 +93,8 @@ class PairGranularWet : public Pair {
   std::vector<LifetimeSink *> lifetime_sinks;
   void report_endings(const granular_wet::PairState &before, const granular_wet::PairState &after,
                       double time, double weight) const;
+  [[noreturn]] void overlap_too_large(int i, int j, double overlap, double diameter) const;
+  [[noreturn]] void non_finite_force(int i) const;
 
   using Kernel = void (PairGranularWet::*)();
   Kernel kernel[2][2];    // [evflag][tally]

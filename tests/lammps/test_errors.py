@@ -188,3 +188,61 @@ write_restart ${{out}}
     r = run_lmp(read, {"in": "old.restart"}, cwd=tmp_path)
     assert r.returncode != 0
     assert "another format than version 2" in r.stdout + r.stderr
+    # the pair style's settings lead with a magic number and a version: a file without them
+    # (written before format 2) is refused before anything is misread
+    head = struct.pack("<iii", 0x67775754, 2, 32)
+    assert raw.count(head) == 1
+    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 2, 32)))
+    r = run_lmp(read, {"in": "older.restart"}, cwd=tmp_path)
+    assert r.returncode != 0
+    assert "written by a version older than restart format 2" in r.stdout + r.stderr
+
+
+@pytest.mark.parametrize("args,message", [
+    ("max_overlap 0", "max_overlap must be in (0, 1]"),
+    ("max_overlap 1.5", "max_overlap must be in (0, 1]"),
+    ("max_overlap -0.1", "max_overlap must be in (0, 1]"),
+    ("max_overlap abc", "Expected floating point parameter instead of 'abc'"),
+    ("max_overlap", "missing value after keyword max_overlap"),
+    ("max_partners 8 max_overlap", "missing value after keyword max_overlap"),
+    ("max_partners 2.5", "Expected integer parameter instead of '2.5'"),
+])
+def test_pair_style_values_are_checked(args, message):
+    lmp = new_lammps()
+    _box(lmp)
+    with pytest.raises(Exception) as e:
+        lmp.command(f"pair_style granular/wet {args}")
+    assert message in str(e.value)
+    lmp.close()
+
+
+@pytest.mark.parametrize("limit,fails", [(None, True), (0.3, False)])
+def test_overlap_beyond_the_limit_stops_the_run(limit, fails):
+    """Grains 20 % of a diameter into each other: default limit 10 % -> a clear ERROR."""
+    lmp = two_grains(GOOD, 0.8)
+    if limit is not None:
+        lmp.command(f"pair_style granular/wet max_overlap {limit}")
+        lmp.command(f"pair_coeff * * {GOOD}")
+    lmp.command("fix 1 all nve/sphere")
+    if fails:
+        with pytest.raises(Exception) as e:
+            lmp.command("run 0")
+        msg = str(e.value)
+        assert "grains 1 and 2 overlap by 0.2 = 0.2 of the smaller diameter" in msg
+        assert "time step is too large" in msg and "max_overlap 0.1" in msg
+    else:
+        lmp.command("run 0")
+    lmp.close()
+
+
+def test_non_finite_force_is_stopped_and_named():
+    """A NaN in the input (here a velocity) must not spread silently through the run."""
+    lmp = two_grains(GOOD, 0.999)
+    lmp.command("fix 1 all nve/sphere")
+    lmp.command("run 0")
+    v = lmp.extract_atom("v")
+    v[0][0] = float("nan")      # grain 1 (atoms are in id order: no sorting has happened)
+    with pytest.raises(Exception) as e:
+        lmp.command("run 1")
+    assert "non-finite force on grain" in str(e.value)
+    lmp.close()
