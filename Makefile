@@ -8,7 +8,7 @@ PLUGIN  := build/granularwetplugin.so
 JOBS    ?= 2
 PYTEST_ARGS ?=
 
-.PHONY: build venv test test-law test-lammps demo bench bench-quick cluster-check clean distclean
+.PHONY: build venv test test-law test-lammps demo bench bench-quick stress cluster-check clean distclean
 
 build: $(PLUGIN)
 
@@ -64,6 +64,11 @@ bench: build $(GENERIC)
 bench-quick: build $(GENERIC)
 	$(PY) bench/throughput.py --natoms 500 --steps 100 --warmup 20 --repeats 1
 	$(PY) bench/collision.py --fractions 0.05 0.02
+
+# Numerical-stability stress suite (issue 6; about 10 min): table in results/stress/
+stress: build
+	@mkdir -p results/stress
+	$(PY) stress/stress.py --csv results/stress/stress.csv | tee results/stress/stress.txt
 
 # In-tree LAMMPS (Debian source package) with Open MPI and our styles compiled in; runs the
 # many-grain tests and two protocol decks under mpirun (about 30 min; not part of 'make test')

@@ -85,18 +85,39 @@ def collect(settings, runs, deck="shear.in"):
     return rows
 
 
+# what the report and the figures read from a results table; each must be a number (P* may be inf)
+REQUIRED = ["Pstar", "I", "mu", "mu_err", "phi", "phi_err", "z_c", "z_c_err", "z_d", "z_d_err",
+            "beta", "beta_err"]
+
+
 def read_results(path):
-    """A results.csv as a list of dicts with numbers converted."""
+    """A results.csv as a list of dicts with numbers converted.
+
+    Raises ValueError naming the file (and the line) for anything that is not a complete results
+    table: undecodable bytes, missing columns, non-numeric or missing values, no rows."""
     rows = []
-    with open(path, newline="") as f:
-        for r in csv.DictReader(f):
-            out = {}
-            for k, v in r.items():
-                try:
-                    out[k] = float(v)
-                except (TypeError, ValueError):
-                    out[k] = v
-            rows.append(out)
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            reader = csv.DictReader(f)
+            for line, r in enumerate(reader, start=2):
+                if None in r or None in r.values():
+                    raise ValueError(f"{path}, line {line}: row does not match the header (truncated?)")
+                out = {}
+                for k, v in r.items():
+                    try:
+                        out[k] = float(v)
+                    except (TypeError, ValueError):
+                        out[k] = v
+                bad = [k for k in REQUIRED if not isinstance(out.get(k), float)]
+                if bad:
+                    what = "missing column" if any(k not in out for k in bad) else "not a number in column"
+                    raise ValueError(f"{path}, line {line}: {what} {', '.join(bad)} "
+                                     "(not a results table written by 'campaign collect'?)")
+                rows.append(out)
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{path}: not a text results table ({e.reason} at byte {e.start})") from None
+    except csv.Error as e:
+        raise ValueError(f"{path}: not a CSV results table ({e})") from None
     if not rows:
         raise ValueError(f"{path}: empty results table")
     return rows

@@ -199,7 +199,8 @@ void PairGranularWet::coeff(int narg, char **arg)
     const char *key = arg[iarg];
     if (strcmp(key, "young") == 0) {
       E = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
-      if (!(E > 0.0)) error->all(FLERR, "Pair coeff granular/wet: young must be > 0, got {}", E);
+      if (!(E > 0.0) || !std::isfinite(E))
+        error->all(FLERR, "Pair coeff granular/wet: young must be finite and > 0, got {}", E);
       have_young = true;
       iarg += 2;
     } else if (strcmp(key, "poisson") == 0) {
@@ -210,20 +211,22 @@ void PairGranularWet::coeff(int narg, char **arg)
       iarg += 2;
     } else if (strcmp(key, "friction") == 0) {
       mu = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
-      if (!(mu >= 0.0)) error->all(FLERR, "Pair coeff granular/wet: friction must be >= 0, got {}", mu);
+      if (!(mu >= 0.0) || !std::isfinite(mu))
+        error->all(FLERR, "Pair coeff granular/wet: friction must be finite and >= 0, got {}", mu);
       have_friction = true;
       iarg += 2;
     } else if (strcmp(key, "damping") == 0) {
       zeta = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
-      if (!(zeta >= 0.0)) error->all(FLERR, "Pair coeff granular/wet: damping must be >= 0, got {}", zeta);
+      if (!(zeta >= 0.0) || !std::isfinite(zeta))
+        error->all(FLERR, "Pair coeff granular/wet: damping must be finite and >= 0, got {}", zeta);
       iarg += 2;
     } else if (strcmp(key, "capillary") == 0) {
       gamma = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
       vol = utils::numeric(FLERR, value(iarg + 2, key), false, lmp);
-      if (!(gamma >= 0.0))
-        error->all(FLERR, "Pair coeff granular/wet: capillary surface tension must be >= 0, got {}", gamma);
-      if (!(vol > 0.0))
-        error->all(FLERR, "Pair coeff granular/wet: capillary volume must be > 0, got {}", vol);
+      if (!(gamma >= 0.0) || !std::isfinite(gamma))
+        error->all(FLERR, "Pair coeff granular/wet: capillary surface tension must be finite and >= 0, got {}", gamma);
+      if (!(vol > 0.0) || !std::isfinite(vol))
+        error->all(FLERR, "Pair coeff granular/wet: capillary volume must be finite and > 0, got {}", vol);
       iarg += 3;
     } else if (strcmp(key, "angle") == 0) {
       theta = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
@@ -283,6 +286,12 @@ void PairGranularWet::init_style()
                "omega and torque)");
   if (comm->ghost_velocity == 0)
     error->all(FLERR, "Pair style granular/wet requires ghost velocities: add 'comm_modify vel yes'");
+  // Under pair hybrid the style would see a skip list and its per-pair store would not follow
+  // the pairs of the other sub-styles: refuse rather than keep a wrong state.
+  if (force->pair != this)
+    error->all(FLERR, "Pair style granular/wet cannot be a sub-style of pair_style {} (its "
+               "per-pair state needs the whole neighbour list): give every type pair granular/wet "
+               "coefficients instead (a dry pair has no 'capillary')", force->pair_style);
 
   // largest radius per type, for the cutoffs
   const int ntypes = atom->ntypes;

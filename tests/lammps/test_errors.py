@@ -17,6 +17,37 @@ def _box(lmp, style="sphere", vel=True):
         lmp.command(f"set atom * diameter 1.0 density {DENSITY!r}")
 
 
+def _two_types(lmp, *pair_lines):
+    """Two grains of types 1 and 2, then the given pair_style/pair_coeff lines."""
+    for c in ["units lj", "atom_style sphere", "comm_modify vel yes",
+              "region box block -5 5 -5 5 -5 5", "create_box 2 box",
+              "create_atoms 1 single 0 0 0", "create_atoms 2 single 2 0 0",
+              f"set atom * diameter 1.0 density {DENSITY!r}", *pair_lines]:
+        lmp.command(c)
+
+
+# a touching wet pair that runs a few steps and writes ${out} (restart tests)
+TOUCHING_PAIR_DECK = f"""
+units lj
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+boundary f f f
+region box block -5 5 -5 5 -5 5
+create_box 1 box
+create_atoms 1 single 0 0 0
+create_atoms 1 single 0.999 0 0
+set atom * diameter 1.0 density {DENSITY!r}
+pair_style granular/wet
+pair_coeff * * {GOOD} capillary 0.1 1e-3
+velocity all set 0 0 0
+set atom 1 vy 0.01
+fix 1 all nve/sphere
+run 10
+write_restart ${{out}}
+"""
+
+
 @pytest.mark.parametrize(
     "coeff,message",
     [
@@ -25,14 +56,17 @@ def _box(lmp, style="sphere", vel=True):
         ("poisson 0.3 friction 0.3", "missing required keyword 'young'"),
         ("young 1e4 friction 0.3", "missing required keyword 'poisson'"),
         ("young 1e4 poisson 0.3", "missing required keyword 'friction'"),
-        ("young 0 poisson 0.3 friction 0.3", "young must be > 0"),
-        ("young -5 poisson 0.3 friction 0.3", "young must be > 0"),
+        ("young 0 poisson 0.3 friction 0.3", "young must be finite and > 0"),
+        ("young -5 poisson 0.3 friction 0.3", "young must be finite and > 0"),
+        ("young inf poisson 0.3 friction 0.3", "Expected floating point parameter instead of 'inf'"),
+        ("young nan poisson 0.3 friction 0.3", "Expected floating point parameter instead of 'nan'"),
+        ("young 1e400 poisson 0.3 friction 0.3", "Floating point number 1e400 in input script or data file is out of range"),
         ("young 1e4 poisson 0.5 friction 0.3", "poisson must be in (-1, 0.5)"),
         ("young 1e4 poisson -1 friction 0.3", "poisson must be in (-1, 0.5)"),
-        ("young 1e4 poisson 0.3 friction -0.1", "friction must be >= 0"),
-        ("young 1e4 poisson 0.3 friction 0.3 damping -1", "damping must be >= 0"),
-        ("young 1e4 poisson 0.3 friction 0.3 capillary -0.1 1e-3", "surface tension must be >= 0"),
-        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 -1e-3", "capillary volume must be > 0"),
+        ("young 1e4 poisson 0.3 friction -0.1", "friction must be finite and >= 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 damping -1", "damping must be finite and >= 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary -0.1 1e-3", "surface tension must be finite and >= 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 -1e-3", "capillary volume must be finite and > 0"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1", "missing value after keyword 'capillary'"),
         ("young 1e4 poisson 0.3 friction", "missing value after keyword 'friction'"),
         ("young abc poisson 0.3 friction 0.3", "Expected floating point parameter instead of 'abc'"),
@@ -85,13 +119,8 @@ def test_missing_ghost_velocities():
 
 def test_mixed_capillary_laws_rejected():
     lmp = new_lammps()
-    for c in ["units lj", "atom_style sphere", "comm_modify vel yes",
-              "region box block -5 5 -5 5 -5 5", "create_box 2 box",
-              "create_atoms 1 single 0 0 0", "create_atoms 2 single 2 0 0",
-              f"set atom * diameter 1.0 density {DENSITY!r}", "pair_style granular/wet",
-              f"pair_coeff 1 1 {GOOD} capillary 0.1 1e-3 law paper",
-              f"pair_coeff 2 2 {GOOD} capillary 0.1 1e-3 law willett"]:
-        lmp.command(c)
+    _two_types(lmp, "pair_style granular/wet", f"pair_coeff 1 1 {GOOD} capillary 0.1 1e-3 law paper",
+               f"pair_coeff 2 2 {GOOD} capillary 0.1 1e-3 law willett")
     with pytest.raises(Exception, match="same capillary law"):
         lmp.command("run 0")
     lmp.close()
@@ -157,25 +186,7 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     import struct
 
     deck = tmp_path / "w.in"
-    deck.write_text(f"""
-units lj
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-boundary f f f
-region box block -5 5 -5 5 -5 5
-create_box 1 box
-create_atoms 1 single 0 0 0
-create_atoms 1 single 0.999 0 0
-set atom * diameter 1.0 density {DENSITY!r}
-pair_style granular/wet
-pair_coeff * * {GOOD} capillary 0.1 1e-3
-velocity all set 0 0 0
-set atom 1 vy 0.01
-fix 1 all nve/sphere
-run 10
-write_restart ${{out}}
-""")
+    deck.write_text(TOUCHING_PAIR_DECK)
     read = tmp_path / "r.in"
     read.write_text("read_restart ${in}\nfix 1 all nve/sphere\nrun 1\n")
     assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
@@ -246,3 +257,87 @@ def test_non_finite_force_is_stopped_and_named():
         lmp.command("run 1")
     assert "non-finite force on grain" in str(e.value)
     lmp.close()
+
+
+def test_pair_hybrid_sub_style_is_refused():
+    lmp = new_lammps()
+    _two_types(lmp, "pair_style hybrid granular/wet lj/cut 1.0", f"pair_coeff 1 1 granular/wet {GOOD}",
+               "pair_coeff 1 2 lj/cut 0.0 1.0", "pair_coeff 2 2 lj/cut 0.0 1.0")
+    with pytest.raises(Exception, match="cannot be a sub-style of pair_style hybrid"):
+        lmp.command("run 0")
+    lmp.close()
+
+
+def test_truncated_restart_file_is_an_error_not_a_crash(tmp_path):
+    deck = tmp_path / "w.in"
+    deck.write_text(TOUCHING_PAIR_DECK)
+    assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
+    raw = (tmp_path / "good.restart").read_bytes()
+    read = tmp_path / "r.in"
+    read.write_text("read_restart ${in}\nfix 1 all nve/sphere\nrun 1\n")
+    for k, cut in enumerate((len(raw) // 3, len(raw) - 40)):
+        (tmp_path / f"cut{k}.restart").write_bytes(raw[:cut])
+        r = run_lmp(read, {"in": f"cut{k}.restart"}, cwd=tmp_path, timeout=60)
+        assert r.returncode > 0, "must exit with an error, not a signal"
+        assert "ERROR" in r.stdout + r.stderr
+
+
+def _coeff_mutations(n, seed=2024):
+    """Random token mutations of valid pair_coeff lines: drops, swaps, duplicates, garbage."""
+    import random
+
+    rng = random.Random(seed)
+    base = "* * young 1e4 poisson 0.3 friction 0.3 damping 0.5 capillary 0.1 1e-3 angle 10 hysteresis no law radius".split()
+    junk = ["", "-1", "0", "1e400", "nan", "inf", "abc", "young", "capillary", "law", "1e-300", "2.5.3", "#", "&"]
+    out = []
+    for _ in range(n):
+        t = list(base)
+        for _ in range(rng.randint(1, 3)):
+            op, i = rng.randrange(4), rng.randrange(2, len(t)) if len(t) > 2 else 2
+            if op == 0 and len(t) > 2:
+                del t[i]
+            elif op == 1 and len(t) > 3:
+                j = rng.randrange(2, len(t))
+                t[i], t[j] = t[j], t[i]
+            elif op == 2:
+                t.insert(i, rng.choice(t[2:]))
+            else:
+                t.insert(i, rng.choice(junk))
+        out.append(" ".join(x for x in t if x))
+    return out
+
+
+def test_pair_coeff_fuzz_never_crashes(tmp_path):
+    """60 mutated pair_coeff lines: each is accepted or rejected with one ERROR line, never a
+    crash or a hang; a rejected line names granular/wet or the bad value."""
+    base = "* * young 1e4 poisson 0.3 friction 0.3 damping 0.5 capillary 0.1 1e-3 angle 10 hysteresis no law radius"
+    cases = [base] + _coeff_mutations(60)
+    rejected = 0
+    for k, coeff in enumerate(cases):
+        deck = tmp_path / f"f{k}.in"
+        deck.write_text(f"""
+units lj
+atom_style sphere
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box 1 box
+create_atoms 1 single 0 0 0
+create_atoms 1 single 0.999 0 0
+set atom * diameter 1.0 density {DENSITY!r}
+pair_style granular/wet
+pair_coeff {coeff}
+fix 1 all nve/sphere
+run 2
+""")
+        r = run_lmp(deck, cwd=tmp_path, timeout=60)
+        assert r.returncode >= 0, f"crashed on: pair_coeff {coeff}"
+        if k == 0:
+            assert r.returncode == 0, r.stdout[-1000:]     # the unmutated line is valid
+        elif r.returncode:
+            rejected += 1
+            errors = [l for l in (r.stdout + r.stderr).splitlines() if l.startswith("ERROR")]
+            assert len(errors) == 1, f"pair_coeff {coeff}: {errors}"
+            # ours name the style and keyword; LAMMPS's number parser names the bad value
+            assert "granular/wet" in errors[0] or "Expected" in errors[0] \
+                or "Floating point number" in errors[0] or "Incorrect args" in errors[0], errors[0]
+    assert rejected > len(cases) // 2    # the parser is strict: most mutations are refused

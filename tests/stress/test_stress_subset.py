@@ -1,0 +1,44 @@
+"""The fast part of the stability stress suite (the whole suite: make stress)."""
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+_spec = importlib.util.spec_from_file_location("stress", REPO / "stress" / "stress.py")
+stress = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(stress)
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory):
+    return tmp_path_factory.mktemp("stress")
+
+
+def test_ten_times_the_time_step_stops_with_a_clear_error(work):
+    r = stress.run_case("shear_dt10", work)
+    assert r["passed"] and r["outcome"] == "clear stop", r
+    assert "overlap by" in r["note"] and "time step is too large" in r["note"]
+
+
+def test_default_time_step_shears_with_small_overlaps(work):
+    r = stress.run_case("shear_dt1", work)
+    assert r["passed"] and r["outcome"] == "ok", r
+    assert 0 < r["max_overlap_over_d"] < 0.01
+
+
+def test_conservative_long_run_keeps_its_energy(work):
+    r = stress.run_case("long_conservative", work, long_steps=100_000)
+    assert r["passed"] and r["outcome"] == "ok", r
+    assert r["steps"] == 100_000
+    assert r["energy_error"] < 1e-4
+
+
+def test_judge_flags_silent_failures(tmp_path):
+    diag = tmp_path / "d.txt"
+    diag.write_text("# step ke pe max_overlap_over_d max_speed\n0 1 0 0.001 1\n100 nan 0 0.001 1\n")
+    assert stress.judge(0, "", diag)[:2] == ("NaN in the diagnostics", False)
+    assert stress.judge(1, "ERROR: Lost atoms: original 300 current 299", diag)[:2] == ("LOST ATOMS", False)
+    assert stress.judge(1, "Segmentation fault", diag)[1] is False
+    assert stress.judge(None, "", diag)[:2] == ("TIME-OUT", False)
