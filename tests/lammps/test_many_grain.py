@@ -60,6 +60,15 @@ def test_momentum_conserved(prep):
     assert np.abs(p.sum(axis=0)).max() < 1e-12 * np.abs(p).sum()
 
 
+def _bonded_pairs(path):
+    """The set of bridged pairs {(smaller id, larger id)} of a dense_wet.in .pairs dump."""
+    from granular_wet.readers import read_dump_local
+
+    _, e = read_dump_local(path)[-1]
+    i, j, bridge = e["c_bonds[1]"], e["c_bonds[2]"], e["c_bonds[7]"]
+    return {(int(min(a, b)), int(max(a, b))) for a, b, f in zip(i, j, bridge) if f == 1}
+
+
 def _min_image(d, length):
     return d - length * np.round(d / length)
 
@@ -80,6 +89,9 @@ def test_restart_split_on_other_rank_count_matches_unsplit_run(prep):
     assert np.abs(_min_image(pos(got) - pos(ref), PREP_BOX)).max() < 1e-10
     assert g[6:8].tolist() == gref[6:8].tolist()
     assert np.allclose(g[:6], gref[:6], rtol=1e-10, atol=1e-12)
+    # the same bridge network: the same set of bridged pairs, not only as many
+    assert _bonded_pairs(prep / "second.pairs") == _bonded_pairs(prep / "full.pairs")
+    assert len(_bonded_pairs(prep / "full.pairs")) == gref[6]
     first, _ = _run(prep, "first", nrun=0, motion="still", damping=0)
     assert np.abs(_min_image(pos(first) - pos(ref), PREP_BOX)).max() > 1e-4, "grains should move"
 
