@@ -160,8 +160,8 @@ def judge(rc, out, diag):
             return "overlap beyond max_overlap", False, overlap, ""
         return "ok", True, overlap, ""
     if errors and any(k in errors[-1] for k in OUR_ERRORS):
-        return "clear stop", True, overlap, errors[-1].split("ERROR")[-1][:160].strip(": ")
-    return f"exit {rc}", False, overlap, errors[-1][:160] if errors else "(no ERROR line)"
+        return "clear stop", True, overlap, errors[-1].split("ERROR")[-1].strip(": ")
+    return f"exit {rc}", False, overlap, errors[-1] if errors else "(no ERROR line)"
 
 
 def steps_of(out):
@@ -233,7 +233,7 @@ def main(argv=None):
     print(f"\n{'case':22s} {'steps':>9s} {'outcome':>13s} {'max ovl/d':>9s} {'E error':>9s} {'wall s':>7s}  note")
     for r in rows:
         print(f"{r['case']:22s} {r['steps']:9d} {r['outcome']:>13s} {r['max_overlap_over_d']:9.2e} "
-              f"{r['energy_error']:9.2e} {r['wall_s']:7.1f}  {r['note']}")
+              f"{r['energy_error']:9.2e} {r['wall_s']:7.1f}  {r['note'][:110]}")
     failed = [r["case"] for r in rows if not r["passed"]]
     print(f"\n{len(rows) - len(failed)}/{len(rows)} cases passed" + (f"; FAILED: {', '.join(failed)}" if failed else ""))
     if a.csv:

@@ -32,7 +32,7 @@ def test_conservative_long_run_keeps_its_energy(work):
     r = stress.run_case("long_conservative", work, long_steps=100_000)
     assert r["passed"] and r["outcome"] == "ok", r
     assert r["steps"] == 100_000
-    assert r["energy_error"] < 1e-4
+    assert r["energy_error"] < stress.LONG_TOLERANCE
 
 
 def test_judge_flags_silent_failures(tmp_path):
