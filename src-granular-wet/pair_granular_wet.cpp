@@ -148,6 +148,24 @@ void PairGranularWet::settings(int narg, char **arg)
   }
 }
 
+// The cutoffs come from the largest radius of each type at the start of the run: a grain that
+// grew since (fix adapt on the diameter, set between runs is fine) could miss contacts. Checked
+// at every neighbour-list build, O(N).
+void PairGranularWet::check_radii() const
+{
+  const double *radius = atom->radius;
+  const int *type = atom->type;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (radius[i] > maxrad[type[i]] * (1.0 + 1e-12))
+      error->one(FLERR,
+                 "Pair granular/wet: grain {} has radius {} at step {}, larger than the largest "
+                 "radius {} of its type at the start of the run: grains must not grow during a "
+                 "run (fix adapt on the diameter is not supported), nor may grains inserted "
+                 "during a run be larger than those present at its start; start a new run after "
+                 "changing diameters",
+                 atom->tag[i], radius[i], update->ntimestep, maxrad[type[i]]);
+}
+
 void PairGranularWet::non_finite_force(int i) const
 {
   const double *x = atom->x[i], *v = atom->v[i];
@@ -466,6 +484,7 @@ void PairGranularWet::compute(int eflag, int vflag)
                "Pair granular/wet: per-pair state is not aligned with the neighbour list (atoms "
                "were moved, added or reordered since the last neighbour build): use 'run N pre yes'");
   if (store && !update->setupflag) store->mark_advanced();
+  if (neighbor->ago == 0) check_radii();
   (this->*kernel[evflag ? 1 : 0][do_tally])();
   if (vflag_fdotr) virial_fdotr_compute();
 }

@@ -95,6 +95,7 @@ class PairGranularWet : public Pair {
                       double time, double weight) const;
   [[noreturn]] void overlap_too_large(int i, int j, double overlap, double diameter) const;
   [[noreturn]] void non_finite_force(int i) const;
+  void check_radii() const;
 
   using Kernel = void (PairGranularWet::*)();
   Kernel kernel[2][2];    // [evflag][tally]

@@ -341,3 +341,21 @@ run 2
             assert "granular/wet" in errors[0] or "Expected" in errors[0] \
                 or "Floating point number" in errors[0] or "Incorrect args" in errors[0], errors[0]
     assert rejected > len(cases) // 2    # the parser is strict: most mutations are refused
+
+
+def test_grains_growing_during_a_run_is_an_error():
+    """fix adapt on the diameter would outgrow the cutoffs set at the start of the run."""
+    lmp = new_lammps()
+    for c in ["units lj", "atom_style sphere 1", "comm_modify vel yes",    # 1: radii may change
+              "region box block -5 5 -5 5 -5 5", "create_box 1 box",
+              "create_atoms 1 single 0 0 0", "create_atoms 1 single 1.5 0 0",
+              f"set atom * diameter 1.0 density {DENSITY!r}", "pair_style granular/wet",
+              f"pair_coeff * * {GOOD}", "neighbor 0.2 bin", "neigh_modify every 1 delay 0 check no"]:
+        lmp.command(c)
+    lmp.command("variable d equal 1.0+0.01*step")
+    lmp.command("fix grow all adapt 1 atom diameter v_d")
+    lmp.command("fix 1 all nve/sphere")
+    with pytest.raises(Exception) as e:
+        lmp.command("run 20")
+    assert "grains must not grow during a run" in str(e.value)
+    lmp.close()
