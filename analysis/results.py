@@ -67,19 +67,28 @@ def summarize_shear(folder):
     return row
 
 
+def write_table(path, rows, fieldnames=None):
+    """Rows (dicts) as a CSV file; columns: fieldnames, or every key in first-seen order."""
+    if fieldnames is None:
+        fieldnames = []
+        for r in rows:
+            fieldnames += [k for k in r if k not in fieldnames]
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fieldnames, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(rows)
+    return path
+
+
 def collect(settings, runs, deck="shear.in"):
     """Summaries of every finished run of `deck` (any stage); writes results.csv and .json."""
     rows = [{"stage": r.stage, **summarize_shear(r.folder)} for r in runs if r.deck == deck and r.done]
     if not rows:
         raise ValueError(f"campaign {settings['name']}: no finished {deck} runs to collect")
     out_dir = Path(settings["dir"])
-    keys = []
-    for r in rows:
-        keys += [k for k in r if k not in keys]
-    with open(out_dir / "results.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=keys)
-        w.writeheader()
-        w.writerows(rows)
+    write_table(out_dir / "results.csv", rows)
     meta = {"campaign": settings["name"], "runs": rows}
     (out_dir / "results.json").write_text(json.dumps(meta, indent=1, default=str))
     return rows

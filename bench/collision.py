@@ -8,7 +8,6 @@ t_c = pi sqrt(m* / K_N) at the peak force of the collision (inputs/granular_wet_
 """
 
 import argparse
-import csv
 import math
 import re
 import subprocess
@@ -18,6 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from granular_wet.restitution import collision
+
+from granular_wet.results import write_table
 
 HERE = Path(__file__).resolve().parent
 LMP = Path(sys.prefix) / "bin" / "lmp"
@@ -75,11 +76,7 @@ def main(argv=None):
                   f"{row['e_error']:+9.2e} {peak:8.5f} {exact['peak_overlap']:8.5f} "
                   f"{row['peak_rel_error']:+9.2e}")
     if a.csv:
-        a.csv.parent.mkdir(parents=True, exist_ok=True)
-        with open(a.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        write_table(a.csv, rows)
         print(f"wrote {a.csv}")
 
 

@@ -15,7 +15,6 @@ Prints a table, writes it as CSV and draws wall time against |error| (PNG and SV
 """
 
 import argparse
-import csv
 import json
 import math
 import re
@@ -24,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from granular_wet.results import summarize_shear
+from granular_wet.figures import _plt, _save
+from granular_wet.results import summarize_shear, write_table
 
 QUANTITIES = [("mu", "mu*"), ("phi", "Phi"), ("z_c", "z_c")]
 DEFAULTS = {"dtfrac": 0.02, "kappa": 8400.0}
@@ -120,10 +120,7 @@ def print_scatter(scatter, out=sys.stdout):
 
 def figure_pareto(rows, path, scatter=None):
     """Wall time per unit strain against |deviation| of mu*, Phi, z_c, one panel each."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = _plt()
 
     style = {"wet_dt": ("o", "C0", "wet, dt"), "dry_dt": ("s", "C1", "dry, dt"),
              "wet_kappa": ("^", "C2", "wet, kappa"), "wet_skin": ("D", "C3", "wet, skin")}
@@ -156,13 +153,8 @@ def figure_pareto(rows, path, scatter=None):
     fig.suptitle("shear at I = 0.0316, N = 1000, strain 4: run time against deviation from the "
                  "reference (labels: dtfrac, kappa, skin; lower error bars clipped on the log axis)",
                  fontsize=10)
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path.with_suffix(".png"), dpi=120)
-    fig.savefig(path.with_suffix(".svg"))
-    plt.close(fig)
-    return path.with_suffix(".png")
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    return _save(fig, path)    # PNG + SVG, as every figure of granular_wet.figures
 
 
 def main(argv=None):
@@ -179,11 +171,7 @@ def main(argv=None):
     if a.csv:
         keys = ["stage", "run", "dtfrac", "kappa", "skin", "strain", "seconds_per_strain", "steady",
                 "reference"] + [k for q, _ in QUANTITIES for k in (q, q + "_err", q + "_dev", q + "_dev_err")]
-        a.csv.parent.mkdir(parents=True, exist_ok=True)
-        with open(a.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
-            w.writeheader()
-            w.writerows(rows)
+        write_table(a.csv, rows, keys)
         print(f"wrote {a.csv}")
     if a.figure:
         print(f"wrote {figure_pareto(rows, a.figure, scatter)}")

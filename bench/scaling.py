@@ -12,7 +12,6 @@ Prints both tables, writes a CSV and a two-panel figure (PNG and SVG).
 """
 
 import argparse
-import csv
 import math
 import re
 import subprocess
@@ -20,6 +19,9 @@ import sys
 from pathlib import Path
 
 import numpy as np
+
+from granular_wet.figures import _plt, _save
+from granular_wet.results import write_table
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
@@ -69,10 +71,7 @@ def shear_seconds_per_strain(state, I, strain, work):
 
 
 def figure_scaling(rows_n, rows_i, path):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = _plt()
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
     for style, m in (("dry", "o"), ("wet", "s")):
@@ -93,13 +92,8 @@ def figure_scaling(rows_n, rows_i, path):
     a2.legend(fontsize=8)
     for a in (a1, a2):
         a.grid(alpha=0.3, which="both")
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path.with_suffix(".png"), dpi=120)
-    fig.savefig(path.with_suffix(".svg"))
-    plt.close(fig)
-    return path.with_suffix(".png")
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    return _save(fig, path)    # PNG + SVG, as every figure of granular_wet.figures
 
 
 def main(argv=None):
@@ -150,13 +144,8 @@ def main(argv=None):
         print(f"{r['I']:7.4f} {r['steps_per_strain']:12.0f} {r['seconds_per_strain']:9.1f} "
               f"{r['seconds_per_strain'] * r['I']:12.3f}")
     if a.csv:
-        a.csv.parent.mkdir(parents=True, exist_ok=True)
         keys = ["scan", "style", "natoms", "I", "particle_steps_per_s", "steps_per_strain", "seconds_per_strain"]
-        with open(a.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=keys)
-            w.writeheader()
-            w.writerows(rows_n + rows_i)
-        print(f"wrote {a.csv}")
+        print(f"wrote {write_table(a.csv, rows_n + rows_i, keys)}")
     if a.figure:
         print(f"wrote {figure_scaling(rows_n, rows_i, a.figure)}")
 

@@ -15,7 +15,6 @@ the fcc lattice of the deck (--packing fcc). Variants:
 """
 
 import argparse
-import csv
 import os
 import re
 import statistics
@@ -23,6 +22,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+from granular_wet.results import write_table
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
@@ -160,11 +161,7 @@ def main(argv=None):
                       f"{row['ratio_vs_dry']:6.2f} {row['ratio_vs_pair_granular']:11.2f} "
                       f"{row['ratio_vs_gran_hertz_history']:8.2f} {eff:7.2f}")
     if a.csv:
-        a.csv.parent.mkdir(parents=True, exist_ok=True)
-        with open(a.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        write_table(a.csv, rows)
         print(f"\nwrote {a.csv}")
 
 

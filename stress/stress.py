@@ -15,7 +15,6 @@ in the diagnostics, a time-out. The conservative long run also checks the energy
 """
 
 import argparse
-import csv
 import math
 import os
 import re
@@ -25,6 +24,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+from granular_wet.results import write_table
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
@@ -237,11 +238,7 @@ def main(argv=None):
     failed = [r["case"] for r in rows if not r["passed"]]
     print(f"\n{len(rows) - len(failed)}/{len(rows)} cases passed" + (f"; FAILED: {', '.join(failed)}" if failed else ""))
     if a.csv:
-        a.csv.parent.mkdir(parents=True, exist_ok=True)
-        with open(a.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        write_table(a.csv, rows)
     return 1 if failed else 0
 
 
