@@ -64,8 +64,9 @@ def packing_file(natoms, out_dir):
     return path
 
 
-def run(style, data, ranks, steps, warmup, n_fcc=10):
-    """One run; returns particle-steps/s of the timed run, neighbours/atom, natoms, z_c, z_d."""
+def run(style, data, ranks, steps, warmup, n_fcc=10, plugin=None):
+    """One run; returns particle-steps/s of the timed run, neighbours/atom, natoms, z_c, z_d.
+    plugin: the folder to load granularwetplugin.so from (default: that of the style)."""
     deck_style = {"tally": "dry", "generic": "dry"}.get(style, style)
     cmd = [str(lammps_binary()), "-in", str(HERE / "throughput.in"), "-log", "none",
            "-var", "style", deck_style, "-var", "packing", "fcc" if data == "fcc" else "data",
@@ -74,7 +75,7 @@ def run(style, data, ranks, steps, warmup, n_fcc=10):
            "-var", "tally", "yes" if style == "tally" else "no"]
     if ranks > 1:
         cmd = [str(VENV / "bin" / "mpirun"), "-np", str(ranks)] + cmd
-    env = dict(os.environ, OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(plugin_dir(style)),
+    env = dict(os.environ, OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(plugin or plugin_dir(style)),
                LD_LIBRARY_PATH=f"{VENV / 'lib'}:{os.environ.get('LD_LIBRARY_PATH', '')}")
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if proc.returncode != 0:

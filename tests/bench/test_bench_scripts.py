@@ -50,8 +50,8 @@ def test_collision_converges_to_the_exact_contact_law(tmp_path):
     assert abs(float(by[(0.0, 0.01)]["e_error"])) < 1e-5   # elastic: energy is conserved
 
 
-def test_pareto_and_scaling_scripts_explain_their_use():
-    for script in ("pareto.py", "scaling.py"):
+def test_pareto_scaling_ab_and_profile_scripts_explain_their_use():
+    for script in ("pareto.py", "scaling.py", "ab.py", "profile.py"):
         r = subprocess.run([PY, str(REPO / "bench" / script), "--help"], capture_output=True, text=True)
         assert r.returncode == 0 and "usage" in r.stdout
 
@@ -59,3 +59,9 @@ def test_pareto_and_scaling_scripts_explain_their_use():
 def test_pareto_without_runs_is_a_clear_error(tmp_path):
     r = subprocess.run([PY, str(REPO / "bench" / "pareto.py"), str(tmp_path)], capture_output=True, text=True)
     assert r.returncode != 0 and "no finished shear runs" in r.stderr
+
+
+def test_ab_refuses_a_missing_plugin(tmp_path):
+    r = subprocess.run([PY, str(REPO / "bench" / "ab.py"), str(tmp_path / "old.so"), str(tmp_path / "new.so")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "no such plugin file" in r.stderr
