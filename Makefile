@@ -42,7 +42,7 @@ test-lammps: build
 demo: build
 	$(PY) -m granular_wet.demo --out build/demo
 
-# Benchmarks (issue 5; about 45 min on 2 cores): tables go to results/bench/, figures to
+# Benchmarks (issue 5; about 40 min on 2 cores, the sum of its parts): tables go to results/bench/, figures to
 # docs/figures/, the Pareto runs to runs/pareto (resumable). See docs/benchmarks.md.
 GENERIC := build/generic/granularwetplugin.so
 $(GENERIC): build/CMakeCache.txt $(wildcard src-granular-wet/*.h src-granular-wet/*.cpp src-granular-wet/law/*.h)
