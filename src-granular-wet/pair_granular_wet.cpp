@@ -505,6 +505,8 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
   const double dt = advance ? update->dt : 0.0;
   const double time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
   const double overlap_factor = 2.0 * max_overlap;    // times the smaller radius
+  const bool track_lifetimes = advance && !lifetime_sinks.empty();
+  PairState scratch, before;    // see the pair loop
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -548,12 +550,14 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
       const double gap = r - radsum;
       const Vec3 n{-delx * rinv, -dely * rinv, -delz * rinv};
 
-      // Advancing steps update the stored record in place; setup forces work on a copy.
-      PairState scratch;
+      // Advancing steps update the stored record in place; setup forces work on a copy, and a
+      // stateless scene on a fresh record (scratch lives outside the loop: no per-pair zeroing)
       PairState *sp = &scratch;
       if constexpr (F::stateful) {
         if (advance) sp = &slot[jj];
         else scratch = slot[jj];
+      } else {
+        scratch = PairState{};
       }
       PairState &s = *sp;
       const Category category = classify<F>(p, gap, s);
@@ -570,9 +574,8 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
         continue;
       }
 
-      PairState before;
       if constexpr (F::stateful)
-        if (advance && !lifetime_sinks.empty()) before = s;
+        if (track_lifetimes) before = s;
       PairForce pf;
       if (category == Category::Contact) {
         const double smaller = radi < radius[j] ? radi : radius[j];
@@ -596,7 +599,7 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
         pf = bridge<F>(p, BridgeInput{gap, radi, radius[j], time}, s);
       }
       if constexpr (F::stateful)
-        if (advance && !lifetime_sinks.empty() && before.contact != s.contact)
+        if (track_lifetimes && before.contact != s.contact)
           report_endings(before, s, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
 
       const double fn = pf.normal();
