@@ -19,10 +19,22 @@ A campaign file looks like::
     vars = { strain = 2.0 }
     grid = { Pstar = ["inf", 1], I = [0.1, 0.0316] }
 
+    [stages.shear_seed1]      # optional: only some runs of the 'after' stage, and
+    deck = "shear.in"         # parameters copied from the run it starts from
+    after = "prepare"
+    from = { seed = [1] }
+    inherit = ["Pstar"]
+    grid = { I = [0.1] }
+
 Every run gets its own folder named from its parameters. A run that finished writes
 ``done.json`` (parameters, wall time, return code, versions, git commit); ``run`` skips those,
 so an interrupted campaign resumes where it stopped and never repeats a finished run. A run
 that failed writes ``failed.json`` and is retried on the next ``run``.
+
+``archive = "DIR"`` (relative to the campaign file) keeps a copy of each finished run's small
+outputs (everything but restart files and log.lammps) in DIR/STAGE/RUN, for committing. A run
+found there counts as finished on another machine too; it is recomputed only when a run still
+to do needs its restart file.
 
 Environment: ``GRANULAR_WET_LMP`` runs another LAMMPS executable (an in-tree build),
 ``GRANULAR_WET_INPUTS`` takes the decks from another folder (a frozen copy for a long campaign).
@@ -32,6 +44,7 @@ import itertools
 import json
 import os
 import platform
+import shutil
 import signal
 import subprocess
 import sys
@@ -53,10 +66,26 @@ class Run:
     after: "Run | None" = None
     restart_in: str | None = None
     command: list = field(default_factory=list)
+    archive: Path | None = None    # where its small outputs are kept (committed), if anywhere
 
     @property
     def done(self):
+        """Finished here: its folder holds the outputs and the restart file."""
         return (self.folder / "done.json").exists()
+
+    @property
+    def archived(self):
+        return self.archive is not None and (self.archive / "done.json").exists()
+
+    @property
+    def complete(self):
+        """Its results exist, here or in the archive (its restart file may not)."""
+        return self.done or self.archived
+
+    @property
+    def results(self):
+        """The folder to read its outputs from (None if it has not run)."""
+        return self.folder if self.done else (self.archive if self.archived else None)
 
     @property
     def label(self):
@@ -81,6 +110,8 @@ def load(path):
         raise ValueError(f"{path}: no [stages.NAME] sections")
     settings.setdefault("name", path.stem)
     settings["dir"] = (path.parent / settings.get("dir", f"runs/{settings['name']}")).resolve()
+    if "archive" in settings:
+        settings["archive"] = (path.parent / settings["archive"]).resolve()
     settings.setdefault("nprocs", 1)
     settings.setdefault("jobs", 1)
     runs, by_stage = [], {}
@@ -91,18 +122,40 @@ def load(path):
             raise ValueError(f"{path}: stage '{name}': no deck inputs/{st['deck']}")
         grid = st.get("grid", {})
         keys = sorted(grid)
-        combos = [dict(zip(keys, vals)) for vals in itertools.product(*(grid[k] for k in keys))]
+        combos = []
+        for vals in itertools.product(*(grid[k] for k in keys)):
+            combo = {}
+            for k, v in zip(keys, vals):    # a table value sets several deck variables at once
+                combo.update(v if isinstance(v, dict) else {k: v})
+            combos.append(combo)
         parents = [None]
         if "after" in st:
             if st["after"] not in by_stage:
                 raise ValueError(f"{path}: stage '{name}' comes after unknown or later stage '{st['after']}'")
             parents = by_stage[st["after"]]
+            for key, wanted in st.get("from", {}).items():
+                wanted = wanted if isinstance(wanted, list) else [wanted]
+                parents = [r for r in parents if r.params.get(key) in wanted]
+            if not parents:
+                raise ValueError(f"{path}: stage '{name}': no run of stage '{st['after']}' matches "
+                                 f"from = {st.get('from')}")
+        inherit = st.get("inherit", [])
+        if inherit and "after" not in st:
+            raise ValueError(f"{path}: stage '{name}': 'inherit' needs 'after'")
         by_stage[name] = []
         for parent in parents:
             for combo in combos:
-                params = {**st.get("vars", {}), **combo}
+                params = {}
+                for key in inherit:
+                    if key not in parent.params:
+                        raise ValueError(f"{path}: stage '{name}': cannot inherit '{key}': "
+                                         f"run {parent.label} has no such parameter")
+                    params[key] = parent.params[key]
+                params.update({**st.get("vars", {}), **combo})
                 tag = _slug(combo) + (f"__{parent.folder.name}" if parent else "")
                 run = Run(name, st["deck"], params, settings["dir"] / name / tag, parent)
+                if "archive" in settings:
+                    run.archive = settings["archive"] / name / tag
                 if parent:
                     run.restart_in = str(parent.folder / "state.restart")
                 by_stage[name].append(run)
@@ -159,8 +212,17 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
     """
     cores = os.cpu_count() or 1
     jobs = max(1, min(int(settings["jobs"]), cores // max(1, int(settings["nprocs"]))))
-    todo = [r for r in runs if not r.done]
-    total, finished = len(runs), len(runs) - len(todo)
+    for r in runs:    # finished before the campaign had an archive
+        if r.done and r.archive is not None and not r.archived:
+            archive(r)
+    # every run without results, and the runs whose restart files those need (recomputed when
+    # only their archived outputs are here); parents come before children in `runs`
+    wanted = {r for r in runs if not r.complete}
+    for r in reversed(runs):
+        if r in wanted and r.after is not None and not r.after.done:
+            wanted.add(r.after)
+    todo = [r for r in runs if r in wanted]
+    total, finished = len(runs), sum(r.complete and r not in wanted for r in runs)
     print(f"[campaign {settings['name']}] {total} runs, {finished} already done, "
           f"{jobs} at a time x {settings['nprocs']} rank(s)", file=out, flush=True)
     running, durations, failed, started = {}, {}, 0, 0
@@ -175,6 +237,8 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
         if proc.returncode == 0:
             (run.folder / "done.json").write_text(json.dumps(record, indent=1))
             (run.folder / "failed.json").unlink(missing_ok=True)
+            if run.archive is not None:
+                archive(run)
             durations.setdefault(run.deck, []).append(wall)
             finished += 1
             state = "done"
@@ -228,8 +292,28 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
     return failed
 
 
+# outputs too large for the archive (restart files), or repeated in stdout.txt (the log)
+NOT_ARCHIVED = ("*.restart", "log.lammps")
+
+
+def archive(run):
+    """Copy a finished run's small outputs to its archive folder (replacing what was there)."""
+    run.archive.mkdir(parents=True, exist_ok=True)
+    for old in run.archive.iterdir():
+        if old.is_file():
+            old.unlink()
+    for f in sorted(run.folder.iterdir()):
+        if f.is_file() and not any(f.match(pat) for pat in NOT_ARCHIVED):
+            shutil.copy2(f, run.archive / f.name)
+
+
 def status(settings, runs, out=sys.stdout):
     for r in runs:
-        state = "done" if r.done else ("FAILED" if (r.folder / "failed.json").exists() else "todo")
-        print(f"{state:7s} {r.label}", file=out)
-    return sum(r.done for r in runs), len(runs)
+        if r.done:
+            state = "done"
+        elif r.archived:
+            state = "archived"    # results kept, restart file not here
+        else:
+            state = "FAILED" if (r.folder / "failed.json").exists() else "todo"
+        print(f"{state:8s} {r.label}", file=out)
+    return sum(r.complete for r in runs), len(runs)

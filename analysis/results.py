@@ -84,7 +84,7 @@ def write_table(path, rows, fieldnames=None):
 
 def collect(settings, runs, deck="shear.in"):
     """Summaries of every finished run of `deck` (any stage); writes results.csv and .json."""
-    rows = [{"stage": r.stage, **summarize_shear(r.folder)} for r in runs if r.deck == deck and r.done]
+    rows = [{"stage": r.stage, **summarize_shear(r.results)} for r in runs if r.deck == deck and r.complete]
     if not rows:
         raise ValueError(f"campaign {settings['name']}: no finished {deck} runs to collect")
     out_dir = Path(settings["dir"])

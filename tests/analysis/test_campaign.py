@@ -121,3 +121,69 @@ def test_bad_campaign_files(tmp_path):
     r = subprocess.run([sys.executable, "-m", "granular_wet", "campaign", "status", str(tmp_path / "none.toml")],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "no such campaign file" in r.stderr
+
+
+def test_from_picks_parents_and_inherit_copies_their_parameters(tmp_path):
+    spec = tmp_path / "c.toml"
+    spec.write_text(textwrap.dedent('''\
+        [stages.assemble]
+        deck = "assemble.in"
+        grid = { seed = [1, 2, 3] }
+        [stages.prepare]
+        deck = "compress.in"
+        after = "assemble"
+        from = { seed = [1, 3] }
+        grid = { Pstar = ["inf", 0.436] }
+        [stages.shear]
+        deck = "shear.in"
+        after = "prepare"
+        inherit = ["Pstar"]
+        vars = { strain = 2 }
+        grid = { I = [0.1, 0.01] }
+        '''))
+    settings, runs = campaign.load(spec)
+    prepare = [r for r in runs if r.stage == "prepare"]
+    shear = [r for r in runs if r.stage == "shear"]
+    assert sorted(r.after.params["seed"] for r in prepare) == [1, 1, 3, 3]
+    assert len(shear) == 8
+    for r in shear:
+        assert r.params["Pstar"] == r.after.params["Pstar"]
+        assert r.params["strain"] == 2
+        assert r.restart_in == str(r.after.folder / "state.restart")
+    assert len({r.folder for r in shear}) == 8
+    bad = tmp_path / "bad.toml"
+    bad.write_text(spec.read_text().replace("seed = [1, 3]", "seed = [7]"))
+    with pytest.raises(ValueError, match="no run of stage 'assemble' matches"):
+        campaign.load(bad)
+    bad.write_text(spec.read_text().replace('inherit = ["Pstar"]', 'inherit = ["kappa"]'))
+    with pytest.raises(ValueError, match="cannot inherit 'kappa'"):
+        campaign.load(bad)
+
+
+def test_archive_keeps_small_outputs_and_recomputes_only_needed_parents(sweep, monkeypatch):
+    spec, log, env = sweep
+    for k, v in env.items():
+        monkeypatch.setenv(k, v)
+    spec.write_text(spec.read_text().replace('dir = "out"', 'dir = "out"\narchive = "kept"'))
+    settings, runs = campaign.load(spec)
+    assert campaign.execute(settings, runs) == 0
+    kept = spec.parent / "kept"
+    for r in runs:
+        assert r.archive == kept / r.stage / r.folder.name and r.archived
+        names = {f.name for f in r.archive.iterdir()}
+        assert "done.json" in names and "state.series" in names and "state.restart" not in names
+    # a new machine: the run folders are gone, the archive is committed
+    import shutil
+    shutil.rmtree(settings["dir"])
+    settings, runs = campaign.load(spec)
+    assert all(r.complete and not r.done for r in runs)
+    assert campaign.execute(settings, runs) == 0
+    assert len(_starts(log)) == 6    # nothing to do: nothing rerun, not even the assemblies
+    # one shear run's results are lost: it reruns, and so does its assembly (for the restart)
+    lost = runs[3]
+    shutil.rmtree(lost.archive)
+    settings, runs = campaign.load(spec)
+    assert campaign.execute(settings, runs) == 0
+    again = _starts(log)[6:]
+    assert sorted(again) == sorted([str(lost.folder), str(lost.after.folder)])
+    assert (lost.archive / "done.json").exists()

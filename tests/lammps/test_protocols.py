@@ -132,6 +132,21 @@ def test_reload_subcycle_and_drying(assembled, tmp_path):
     assert np.all(lv["z_d"][dried] == 0)
 
 
+@pytest.mark.parametrize("pstar", [0.436, "inf"])
+def test_single_level_prepares_a_state_at_exactly_that_pstar(assembled, tmp_path, pstar):
+    d, _ = assembled
+    r = _deck("compress.in", tmp_path, **{"in": d / "asm.restart", "out": "one", "Pstar": pstar,
+                                          "single": "yes", "Imax": 0.01,
+                                          "maxsteps": 100000, "tolF": 1e-3})
+    assert r.returncode == 0, r.stdout[-3000:]
+    lv = read_levels(tmp_path / "one.levels")
+    assert list(lv["phase"]) == ["load"] and lv["status"][0] == "ok"
+    assert lv["Pstar"][0] == pytest.approx(1 if pstar == "inf" else pstar, rel=1e-5)
+    # the level is the pressure scale shear.in holds at this P*: the parts add up to it
+    assert lv["sNc"][0] + lv["sT"][0] + lv["sd"][0] == pytest.approx(1.0, abs=2e-3)
+    assert (lv["scap"][0] < 0) == (pstar != "inf")
+
+
 def test_si_variant_is_the_same_dimensionless_run(tmp_path):
     """assemble.in in units si (glass beads in water) against units lj with the same kappa."""
     kappa = (77e9 / (3.141592653589793 * 0.073 / 1.15e-4)) ** (2 / 3)
