@@ -56,6 +56,7 @@ set(GRANULAR_WET_SOURCES
   src-granular-wet/fix_granular_wet_pbc.cpp
   src-granular-wet/compute_granular_wet_stress.cpp
   src-granular-wet/compute_granular_wet_coordination.cpp
+  src-granular-wet/compute_granular_wet_energy.cpp
   src-granular-wet/compute_granular_wet_equilibrium.cpp
   src-granular-wet/compute_granular_wet_clusters.cpp
   src-granular-wet/compute_granular_wet_lifetimes.cpp

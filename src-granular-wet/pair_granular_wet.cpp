@@ -46,7 +46,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     surface_tension(nullptr), volume(nullptr), angle(nullptr), hysteresis(nullptr), law(nullptr),
     explicit_coeff(nullptr), params(nullptr), cut_gap(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
     any_wet(false), any_friction(false), any_damping(false), law_in_use(LAW_PAPER),
-    store(nullptr), tally_clients(0)
+    store(nullptr), tally_clients(0), ledger_clients(0)
 {
   single_enable = 1;
   restartinfo = 1;
@@ -55,8 +55,9 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
   svector = new double[single_extra];
   std::memset(&tallies, 0, sizeof(tallies));
   tallies.step = -1;
-  for (auto &row : kernel)
-    for (auto &k : row) k = nullptr;
+  for (auto &plane : kernel)
+    for (auto &row : plane)
+      for (auto &k : row) k = nullptr;
 
   // Placeholder for the state store, so that it comes before every fix the input defines after
   // pair_style: its pre_exchange() must gather the per-pair state while the neighbour list and
@@ -394,10 +395,14 @@ template <bool W, bool Fr, bool D> void PairGranularWet::select_law()
 
 template <class F> void PairGranularWet::select_ev_tally()
 {
-  kernel[0][0] = &PairGranularWet::eval<F, false, false>;
-  kernel[0][1] = &PairGranularWet::eval<F, false, true>;
-  kernel[1][0] = &PairGranularWet::eval<F, true, false>;
-  kernel[1][1] = &PairGranularWet::eval<F, true, true>;
+  kernel[0][0][0] = &PairGranularWet::eval<F, false, false, false>;
+  kernel[0][1][0] = &PairGranularWet::eval<F, false, true, false>;
+  kernel[1][0][0] = &PairGranularWet::eval<F, true, false, false>;
+  kernel[1][1][0] = &PairGranularWet::eval<F, true, true, false>;
+  kernel[0][0][1] = &PairGranularWet::eval<F, false, false, true>;
+  kernel[0][1][1] = &PairGranularWet::eval<F, false, true, true>;
+  kernel[1][0][1] = &PairGranularWet::eval<F, true, false, true>;
+  kernel[1][1][1] = &PairGranularWet::eval<F, true, true, true>;
 }
 
 void PairGranularWet::init_list(int id, NeighList *ptr)
@@ -485,11 +490,45 @@ void PairGranularWet::compute(int eflag, int vflag)
                "were moved, added or reordered since the last neighbour build): use 'run N pre yes'");
   if (store && !update->setupflag) store->mark_advanced();
   if (neighbor->ago == 0) check_radii();
-  (this->*kernel[evflag ? 1 : 0][do_tally])();
+  const int do_ledger = ledger_clients > 0;
+  if (do_ledger) ledger.clear_stored();
+  (this->*kernel[evflag ? 1 : 0][do_tally][do_ledger])();
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
-template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
+// Energy ledger of a pair whose record is cleared at this (advancing) step: the spring it held,
+// and a bridge that broke (law/energy.h). del = x_i - x_j.
+template <class F>
+void PairGranularWet::account_pair_lost(const granular_wet::PairParams &p,
+                                        const granular_wet::PairState &s, int i, int j,
+                                        double delx, double dely, double delz, bool owned)
+{
+  const double weight = owned ? 1.0 : 0.5;
+  ledger.stiffness += weight * stored_spring_energy(p, s);
+  double **v = atom->v;
+  const double r = std::sqrt(delx * delx + dely * dely + delz * delz);
+  // separation speed along n (from i to j): (v_j - v_i).n with n = -del / r
+  const double separating = ((v[i][0] - v[j][0]) * delx + (v[i][1] - v[j][1]) * dely +
+                             (v[i][2] - v[j][2]) * delz) / r;
+  if constexpr (F::damped)
+    if (s.contact != 0.0) ledger.viscous += weight * contact_end(p, s, i, j, -separating);
+  if constexpr (F::wet) {
+    if (s.bridge != 0.0) {
+      const double gap = r - atom->radius[i] - atom->radius[j];
+      ledger.bridge += weight * rupture_loss<F>(p, gap, separating * update->dt, atom->radius[i], atom->radius[j]);
+    }
+  }
+}
+
+double PairGranularWet::contact_end(const granular_wet::PairParams &p, const granular_wet::PairState &s,
+                                    int i, int j, double approach) const
+{
+  const double *rmass = atom->rmass;
+  return contact_end_viscous(p, rmass[i] * rmass[j] / (rmass[i] + rmass[j]), s.normal_stiffness,
+                             approach, update->dt);
+}
+
+template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::eval()
 {
   double **x = atom->x;
   double **v = atom->v;
@@ -539,6 +578,7 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
       if (rsq >= reach * reach) {
         if constexpr (F::stateful)
           if (advance && !slot[jj].empty()) {
+            if constexpr (LEDGER) account_pair_lost<F>(p, slot[jj], i, j, delx, dely, delz, newton_pair || j < nlocal);
             if (!lifetime_sinks.empty())
               report_endings(slot[jj], PairState{}, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
             separate(slot[jj]);
@@ -567,6 +607,7 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
       if (category == Category::None) {
         if constexpr (F::stateful)
           if (advance && !s.empty()) {
+            if constexpr (LEDGER) account_pair_lost<F>(p, s, i, j, delx, dely, delz, newton_pair || j < nlocal);
             if (!lifetime_sinks.empty())
               report_endings(s, PairState{}, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
             separate(s);
@@ -576,6 +617,19 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
 
       if constexpr (F::stateful)
         if (track_lifetimes) before = s;
+      [[maybe_unused]] const double weight = (newton_pair || j < nlocal) ? 1.0 : 0.5;
+      [[maybe_unused]] bool had_bridge = false;
+      [[maybe_unused]] double spring_left = 0.0;
+      if constexpr (LEDGER) {
+        had_bridge = s.bridge != 0.0;
+        if (category == Category::Bridge && s.contact != 0.0) {
+          spring_left = stored_spring_energy(p, s);
+          if constexpr (F::damped)
+            if (advance)
+              ledger.viscous += weight * contact_end(p, s, i, j, (v[i][0] - v[j][0]) * n.x +
+                                                     (v[i][1] - v[j][1]) * n.y + (v[i][2] - v[j][2]) * n.z);
+        }
+      }
       PairForce pf;
       if (category == Category::Contact) {
         const double smaller = radi < radius[j] ? radi : radius[j];
@@ -594,9 +648,22 @@ template <class F, bool EVFLAG, bool TALLY> void PairGranularWet::eval()
         in.dt = dt;
         in.time = time;
         in.inverse_distance = rinv;
-        pf = contact<F>(p, in, s);
+        if constexpr (LEDGER) {
+          TangentialLosses losses;
+          pf = contact<F>(p, in, s, &losses);
+          account_contact<F>(ledger, p, pf, s, losses, gap, radi, radius[j],
+                             dot(in.relative_velocity, n), !had_bridge && s.bridge != 0.0, dt, weight);
+        } else {
+          pf = contact<F>(p, in, s);
+        }
       } else {
         pf = bridge<F>(p, BridgeInput{gap, radi, radius[j], time}, s);
+        if constexpr (LEDGER) {
+          const bool formed = !had_bridge && s.bridge != 0.0;
+          const double approach = formed ? (v[i][0] - v[j][0]) * n.x + (v[i][1] - v[j][1]) * n.y +
+                  (v[i][2] - v[j][2]) * n.z : 0.0;
+          account_bridge<F>(ledger, p, pf, gap, radi, radius[j], approach, spring_left, formed, dt, weight);
+        }
       }
       if constexpr (F::stateful)
         if (track_lifetimes && before.contact != s.contact)

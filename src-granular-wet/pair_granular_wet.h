@@ -18,6 +18,7 @@ PairStyle(granular/wet,PairGranularWet);
 #define LMP_PAIR_GRANULAR_WET_H
 
 #include "pair.h"
+#include "law/energy.h"
 #include "law/kernel.h"
 
 #include <vector>
@@ -56,6 +57,11 @@ class PairGranularWet : public Pair {
   };
   void request_tally(int delta) { tally_clients += delta; }
 
+  // Energy ledger (law/energy.h): kept on every step while at least one client asked for it;
+  // the dissipated parts add up from the first step after the first request.
+  void request_ledger(int delta) { ledger_clients += delta; }
+  const granular_wet::EnergyLedger &energy_ledger() const { return ledger; }
+
   // Clients told about every bridge that breaks and every contact that ends (on the rare steps
   // where a pair changes state; nothing is done when there are none).
   struct LifetimeSink {
@@ -90,6 +96,8 @@ class PairGranularWet : public Pair {
   class FixGranularWetState *store;
   int tally_clients;
   Tally tallies;
+  int ledger_clients;
+  granular_wet::EnergyLedger ledger;
   std::vector<LifetimeSink *> lifetime_sinks;
   void report_endings(const granular_wet::PairState &before, const granular_wet::PairState &after,
                       double time, double weight) const;
@@ -98,8 +106,13 @@ class PairGranularWet : public Pair {
   void check_radii() const;
 
   using Kernel = void (PairGranularWet::*)();
-  Kernel kernel[2][2];    // [evflag][tally]
-  template <class F, bool EVFLAG, bool TALLY> void eval();
+  Kernel kernel[2][2][2];    // [evflag][tally][ledger]
+  template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void eval();
+  double contact_end(const granular_wet::PairParams &, const granular_wet::PairState &, int, int,
+                     double) const;
+  template <class F>
+  void account_pair_lost(const granular_wet::PairParams &, const granular_wet::PairState &, int, int,
+                         double, double, double, bool);
   template <class F> void select_ev_tally();
   template <bool W, bool Fr> void select_damping();
   template <bool W, bool Fr, bool D> void select_law();

@@ -9,6 +9,7 @@
 
 #include "compute_granular_wet_clusters.h"
 #include "compute_granular_wet_coordination.h"
+#include "compute_granular_wet_energy.h"
 #include "compute_granular_wet_equilibrium.h"
 #include "compute_granular_wet_lifetimes.h"
 #include "compute_granular_wet_pairs.h"
@@ -105,6 +106,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
        &create_compute<ComputeGranularWetLifetimes>},
       {"granular/wet/pairs", "GRANULAR-WET: per-pair local output",
        &create_compute<ComputeGranularWetPairs>},
+      {"granular/wet/energy", "GRANULAR-WET: stored and dissipated energies by channel",
+       &create_compute<ComputeGranularWetEnergy>},
   };
   plugin.style = "compute";
   for (const auto &c : computes) {

@@ -7,7 +7,11 @@ largest speed. A case passes when it either
   * stops with one of the package's clear errors (too large an overlap, a non-finite force), as
     a too large time step must;
 and fails on anything else: a non-zero exit without an ERROR line, LAMMPS's "Lost atoms", NaN
-in the diagnostics, a time-out. The conservative long run also checks the energy balance.
+in the diagnostics, a time-out. Where the energy balance applies (a fixed cell, or shear at fixed
+L_y; see stress/diagnostics.include) the table gives its error,
+  max_t |B(t) - B(0)| / max(|E(0)|, W, D),   B = KE + KE_rot + stored + dissipated - W,
+with E(0) = KE + KE_rot + stored at the start, W the work of the cell and D the dissipated energy
+at the end. The two long runs (1e6 steps) must keep it below LONG_TOLERANCE.
 
   .venv/bin/python stress/stress.py                 all cases (make stress), table + CSV
   .venv/bin/python stress/stress.py --list          the case names
@@ -101,6 +105,9 @@ CASES.update({
     "shear_V8e-3": ("assemble + shear, V = 8e-3 a^3", _shear(V=8e-3)),
     "shear_polydisperse3": ("assemble (phi0 0.1) + shear, diameters 0.5-1.5 (ratio 3)",
                             _shear(asm={"dratio": 3, "phi0": 0.1})),
+    # the energy balance with every channel: wet, frictional, damped, bridges forming and
+    # breaking, work done by the Lees-Edwards boundary (L_y fixed: gain 0)
+    "shear_fixed_Ly": ("shear I 0.1 at fixed L_y (energy balance)", _shear(gain=0)),
 })
 
 
@@ -109,6 +116,35 @@ CASES.update({
 # random walk. At dt = t_coll / 80 (about the decks' dtfrac 0.02) the measured worst deviation
 # is 4e-4 of E0: the stated tolerance is 1e-3.
 LONG_TOLERANCE = 1e-3
+
+
+def energy_error(diag):
+    """The balance error of a diagnostics file (NaN where the balance does not apply)."""
+    if not diag.exists():
+        return float("nan")
+    d = np.loadtxt(diag, comments="#", ndmin=2)
+    if d.shape[0] < 2 or d.shape[1] < 10 or not np.all(d[:, 9] == 1):
+        return float("nan")
+    ke, ke_rot, stored, dissipated, work = d[:, 1], d[:, 5], d[:, 6], d[:, 7], d[:, 8]
+    balance = ke + ke_rot + stored + dissipated - work
+    scale = max(abs(ke[0] + ke_rot[0] + stored[0]), abs(work[-1]), abs(dissipated[-1]))
+    return float(np.max(np.abs(balance - balance[0])) / scale)
+
+
+def long_sheared(work, steps):
+    """A wet, frictional, damped packing sheared at fixed L_y for `steps` steps in one run."""
+    state = assembled(work)
+    # the decks' time step at P* = 1, kappa 8400 (granular_wet_params.include), so that the
+    # strain below is `steps` steps at I = 0.1 (gdot = 0.1 with P = 1)
+    etilde = 8400 ** 1.5
+    overlap1 = (3.0 / etilde) ** (2 / 3)
+    dt = 0.02 * math.pi * math.sqrt(0.5 / (etilde * math.sqrt(overlap1) / 2))
+    strain = steps * 0.1 * dt
+    rc, out, wall = lmp(INPUTS / "shear.in", {"in": str(work / state), "I": 0.1, "gain": 0, "strain": strain,
+                                              "chunkstrain": strain, "every": 1000, "out": "long_sheared",
+                                              "diag_every": 1000, "diag_file": "long_sheared.diag"},
+                        work, 3600)
+    return rc, out, wall, work / "long_sheared.diag"
 
 
 def long_run(work, steps):
@@ -169,22 +205,21 @@ def steps_of(out):
     return sum(int(s) for s in re.findall(r"^Loop time of \S+ on \d+ procs for (\d+) steps", out, re.M))
 
 
+LONG = {"long_conservative": (long_run, "20 grains, dry frictionless undamped, fixed cell"),
+        "long_sheared": (long_sheared, "300 wet grains, mu 0.3, zeta 0.8, sheared at fixed L_y")}
+
+
 def run_case(name, work, long_steps=1_000_000):
     work.mkdir(parents=True, exist_ok=True)
-    if name == "long_conservative":
-        rc, out, wall, diag = long_run(work, long_steps)
+    if name in LONG:
+        run, what = LONG[name]
+        rc, out, wall, diag = run(work, long_steps)
         outcome, passed, overlap, note = judge(rc, out, diag)
-        err = float("nan")
-        if diag.exists():
-            d = np.loadtxt(diag, comments="#", ndmin=2)
-            e = d[:, 1] + d[:, 2]
-            err = float(np.max(np.abs(e - e[0])) / e[0])
-            drift = float(abs(e[-1] - e[0]) / e[0])
-            note = (f"max |E - E0| / E0 = {err:.2e} over {len(e)} samples, end - start {drift:.2e}; "
-                    f"tolerance {LONG_TOLERANCE:g}")
-            if not err < LONG_TOLERANCE:
-                outcome, passed = "energy drift", False
-        return {"case": name, "what": f"{long_steps} steps, 20 grains, dry frictionless undamped",
+        err = energy_error(diag)
+        note = f"energy balance error {err:.2e} over {long_steps} steps; tolerance {LONG_TOLERANCE:g}"
+        if passed and not err < LONG_TOLERANCE:
+            outcome, passed = "energy drift", False
+        return {"case": name, "what": f"{long_steps} steps, {what}",
                 "steps": steps_of(out), "outcome": outcome, "passed": passed,
                 "max_overlap_over_d": overlap, "energy_error": err, "wall_s": round(wall, 1), "note": note}
     what, make = CASES[name]
@@ -204,7 +239,7 @@ def run_case(name, work, long_steps=1_000_000):
         rc, out, _ = lmp(INPUTS / deck, {**v, "out": "state", "diag_file": "diag.txt"}, folder, 1800)
     outcome, passed, overlap, note = judge(rc, out, folder / "diag.txt")
     return {"case": name, "what": what, "steps": steps_of(out), "outcome": outcome, "passed": passed,
-            "max_overlap_over_d": overlap, "energy_error": float("nan"),
+            "max_overlap_over_d": overlap, "energy_error": energy_error(folder / "diag.txt"),
             "wall_s": round(time.time() - t0, 1), "note": note}
 
 
@@ -217,7 +252,7 @@ def main(argv=None):
     p.add_argument("--long-steps", type=int, default=1_000_000)
     p.add_argument("--csv", type=Path)
     a = p.parse_args(argv)
-    names = list(CASES) + ["long_conservative"]
+    names = list(CASES) + list(LONG)
     if a.list:
         for n in names:
             print(n)

@@ -5,6 +5,7 @@
 // small policy class so the kernel picks one at compile time:
 //   decay(V, R*)   : the constant the law needs, computed once per pair evaluation
 //   force(F0,h,c)  : the attraction at gap h
+//   potential(F0,h,c): its integral from contact, int_0^h force dh' (for the energy ledger)
 // Rupture (h > D0) and hysteresis are decided by the kernel's classify(), not here.
 #pragma once
 
@@ -31,6 +32,10 @@ struct MaugisDiameter {
   {
     return F0 * (1.0 - gap / std::sqrt(gap * gap + c));
   }
+  static double potential(double F0, double gap, double c)
+  {
+    return F0 * (gap - std::sqrt(gap * gap + c) + std::sqrt(c));
+  }
 };
 
 // The usual Maugis/Pitois form with the RADIUS, 2V/(pi R h^2), R = a*/2 = 2 R* for the pair.
@@ -41,6 +46,10 @@ struct MaugisRadius {
     return volume / (pi * effective_radius);
   }
   static double force(double F0, double gap, double c) { return MaugisDiameter::force(F0, gap, c); }
+  static double potential(double F0, double gap, double c)
+  {
+    return MaugisDiameter::potential(F0, gap, c);
+  }
 };
 
 // Willett et al. (2000), closed-form approximation for equal spheres of radius R:
@@ -57,7 +66,27 @@ struct Willett {
     const double s = 0.5 * gap * std::sqrt(c);
     return F0 / (1.0 + 2.1 * s + 10.0 * s * s);
   }
+  // dh = 2 ds / sqrt(c), and int ds / (10 s^2 + 2.1 s + 1) = (2/q) atan((20 s + 2.1)/q),
+  // q = sqrt(4 * 10 - 2.1^2)
+  static double potential(double F0, double gap, double c)
+  {
+    const double q = std::sqrt(40.0 - 2.1 * 2.1);
+    const double s = 0.5 * gap * std::sqrt(c);
+    return F0 * (4.0 / (q * std::sqrt(c))) *
+        (std::atan((20.0 * s + 2.1) / q) - std::atan(2.1 / q));
+  }
 };
+
+// Energy of a bridge, zero at the rupture distance D0 and negative below it: the work needed to
+// pull the grains from gap h out to D0 is -U. In contact (h <= 0) the attraction is the constant
+// F0, so U continues linearly. A bridge that forms with U < 0 (on contact, with hysteresis) and
+// breaks at D0 with U = 0 has dissipated -U(formation): the hysteresis loss of SPEC section 2.
+template <class Law>
+inline double bridge_energy(double F0, double gap, double c, double rupture_distance)
+{
+  const double at_rupture = Law::potential(F0, rupture_distance, c);
+  return gap > 0.0 ? Law::potential(F0, gap, c) - at_rupture : F0 * gap - at_rupture;
+}
 
 // Pendular-regime validity of the bridge volume (SPEC section 2): V/a^3 in [1e-4, 8e-3].
 inline bool pendular_volume_ok(double volume, double diameter)

@@ -81,8 +81,10 @@ struct PairForce {
   double normal() const { return capillary - elastic - viscous; }
 };
 
+// losses (optional): where the tangential spring's energy went in this update (energy ledger).
 template <class F>
-inline PairForce contact(const PairParams &p, const ContactInput &in, PairState &s)
+inline PairForce contact(const PairParams &p, const ContactInput &in, PairState &s,
+                         TangentialLosses *losses = nullptr)
 {
   PairForce out;
   out.category = Category::Contact;
@@ -112,7 +114,7 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
     const Vec3 stored = s.contact != 0.0 ? s.tangential_force : Vec3{};
     const TangentialResult t =
         tangential_force(stored, in.n, vt, rotation, in.dt, p.stiffness_ratio, hertz.stiffness,
-                         previous, hertz.force, p.friction);
+                         previous, hertz.force, p.friction, losses);
     out.tangential = t.force;
     out.sliding = t.sliding;
     s.tangential_force = t.force;

@@ -74,18 +74,47 @@ struct TangentialResult {
   bool sliding;    // the Coulomb bound was active
 };
 
+// Elastic energy of the tangential spring, |F_T|^2 / (2 K_T); a spring with no stiffness (zero
+// overlap) holds no force and no energy.
+inline double tangential_elastic_energy(Vec3 force, double tangential_stiffness)
+{
+  return tangential_stiffness > 0.0 ? 0.5 * dot(force, force) / tangential_stiffness : 0.0;
+}
+
+// Where the spring's energy goes in one update. The grains do the work
+//   -(F_old + F_new)/2 . v_t dt
+// on the contact (the trapezoid of the forces they feel, which is what velocity Verlet's energy
+// balance counts); what is not stored as the change of |F|^2/(2 K_T) is dissipated:
+//   stiffness: the change of K_T at fixed force and the Elata-Berryman rescale (>= 0: no energy
+//              is created when K_N changes, whichever way);
+//   sliding:   the rest, the Coulomb slip (without slip it is a rounding-size term of second
+//              order in dt, from the turn of the stored force).
+struct TangentialLosses {
+  double stiffness = 0.0;
+  double sliding = 0.0;
+};
+
 // rotation_rate: the pair's angular velocity, n x dn/dt + spin n. The tangential stiffness is
 // K_T = stiffness_ratio * K_N (new).
 inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_velocity,
                                          Vec3 rotation_rate, double dt, double stiffness_ratio,
                                          double normal_stiffness_new, double normal_stiffness_old,
-                                         double elastic_force_new, double friction)
+                                         double elastic_force_new, double friction,
+                                         TangentialLosses *losses = nullptr)
 {
   Vec3 f = turn_with_pair(stored, n, dt * rotation_rate);
+  const double kt_old = stiffness_ratio * normal_stiffness_old;
+  const double kt_new = stiffness_ratio * normal_stiffness_new;
   f = elata_berryman_factor(normal_stiffness_new, normal_stiffness_old) * f;
-  f = f - (stiffness_ratio * normal_stiffness_new * dt) * tangential_velocity;
+  const double rescaled = losses ? tangential_elastic_energy(f, kt_new) : 0.0;
+  f = f - (kt_new * dt) * tangential_velocity;
   TangentialResult r;
   r.force = coulomb_limit(f, friction, elastic_force_new, &r.sliding);
+  if (losses) {
+    const double work = -0.5 * dt * dot(stored + r.force, tangential_velocity);
+    losses->stiffness = tangential_elastic_energy(stored, kt_old) - rescaled;
+    losses->sliding = work - tangential_elastic_energy(r.force, kt_new) + rescaled;
+  }
   return r;
 }
 
@@ -93,10 +122,12 @@ inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_ve
 inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_velocity,
                                          double spin_rate, double dt, double stiffness_ratio,
                                          double normal_stiffness_new, double normal_stiffness_old,
-                                         double elastic_force_new, double friction)
+                                         double elastic_force_new, double friction,
+                                         TangentialLosses *losses = nullptr)
 {
   return tangential_force(stored, n, tangential_velocity, spin_rate * n, dt, stiffness_ratio,
-                          normal_stiffness_new, normal_stiffness_old, elastic_force_new, friction);
+                          normal_stiffness_new, normal_stiffness_old, elastic_force_new, friction,
+                          losses);
 }
 
 }    // namespace granular_wet

@@ -5,6 +5,7 @@
 // (target intree_style_check) with the plugin's flags but without plugin.cpp.
 #include "compute_granular_wet_clusters.h"
 #include "compute_granular_wet_coordination.h"
+#include "compute_granular_wet_energy.h"
 #include "compute_granular_wet_equilibrium.h"
 #include "compute_granular_wet_lifetimes.h"
 #include "compute_granular_wet_pairs.h"
@@ -54,6 +55,7 @@ std::map<std::string, ComputeCreator> in_tree_compute_styles()
 #define ComputeStyle(key, Class) m[#key] = &compute_creator<Class>;
 #include "compute_granular_wet_clusters.h"
 #include "compute_granular_wet_coordination.h"
+#include "compute_granular_wet_energy.h"
 #include "compute_granular_wet_equilibrium.h"
 #include "compute_granular_wet_lifetimes.h"
 #include "compute_granular_wet_pairs.h"

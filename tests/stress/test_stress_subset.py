@@ -42,3 +42,23 @@ def test_judge_flags_silent_failures(tmp_path):
     assert stress.judge(1, "ERROR: Lost atoms: original 300 current 299", diag)[:2] == ("LOST ATOMS", False)
     assert stress.judge(1, "Segmentation fault", diag)[1] is False
     assert stress.judge(None, "", diag)[:2] == ("TIME-OUT", False)
+
+
+def test_sheared_wet_packing_keeps_its_energy_balance(work):
+    # 1e5 steps of the 1e6-step long_sheared case (make stress): wet, frictional, damped grains,
+    # bridges forming and breaking, Lees-Edwards work at fixed L_y
+    r = stress.run_case("long_sheared", work, long_steps=100_000)
+    assert r["passed"] and r["outcome"] == "ok", r
+    assert r["steps"] == 100_000
+    assert r["energy_error"] < stress.LONG_TOLERANCE
+
+
+def test_energy_error_only_where_the_balance_applies(tmp_path):
+    diag = tmp_path / "d.txt"
+    head = "# step ke pe max_overlap_over_d max_speed ke_rot stored dissipated work balance_applies\n"
+    diag.write_text(head + "0 10 0 0 1 0 -1 0 0 1\n100 4 0 0 1 0.5 -2 6.5 0 1\n")
+    assert stress.energy_error(diag) == 0.0
+    diag.write_text(head + "0 10 0 0 1 0 -1 0 0 1\n100 4 0 0 1 0.5 -2 6.4 0 1\n")
+    assert abs(stress.energy_error(diag) - 0.1 / 9.0) < 1e-12
+    diag.write_text(head + "0 10 0 0 1 0 -1 0 0 0\n100 4 0 0 1 0.5 -2 6.5 0 0\n")
+    assert stress.energy_error(diag) != stress.energy_error(diag)    # NaN: does not apply

@@ -1,0 +1,58 @@
+/* ----------------------------------------------------------------------
+   GRANULAR-WET package: compute granular/wet/energy (see the header).
+------------------------------------------------------------------------- */
+
+#include "compute_granular_wet_energy.h"
+
+#include "error.h"
+#include "force.h"
+#include "pair_granular_wet.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+
+ComputeGranularWetEnergy::ComputeGranularWetEnergy(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), pair(nullptr), values{}
+{
+  if (narg != 3) error->all(FLERR, "Compute {} takes no arguments: compute ID all {}", style, style);
+  if (igroup != 0) error->all(FLERR, "Compute {} must use group all (the ledger is of all pairs)", style);
+  scalar_flag = vector_flag = 1;
+  size_vector = 9;
+  extscalar = extvector = 1;
+  vector = values;
+}
+
+ComputeGranularWetEnergy::~ComputeGranularWetEnergy()
+{
+  if (pair) pair->request_ledger(-1);
+}
+
+void ComputeGranularWetEnergy::init()
+{
+  auto *p = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
+  if (!p) error->all(FLERR, "Compute {} requires pair style granular/wet", style);
+  if (p != pair) {
+    if (pair) pair->request_ledger(-1);
+    pair = p;
+    pair->request_ledger(+1);
+  }
+}
+
+void ComputeGranularWetEnergy::compute_vector()
+{
+  invoked_vector = update->ntimestep;
+  const granular_wet::EnergyLedger &e = pair->energy_ledger();
+  const double local[7] = {e.normal_elastic, e.tangential_elastic, e.capillary, e.viscous,
+                           e.sliding, e.stiffness, e.bridge};
+  MPI_Allreduce(local, values, 7, MPI_DOUBLE, MPI_SUM, world);
+  values[7] = values[0] + values[1] + values[2];
+  values[8] = values[3] + values[4] + values[5] + values[6];
+}
+
+double ComputeGranularWetEnergy::compute_scalar()
+{
+  invoked_scalar = update->ntimestep;
+  compute_vector();
+  scalar = values[7] + values[8];
+  return scalar;
+}

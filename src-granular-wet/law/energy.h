@@ -1,0 +1,144 @@
+// GRANULAR-WET: the energy ledger of the pair kernel (compute granular/wet/energy).
+//
+// Units are those of force x length. STORED energies belong to the pairs as they are at the
+// current step and are recounted at every step; DISSIPATED energies are sums over the steps
+// since the ledger was switched on. With W the work of the boundaries and K the kinetic energy
+// (translation about the streaming profile plus rotation),
+//   W = delta(K + stored) + dissipated
+// up to the time-integration error, which is what stress/stress.py checks.
+//   capillary  the bridge energy of law/capillary.h (<= 0, zero at the rupture distance)
+//   viscous    work of the normal damping. The force at step k is c_k v_(k-1/2) with
+//              c = 2 zeta sqrt(m* K_N); velocity Verlet's trapezoid of c v over the steps is,
+//              to second order in dt, sum v_(k-1/2)^2 dt (3 c_k + c_(k-1)) / 4 (summation by
+//              parts); c_(k-1) comes from the overlap one step back, overlap - v_n dt
+//              (K_N ~ overlap^(1/2)), so a scene without per-pair state has it too; the sum
+//              by parts leaves c_N v_(N+1/2)^2 dt / 4 at the step after the last contact step N,
+//              booked when the state says a contact ended (a dry frictionless scene has no
+//              state: there that term, of order dt^(5/4), is missing)
+//   sliding    Coulomb clips, stiffness: K_T changes and Elata-Berryman rescales, plus the spring
+//              energy left when a contact ends (law/mindlin.h)
+//   bridge     -U of each bridge at its formation: with hysteresis, the energy a bridge gives
+//              up when it forms on contact and never gets back when it breaks at D0. The force
+//              jumps at formation (0 -> F0) and at rupture (f(D0) -> 0), and velocity Verlet
+//              applies each new force over half of the step before: the ledger books the jumps
+//              at mid-step, which keeps the balance second order in dt
+#pragma once
+
+#include "capillary.h"
+#include "kernel.h"
+#include "mindlin.h"
+
+#include <cmath>
+
+namespace granular_wet {
+
+struct EnergyLedger {
+  double normal_elastic = 0.0;        // stored: sum of (2/5) F_N^e overlap
+  double tangential_elastic = 0.0;    // stored: sum of |F_T|^2 / (2 K_T)
+  double capillary = 0.0;             // stored: sum of bridge energies
+  double viscous = 0.0;               // dissipated
+  double sliding = 0.0;               // dissipated
+  double stiffness = 0.0;             // dissipated
+  double bridge = 0.0;                // dissipated
+
+  void clear_stored() { normal_elastic = tangential_elastic = capillary = 0.0; }
+  double stored() const { return normal_elastic + tangential_elastic + capillary; }
+  double dissipated() const { return viscous + sliding + stiffness + bridge; }
+};
+constexpr int energy_ledger_size = sizeof(EnergyLedger) / sizeof(double);
+
+// One pair in contact after contact(): pf its forces, s its updated state, losses what
+// contact() reported for its spring, approach_speed (v_i - v_j).n, formed whether the bridge
+// was born in this update.
+// dt = 0 (a setup evaluation) counts the stored energies only. The weight is 1/2 for a pair
+// that two ranks both evaluate (newton off across a rank boundary).
+template <class F>
+inline void account_contact(EnergyLedger &e, const PairParams &p, const PairForce &pf,
+                            const PairState &s, const TangentialLosses &losses, double gap,
+                            double radius_i, double radius_j, double approach_speed,
+                            bool formed, double dt, double weight)
+{
+  e.normal_elastic += weight * elastic_normal_energy(pf.elastic, -gap);
+  if constexpr (F::friction)
+    e.tangential_elastic +=
+        weight * tangential_elastic_energy(pf.tangential, p.stiffness_ratio * s.normal_stiffness);
+  double u_cap = 0.0;
+  if constexpr (F::wet) {
+    if (pf.capillary > 0.0) {
+      using Law = typename F::Law;
+      const double c = Law::decay(p.volume, effective_radius(radius_i, radius_j));
+      u_cap = bridge_energy<Law>(pf.capillary, gap, c, p.rupture_distance);
+      e.capillary += weight * u_cap;
+    }
+  }
+  if (dt > 0.0) {
+    if constexpr (F::damped) {
+      const double overlap = -gap, before = overlap - approach_speed * dt;
+      const double c_ratio = before > 0.0 ? std::sqrt(std::sqrt(before / overlap)) : 0.0;
+      e.viscous += weight * pf.viscous * approach_speed * dt * (0.75 + 0.25 * c_ratio);
+    }
+    e.sliding += weight * losses.sliding;
+    e.stiffness += weight * losses.stiffness;
+    if (formed) e.bridge -= weight * (u_cap + 0.5 * pf.capillary * approach_speed * dt);
+  }
+}
+
+// A bridge between separated grains after bridge(); spring_left is the tangential energy the
+// pair held at its last contact step (its spring is gone now).
+template <class F>
+inline void account_bridge(EnergyLedger &e, const PairParams &p, const PairForce &pf, double gap,
+                           double radius_i, double radius_j, double approach_speed,
+                           double spring_left, bool formed, double dt, double weight)
+{
+  if constexpr (F::wet) {
+    using Law = typename F::Law;
+    const double F0 = tensile_strength(p.tension_cos, effective_radius(radius_i, radius_j));
+    const double c = Law::decay(p.volume, effective_radius(radius_i, radius_j));
+    const double u_cap = bridge_energy<Law>(F0, gap, c, p.rupture_distance);
+    e.capillary += weight * u_cap;
+    if (dt > 0.0) {
+      e.stiffness += weight * spring_left;
+      if (formed) e.bridge -= weight * (u_cap + 0.5 * pf.capillary * approach_speed * dt);
+    }
+  }
+}
+
+// A bridge found broken (gap beyond D0) at this step: at the previous step the pair was at
+// gap - separation (separation = -(v_i - v_j).n dt > 0) with the bridge energy U and force f
+// there; the grains have since done the work -f separation / 2 against it (half a step of the
+// old force), and U is gone from the stored energies. What is neither is booked as dissipated.
+template <class F>
+inline double rupture_loss(const PairParams &p, double gap, double separation, double radius_i,
+                           double radius_j)
+{
+  if constexpr (F::wet) {
+    using Law = typename F::Law;
+    const double Rstar = effective_radius(radius_i, radius_j);
+    const double F0 = tensile_strength(p.tension_cos, Rstar);
+    const double c = Law::decay(p.volume, Rstar);
+    double before = gap - separation;
+    if (before > p.rupture_distance) before = p.rupture_distance;
+    const double f = before > 0.0 ? Law::force(F0, before, c) : F0;
+    return bridge_energy<Law>(F0, before, c, p.rupture_distance) + 0.5 * f * separation;
+  }
+  return 0.0;
+}
+
+// The viscous term left at the end of a contact (see the header): last_stiffness the K_N of
+// its last contact step, approach_speed (v_i - v_j).n now.
+inline double contact_end_viscous(const PairParams &p, double reduced_mass, double last_stiffness,
+                                  double approach_speed, double dt)
+{
+  return 0.5 * dt * p.damping * std::sqrt(reduced_mass * last_stiffness) * approach_speed *
+      approach_speed;
+}
+
+// The spring energy a pair holds in its state (before an update that may end the contact).
+inline double stored_spring_energy(const PairParams &p, const PairState &s)
+{
+  return s.contact != 0.0
+      ? tangential_elastic_energy(s.tangential_force, p.stiffness_ratio * s.normal_stiffness)
+      : 0.0;
+}
+
+}    // namespace granular_wet

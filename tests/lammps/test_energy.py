@@ -1,0 +1,159 @@
+"""compute granular/wet/energy: the energy balance of wet, frictional, damped grains, in a fixed
+cell and under Lees-Edwards shear, its invariance across ranks and newton settings, and that
+keeping the ledger does not change the dynamics."""
+
+import numpy as np
+import pytest
+
+from helpers import new_lammps, run_lmp
+
+DECK = """
+units lj
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+newton ${newton}
+boundary p p p
+read_data ${start}
+pair_style granular/wet
+pair_coeff * * young 700000 poisson 0.3 friction 0.3 damping 0.5 capillary 0.3183 0.001 law ${law}
+neighbor 0.1 bin
+neigh_modify every 1 delay 0 check yes
+timestep 5e-4
+fix 1 all nve/sphere
+variable rate equal ${gdot}
+if "${gdot} > 0" then "fix sh all deform 1 xy erate ${gdot} remap v" "compute tdef all temp/deform" &
+  else "compute tdef all temp"
+compute press all pressure tdef
+if "${ledger} == yes" then "compute en all granular/wet/energy" else "variable dummy equal 0"
+compute rot all erotate/sphere
+compute tq all property/atom tqz
+compute tqs all reduce sum c_tq
+compute hertz all pe pair
+variable ket equal 0.5*(c_tdef[1]+c_tdef[2]+c_tdef[3])
+# the Lees-Edwards work: P_xy as sum (y_i - y_j) F_x, which is LAMMPS's xy plus the total torque
+variable power equal -(vol*c_press[4]+c_tqs)*v_rate
+fix pm all ave/time 1 1 1 v_power ave running
+variable t0 equal $(time)
+variable W equal f_pm*(time-v_t0+dt)
+if "${ledger} == yes" then &
+  "fix out all print ${every} '$(step) $(v_ket:%.15g) $(c_rot:%.15g) $(c_en[1]:%.15g) $(c_en[2]:%.15g) $(c_en[3]:%.15g) $(c_en[4]:%.15g) $(c_en[5]:%.15g) $(c_en[6]:%.15g) $(c_en[7]:%.15g) $(c_en[8]:%.15g) $(c_en[9]:%.15g) $(c_hertz:%.15g) $(v_W:%.15g)' file energy.txt screen no"
+run ${steps}
+write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g
+"""
+# 120 grains at random in a triclinic cell, with velocities (written once, on one rank, so that
+# every run starts from the same state whatever its rank count)
+START = """
+units lj
+atom_style sphere
+boundary p p p
+region box prism 0 6 0 6 0 6 0 0 0
+create_box 1 box
+create_atoms 1 random 120 5 NULL overlap 1.0 maxtry 1000
+set type 1 diameter 1.0 density 1.909859
+velocity all create 0.05 4 mom yes rot no dist gaussian
+write_data start.data
+"""
+COLUMNS = ["step", "ke", "rot", "hertz", "spring", "capillary", "viscous", "sliding", "stiffness",
+           "bridge", "stored", "dissipated", "pe", "work"]
+
+
+@pytest.fixture(scope="module")
+def start(tmp_path_factory):
+    d = tmp_path_factory.mktemp("energy_start")
+    (d / "start.in").write_text(START)
+    r = run_lmp(d / "start.in", cwd=d)
+    assert r.returncode == 0, r.stdout[-2000:]
+    return d / "start.data"
+
+
+def _run(tmp_path, start, nprocs=1, newton="on", gdot=0.0, steps=40000, every=500, ledger="yes",
+         law="paper", deck_text=DECK):
+    deck = tmp_path / "energy.in"
+    deck.write_text(deck_text)
+    r = run_lmp(deck, {"start": start, "newton": newton, "gdot": gdot, "steps": steps, "every": every,
+                       "ledger": ledger, "law": law}, nprocs=nprocs, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    final = np.loadtxt(tmp_path / "final.dump", skiprows=9)
+    if ledger != "yes":
+        return None, final
+    d = np.loadtxt(tmp_path / "energy.txt", comments="#", ndmin=2)
+    return {c: d[:, k] for k, c in enumerate(COLUMNS)}, final
+
+
+@pytest.mark.parametrize("gdot,law", [(0.0, "paper"), (0.1, "paper"), (0.1, "willett")])
+def test_kinetic_plus_stored_plus_dissipated_minus_work_is_constant(tmp_path, start, gdot, law):
+    e, _ = _run(tmp_path, start, gdot=gdot, law=law)
+    balance = e["ke"] + e["rot"] + e["stored"] + e["dissipated"] - e["work"]
+    scale = max(e["ke"][0], e["dissipated"][-1], abs(e["work"][-1]))
+    assert np.max(np.abs(balance - balance[0])) < 1e-3 * scale    # measured 3.5e-4 to 3.7e-4
+    # every channel is exercised by this scene, and the kinetic energy really went somewhere
+    for c in ("viscous", "sliding", "stiffness", "bridge"):
+        assert e[c][-1] > 1e-4 * scale, c
+    assert e["dissipated"][-1] > 0.3 * e["ke"][0]
+    # dissipation only grows (bridge: each formation adds -U > 0, a rupture takes back at most
+    # the energy of the last step)
+    for c in ("viscous", "sliding", "stiffness"):
+        assert np.all(np.diff(e[c]) >= -1e-12 * scale), c
+    assert np.all(e["capillary"] <= 0)
+    np.testing.assert_allclose(e["hertz"], e["pe"], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(e["stored"], e["hertz"] + e["spring"] + e["capillary"], rtol=1e-12, atol=1e-15)
+    if gdot > 0:
+        assert e["work"][-1] > 0.1 * e["dissipated"][-1]    # the shear drives the dissipation
+
+
+def test_balance_error_is_second_order_in_dt(tmp_path, start):
+    errors = []
+    for k, dtfac in enumerate((2.0, 1.0)):
+        folder = tmp_path / f"dt{k}"
+        folder.mkdir()
+        e, _ = _run(folder, start, steps=int(20000 / dtfac), every=int(500 / dtfac),
+                    deck_text=DECK.replace("timestep 5e-4", f"timestep {5e-4 * dtfac!r}"))
+        b = e["ke"] + e["rot"] + e["stored"] + e["dissipated"] - e["work"]
+        errors.append(abs(b[-1] - b[0]) / e["dissipated"][-1])
+    assert errors[0] / errors[1] > 3.0, errors
+
+
+@pytest.mark.parametrize("nprocs,newton", [(1, "off"), (2, "on"), (2, "off")])
+def test_ledger_identical_across_ranks_and_newton(tmp_path, start, nprocs, newton):
+    ref_dir = tmp_path / "ref"
+    ref_dir.mkdir()
+    ref, _ = _run(ref_dir, start, gdot=0.1, steps=400, every=100)
+    other, _ = _run(tmp_path, start, nprocs=nprocs, newton=newton, gdot=0.1, steps=400, every=100)
+    for c in COLUMNS[3:12]:
+        np.testing.assert_allclose(other[c], ref[c], rtol=1e-9, atol=1e-13, err_msg=c)
+
+
+def test_keeping_the_ledger_does_not_change_the_dynamics(tmp_path, start):
+    a, b = tmp_path / "with", tmp_path / "without"
+    a.mkdir()
+    b.mkdir()
+    _, with_ledger = _run(a, start, gdot=0.1, steps=400, every=100)
+    _, without = _run(b, start, gdot=0.1, steps=400, every=100, ledger="no")
+    np.testing.assert_allclose(with_ledger, without, rtol=1e-10, atol=1e-12)
+
+
+@pytest.mark.parametrize("line,message", [
+    ("compute e all granular/wet/energy 1", "takes no arguments"),
+    ("compute e one granular/wet/energy", "must use group all"),
+])
+def test_bad_compute_lines_name_the_problem(line, message):
+    lmp = new_lammps()
+    for c in ["units lj", "atom_style sphere", "region box block 0 4 0 4 0 4", "create_box 1 box",
+              "create_atoms 1 single 1 1 1", "group one id 1", "pair_style granular/wet",
+              "pair_coeff * * young 1e5 poisson 0.3 friction 0.3 damping 0.5"]:
+        lmp.command(c)
+    with pytest.raises(Exception, match=message):
+        lmp.command(line)
+    lmp.close()
+
+
+def test_energy_compute_needs_the_pair_style():
+    lmp = new_lammps()
+    for c in ["units lj", "atom_style sphere", "region box block 0 4 0 4 0 4", "create_box 1 box",
+              "create_atoms 1 single 1 1 1", "pair_style zero 1.0", "pair_coeff * *",
+              "compute e all granular/wet/energy"]:
+        lmp.command(c)
+    with pytest.raises(Exception, match="requires pair style granular/wet"):
+        lmp.command("run 0")
+    lmp.close()
