@@ -53,7 +53,8 @@ def _figures(args):
     return 0
 
 
-PASSTHROUGH = {"demo": "granular_wet.demo", "restitution": "granular_wet.restitution"}
+PASSTHROUGH = {"demo": "granular_wet.demo", "restitution": "granular_wet.restitution",
+               "reproduction": "granular_wet.reproduction"}
 
 
 def main(argv=None):
@@ -81,6 +82,7 @@ def main(argv=None):
     f.set_defaults(func=_figures)
     sub.add_parser("demo", help="the make demo pipeline (see its --help)")
     sub.add_parser("restitution", help="restitution coefficient of the damping keyword (see its --help)")
+    sub.add_parser("reproduction", help="tables, figures and docs/reproduction.md of the reproduction campaign")
     args = p.parse_args(argv)
     try:
         return args.func(args) or 0

@@ -1,0 +1,477 @@
+"""The reproduction campaign (issue 7): tables, figures and docs/reproduction.md from the archive.
+
+``campaigns/reproduction.toml`` archives every finished run's small outputs in
+``results/reproduction/runs/STAGE/RUN/``. This module reads only that archive, so the whole
+report regenerates from committed files:
+
+    .venv/bin/python -m granular_wet reproduction [--archive DIR] [--out DIR] [--docs FILE]
+
+It writes ``results/reproduction/*.csv`` (assembly, compression levels, lambda fits, shear
+points, mu*(I) fits, sensitivity, lifetimes), ``docs/figures/repro_*.png`` and
+``docs/reproduction.md``. Hand-written observations in ``results/reproduction/notes.md`` are
+copied into the document. Runs of the campaign file with no archived results are listed as not
+run, with the reason given in ``NOT_RUN_REASON``.
+"""
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from . import campaign
+from .protocols import read_levels
+from .results import summarize_shear, write_table
+
+REPO = Path(__file__).resolve().parent.parent
+CAMPAIGN = REPO / "campaigns" / "reproduction.toml"
+OUT = REPO / "results" / "reproduction"
+DOCS = REPO / "docs" / "reproduction.md"
+FIGURES = REPO / "docs" / "figures"
+
+# the linear part of the loading curve e(log10 P*) used for lambda (SPEC 5D)
+LAMBDA_RANGE = (1.0, 1e3)
+SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow")
+CYCLE_STAGES = ("cycle", "cycle_seeds")
+NOT_RUN_REASON = ("not reached within the compute budget of the sessions so far (one core, "
+                  "runs in the campaign file's order); `campaign run` resumes with them")
+
+
+def _fmt(v, err=None, digits=4):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "–"
+    if err is None or not math.isfinite(err):
+        return f"{v:.{digits}g}"
+    return f"{v:.{digits}g} ± {err:.2g}"
+
+
+def _pstar_key(p):
+    return math.inf if str(p) == "inf" else float(p)
+
+
+def _pstar_label(p):
+    return "∞" if not math.isfinite(p) else f"{p:g}"
+
+
+def finished_runs(settings, runs):
+    """The runs with archived (or local) results, as (run, folder)."""
+    return [(r, r.results) for r in runs if r.complete]
+
+
+# ---------------------------------------------------------------- assembly
+def assembly_table(done):
+    rows = []
+    for r, folder in done:
+        if r.deck != "assemble.in":
+            continue
+        line = [l for l in (folder / "stdout.txt").read_text().splitlines() if l.startswith("ASSEMBLED")][-1]
+        f = line.split()[1:]
+        info = dict(zip(f[0::2], f[1::2]))
+        phi = float(info["phi"])
+        rows.append({"stage": r.stage, "N": r.params.get("N"), "seed": r.params.get("seed"),
+                     "status": info["status"], "steps": int(info["steps"]), "time": float(info["time"]),
+                     "phi": phi, "e": 1 / phi - 1, "z_c": float(info["z_c"]), "z_d": float(info["z_d"]),
+                     "clusters": int(float(info["clusters"])), "maxF_over_F0": float(info["maxF/F0"]),
+                     "wall_s": json.loads((folder / "done.json").read_text())["wall_seconds"]})
+    return rows
+
+
+# ---------------------------------------------------------------- compression
+def compression_levels(done):
+    """Every level of every compress.in run but the shear preparations, one row each."""
+    rows = []
+    for r, folder in done:
+        if r.deck != "compress.in" or r.params.get("single") == "yes":
+            continue
+        lv = read_levels(folder / "state.levels")
+        case = "_".join(f"{k}{r.params[k]}" for k in ("reload_from", "reload_to", "dry_at") if k in r.params)
+        for k in range(len(lv["Pstar"])):
+            rows.append({"stage": r.stage, "run": folder.name, "seed": r.after.params.get("seed") if r.after else None,
+                         "liquid": "dry" if str(r.params.get("Pstar")) == "inf" else "wet", "case": case or "cycle",
+                         "order": k, **{c: (lv[c][k] if c in ("phase", "status") else float(lv[c][k])) for c in lv}})
+    return rows
+
+
+def lambda_fits(levels, pmin=LAMBDA_RANGE[0], pmax=LAMBDA_RANGE[1]):
+    from .fits import fit_compression_index
+
+    out = []
+    for run in sorted({r["run"] for r in levels}):
+        rows = [r for r in levels if r["run"] == run and r["phase"] == "load"]
+        p = np.array([r["Pstar"] for r in rows])
+        e = np.array([r["e"] for r in rows])
+        sel = (p >= pmin * 0.999) & (p <= pmax * 1.001)
+        if sel.sum() < 3:
+            continue
+        f = fit_compression_index(p, e, pmin=pmin * 0.999, pmax=pmax * 1.001)
+        out.append({"run": run, "stage": rows[0]["stage"], "liquid": rows[0]["liquid"], "seed": rows[0]["seed"],
+                    "pmin": pmin, "pmax": pmax, "n_levels": f["n"], "lambda": f["lambda"],
+                    "lambda_err": f["lambda_err"], "e1": f["e1"], "e1_err": f["e1_err"],
+                    "capped_levels": int(sum(r["status"] != "ok" for r in rows))})
+    return out
+
+
+def figure_compression(levels, path):
+    from .figures import _plt, _save
+
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    styles = {"load": "o-", "unload": "s--", "unload_sub": "v:", "reload": "^:", "dry": "x",
+              "unload_dry": "d-."}
+    for run in sorted({r["run"] for r in levels}):
+        rows = sorted((r for r in levels if r["run"] == run), key=lambda r: r["order"])
+        label0 = f"{rows[0]['stage']} {rows[0]['case']}".replace(" cycle", "")
+        ax = axes[1] if rows[0]["case"] != "cycle" else axes[0]
+        for phase, style in styles.items():
+            sel = [r for r in rows if r["phase"] == phase]
+            if sel:
+                ax.plot(np.log10([r["Pstar"] for r in sel]), [r["e"] for r in sel], style, ms=3,
+                        label=f"{label0} {phase}")
+    for ax, title in zip(axes, ["cycles (wet seeds, dry)", "unload/reload sub-cycles, drying"]):
+        ax.set_xlabel(r"$\log_{10} P^*$")
+        ax.set_ylabel("void ratio e")
+        ax.set_title(title, fontsize=10)
+        if ax.lines:
+            ax.legend(fontsize=6)
+    return _save(fig, path)
+
+
+def figure_compression_coordination(levels, path):
+    from .figures import _plt, _save
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    for run in sorted({r["run"] for r in levels if r["case"] == "cycle"}):
+        rows = sorted((r for r in levels if r["run"] == run), key=lambda r: r["order"])
+        for phase, style in (("load", "-"), ("unload", "--")):
+            sel = [r for r in rows if r["phase"] == phase]
+            if not sel:
+                continue
+            lp = np.log10([r["Pstar"] for r in sel])
+            tag = f"{rows[0]['liquid']} s{rows[0]['seed']} {phase}"
+            ax.plot(lp, [r["z_c"] for r in sel], "o" + style, ms=3, label=f"$z_c$ {tag}")
+            if rows[0]["liquid"] == "wet":
+                ax.plot(lp, [r["z_d"] for r in sel], "^" + style, ms=3, label=f"$z_d$ {tag}")
+                ax.plot(lp, [r["bridged"] for r in sel], "." + style, ms=3, label=f"bridged fraction {tag}")
+    ax.set_xlabel(r"$\log_{10} P^*$")
+    ax.set_ylabel("per grain / fraction")
+    if ax.lines:
+        ax.legend(fontsize=6)
+    return _save(fig, path)
+
+
+# ---------------------------------------------------------------- shear
+def shear_rows(done, stages=SHEAR_STAGES):
+    rows = []
+    for r, folder in done:
+        if r.deck == "shear.in" and r.stage in stages:
+            row = {"stage": r.stage, **summarize_shear(folder)}
+            row["Pstar"] = _pstar_key(row["Pstar"])
+            rows.append(row)
+    return sorted(rows, key=lambda r: (-r["Pstar"], -r["I"]))
+
+
+def mu_fits(shear):
+    """mu*(I) = mu0 + C I^alpha and Phi(I) per P* with at least three inertial numbers."""
+    from .fits import fit_mu_of_I, fit_phi_of_I
+
+    out = []
+    for p in sorted({r["Pstar"] for r in shear}, reverse=True):
+        rows = [r for r in shear if r["Pstar"] == p]
+        row = {"Pstar": p, "n_I": len(rows), "I_min": min(r["I"] for r in rows)}
+        if len(rows) >= 4:    # three parameters: at least one degree of freedom
+            I = np.array([r["I"] for r in rows])
+
+            def err(key):    # weights only where every point has a usable error bar
+                e = np.array([r[key + "_err"] for r in rows], dtype=float)
+                return e if np.all(np.isfinite(e) & (e > 0)) else None
+
+            fm = fit_mu_of_I(I, np.array([r["mu"] for r in rows]), err("mu"))
+            fp = fit_phi_of_I(I, np.array([r["phi"] for r in rows]), err("phi"))
+            row.update({k: fm[k] for k in ("mu0", "mu0_err", "C", "C_err", "alpha", "alpha_err")})
+            row.update({"phi0": fp["phi0"], "phi0_err": fp["phi0_err"]})
+            row["e0"] = 1 / fp["phi0"] - 1
+            row["e0_err"] = fp["phi0_err"] / fp["phi0"] ** 2
+        out.append(row)
+    return out
+
+
+def figure_shear(shear, path):
+    from .figures import _plt, _save
+
+    plt = _plt()
+    fig, axes = plt.subplots(2, 2, figsize=(10, 8))
+    keys = [("mu", r"$\mu^*$"), ("phi", r"$\Phi$"), ("z_c", r"$z_c$ (filled), $z_d$ (open)"), ("beta", r"$\beta$")]
+    for ax, (key, label) in zip(axes.flat, keys):
+        for p in sorted({r["Pstar"] for r in shear}, reverse=True):
+            rows = sorted((r for r in shear if r["Pstar"] == p), key=lambda r: r["I"])
+            I = [r["I"] for r in rows]
+            line = ax.errorbar(I, [r[key] for r in rows], yerr=[r[key + "_err"] for r in rows], fmt="o-",
+                               ms=4, capsize=2, label=f"$P^*$ = {_pstar_label(p)}")
+            if key == "z_c":
+                ax.errorbar(I, [r["z_d"] for r in rows], yerr=[r["z_d_err"] for r in rows], fmt="o--",
+                            mfc="none", color=line[0].get_color(), ms=4, capsize=2)
+        ax.set_xscale("log")
+        ax.set_xlabel("inertial number $I$")
+        ax.set_ylabel(label)
+    axes[0, 0].legend(fontsize=7)
+    return _save(fig, path)
+
+
+def figure_mu0(fits, path, mohr=None):
+    from .figures import _plt, _save
+
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5, 4))
+    pts = [f for f in fits if "mu0" in f]
+    x = [0.0 if not math.isfinite(f["Pstar"]) else 1 / f["Pstar"] for f in pts]
+    ax.errorbar(x, [f["mu0"] for f in pts], yerr=[f["mu0_err"] for f in pts], fmt="o", capsize=3,
+                label=r"$\mu_0^*$ (fit of $\mu^*(I)$)")
+    if mohr is not None:
+        xx = np.linspace(0, max(x + [1.0]), 50)
+        ax.plot(xx, mohr["mu1"] + mohr["c_reduced"] * xx, "--",
+                label=rf"Mohr-Coulomb, $P^* \geq 1$: {mohr['mu1']:.3f} + {mohr['c_reduced']:.3f}/$P^*$")
+    ax.set_xlabel(r"$1/P^*$")
+    ax.set_ylabel(r"$\mu_0^*$")
+    if ax.lines or pts:
+        ax.legend(fontsize=7)
+    return _save(fig, path)
+
+
+def lifetimes(done, stages=SHEAR_STAGES):
+    """Exponential decay times (strain units) of the lifetimes of broken bridges and ended
+    contacts, per shear run (bins above the first, Poisson fit of the histogram)."""
+    from .fits import fit_exponential_decay
+
+    out = []
+    for r, folder in done:
+        if r.deck != "shear.in" or r.stage not in stages or not (folder / "state.ages").exists():
+            continue
+        d = np.loadtxt(folder / "state.ages", comments="#", ndmin=2)
+        row = {"stage": r.stage, "Pstar": _pstar_key(r.params["Pstar"]), "I": float(r.params["I"])}
+        for k, what in ((1, "bridge"), (2, "contact")):
+            counts = d[:, k]
+            if counts.sum() < 20 or (counts > 0).sum() < 4:
+                row[f"tau_{what}"] = row[f"tau_{what}_err"] = float("nan")
+                continue
+            try:
+                f = fit_exponential_decay(d[:, 0], counts, tmin=d[1, 0])
+                row[f"tau_{what}"], row[f"tau_{what}_err"] = f["tau"], f["tau_err"]
+            except (ValueError, RuntimeError):
+                row[f"tau_{what}"] = row[f"tau_{what}_err"] = float("nan")
+            row[f"n_{what}"] = int(counts.sum())
+        out.append(row)
+    return out
+
+
+# ---------------------------------------------------------------- the document
+def _table(rows, cols):
+    head = "| " + " | ".join(h for _, h in cols) + " |\n|" + "---|" * len(cols) + "\n"
+    body = ""
+    for r in rows:
+        cells = []
+        for key, _ in cols:
+            if isinstance(key, tuple):
+                cells.append(_fmt(r.get(key[0], float("nan")), r.get(key[1], float("nan"))))
+            else:
+                v = r.get(key, "")
+                cells.append(_pstar_label(v) if key == "Pstar" else (_fmt(v) if isinstance(v, float) else str(v)))
+        body += "| " + " | ".join(cells) + " |\n"
+    return head + body
+
+
+def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPAIGN):
+    from .fits import b_bracket, effective_pressure_prediction, fit_mohr_coulomb
+
+    settings, runs = campaign.load(campaign_file)
+    if archive is not None:
+        for r in runs:
+            r.archive = Path(archive) / r.stage / r.folder.name
+    done = finished_runs(settings, runs)
+    out, figures = Path(out), Path(figures)
+    out.mkdir(parents=True, exist_ok=True)
+    figures.mkdir(parents=True, exist_ok=True)
+    tables, figs = {}, {}
+
+    asm = assembly_table(done)
+    levels = compression_levels(done)
+    lam = lambda_fits(levels)
+    shear = shear_rows(done)
+    fits = mu_fits(shear)
+    sens = shear_rows(done, stages=("sensitivity", "shear_n1000"))
+    ref = [r for r in shear if r["Pstar"] == 1 and abs(r["I"] - 0.0316) < 1e-9]
+    ages = lifetimes(done)
+    for name, rows in (("assembly", asm), ("compression_levels", levels), ("lambda", lam), ("shear", shear),
+                       ("mu_of_I_fits", fits), ("sensitivity", ref + sens), ("lifetimes", ages)):
+        if rows:
+            tables[name] = write_table(out / f"{name}.csv", rows)
+    if levels:
+        figs["compression"] = figure_compression(levels, figures / "repro_compression")
+        figs["coordination"] = figure_compression_coordination(levels, figures / "repro_compression_coordination")
+    if shear:
+        figs["shear"] = figure_shear(shear, figures / "repro_shear")
+    mu0_inf = next((f for f in fits if not math.isfinite(f["Pstar"]) and "mu0" in f), None)
+    mohr = None
+    fitted = [f for f in fits if "mu0" in f]
+    if sum(1 for f in fitted if f["Pstar"] >= 1) >= 3:
+        mohr = fit_mohr_coulomb(np.array([f["Pstar"] for f in fitted]), np.array([f["mu0"] for f in fitted]),
+                                pmin=1.0, mu0_err=np.array([f["mu0_err"] for f in fitted]))
+    if fitted:
+        figs["mu0"] = figure_mu0(fits, figures / "repro_mu0", mohr)
+
+    # per P*: the slowest shear point's beta, its effective-pressure prediction and the b bracket
+    beta_rows = []
+    for p in sorted({r["Pstar"] for r in shear if math.isfinite(r["Pstar"])}, reverse=True):
+        slow = min((r for r in shear if r["Pstar"] == p), key=lambda r: r["I"])
+        lo, hi = b_bracket(slow["z_c"], slow["z_c"] + slow["z_d"], slow["phi"])
+        row = {"Pstar": p, "I": slow["I"], "beta": slow["beta"], "beta_err": slow["beta_err"],
+               "beta_Pstar": slow["beta"] * p, "b_low": lo, "b_high": hi}
+        if mu0_inf is not None:
+            pred, err = effective_pressure_prediction(mu0_inf["mu0"], slow["beta"], mu0_inf["mu0_err"], slow["beta_err"])
+            row.update({"mu0_predicted": pred, "mu0_predicted_err": err})
+        fit = next((f for f in fitted if f["Pstar"] == p), None)
+        if fit:
+            row.update({"mu0": fit["mu0"], "mu0_err": fit["mu0_err"]})
+        beta_rows.append(row)
+    if beta_rows:
+        tables["beta"] = write_table(out / "beta.csv", beta_rows)
+
+    text = _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
+                     mu0_inf, mohr, figs, docs)
+    Path(docs).write_text(text)
+    return {"tables": tables, "figures": figs, "docs": Path(docs)}
+
+
+def _rel(path, docs):
+    try:
+        return str(Path(path).resolve().relative_to(Path(docs).resolve().parent))
+    except ValueError:
+        return str(path)
+
+
+def _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows, mu0_inf,
+              mohr, figs, docs):
+    n_done = len(done)
+    commits = sorted({json.loads((f / "done.json").read_text())["versions"].get("git_commit", "")[:10]
+                      for _, f in done})
+    t = ["# Reproduction campaign: protocols A–C at the reference size (issue 7)", "",
+         "Generated by `.venv/bin/python -m granular_wet reproduction` from the archived run outputs in",
+         "`results/reproduction/runs/` (tables in `results/reproduction/*.csv`). The runs come from",
+         "`.venv/bin/python -m granular_wet campaign run campaigns/reproduction.toml`, which resumes",
+         "where it stopped and skips every run already archived. Comparison with the published values",
+         "is not made here. Error bars: steady-state standard errors with correlated samples",
+         "(`granular_wet.stats.steady_mean`) for the shear points, linearised fit errors for the fits,",
+         "the scatter over seeds where there are several.", "",
+         f"**Status:** {n_done} of {len(runs)} runs of the campaign file have results "
+         f"(git commits of the runs: {', '.join(commits) or '–'}).", ""]
+    notes = OUT / "notes.md"
+    if notes.exists():
+        t += ["## Observations", "", notes.read_text().strip(), ""]
+
+    t += ["## A. Assembly (N = 4000, Φ0 = 0.3, V0/V* = 0.2, V = 1e-3 a³)", ""]
+    if asm:
+        t.append(_table(asm, [("stage", "stage"), ("N", "N"), ("seed", "seed"), ("status", "status"),
+                              ("e", "e"), ("z_c", "z_c"), ("z_d", "z_d"), ("clusters", "clusters"),
+                              ("steps", "steps"), ("wall_s", "wall s")]))
+        big = [r for r in asm if r["N"] == 4000]
+        if len(big) > 1:
+            zc = np.array([r["z_c"] for r in big])
+            t.append(f"Over the {len(big)} seeds: z_c = {zc.mean():.3f} ± {zc.std(ddof=1):.3f} (sd), "
+                     f"e = {big[0]['e']:.3f} (fixed cell).\n")
+    t += ["## B. Isotropic compression", ""]
+    if levels:
+        t += [f"![compression]({_rel(figs['compression'], docs)})", "",
+              f"![coordination along the cycle]({_rel(figs['coordination'], docs)})", ""]
+        if lam:
+            t += [f"Compression index λ = −de/dlog10 P* on the loading branch, fit range P* ∈ "
+                  f"[{LAMBDA_RANGE[0]:g}, {LAMBDA_RANGE[1]:g}] (`fit_compression_index`):", "",
+                  _table(lam, [("stage", "stage"), ("liquid", "liquid"), ("seed", "seed"), ("n_levels", "levels"),
+                               (("lambda", "lambda_err"), "λ"), (("e1", "e1_err"), "e at P* = 1"),
+                               ("capped_levels", "levels at the step cap")])]
+        t += ["The levels are in `results/reproduction/compression_levels.csv` (Φ, e, z_c, z_d, bridged",
+              "fraction, stress decomposition, steps, status per level).", ""]
+    else:
+        t += ["No compression cycle has finished yet.", ""]
+    t += ["## C. Steady shear (κ = 8400, μ = 0.3, V = 1e-3 a³)", ""]
+    if shear:
+        t += [f"![shear]({_rel(figs['shear'], docs)})", "",
+              _table(shear, [("Pstar", "P*"), ("I", "I"), ("strain", "strain"), (("mu", "mu_err"), "μ*"),
+                             (("phi", "phi_err"), "Φ"), (("z_c", "z_c_err"), "z_c"), (("z_d", "z_d_err"), "z_d"),
+                             (("beta", "beta_err"), "β"), ("band_index", "band index"), ("steady", "steady"),
+                             ("transient_strain", "transient")]),
+              "Stress decompositions (σ^{Nc}, σ^T, σ^d, σ^{Ne}, σ^cap, xy and yy) are the `sxy*`/`syy*`",
+              "columns of `results/reproduction/shear.csv`.", ""]
+        t += ["### Fits μ*(I) = μ0* + C I^α and Φ(I) per P* (four inertial numbers or more)", "",
+              _table(fits, [("Pstar", "P*"), ("n_I", "I values"), ("I_min", "smallest I"),
+                            (("mu0", "mu0_err"), "μ0*"), (("C", "C_err"), "C"), (("alpha", "alpha_err"), "α"),
+                            (("phi0", "phi0_err"), "Φ0"), (("e0", "e0_err"), "e0")])]
+        if mu0_inf is not None:
+            t.append(f"μ0^∞ = {_fmt(mu0_inf['mu0'], mu0_inf['mu0_err'])}.\n")
+        if mohr is not None:
+            t.append(f"Mohr–Coulomb over P* ≥ 1: μ0* = {_fmt(mohr['mu1'], mohr['mu1_err'])} + "
+                     f"({_fmt(mohr['c_reduced'], mohr['c_reduced_err'])}) / P*.\n")
+        if "mu0" in figs:
+            t += [f"![mu0]({_rel(figs['mu0'], docs)})", ""]
+        if beta_rows:
+            t += ["### β = −σ22^cap/σ22 at the smallest I of each P*, the effective-pressure prediction",
+                  "(1 + β) μ0^∞ and the bracket z_c Φ/π ≤ b ≤ z Φ/π for β P*", "",
+                  _table(beta_rows, [("Pstar", "P*"), ("I", "I"), (("beta", "beta_err"), "β"),
+                                     ("beta_Pstar", "β P*"), ("b_low", "z_c Φ/π"), ("b_high", "z Φ/π"),
+                                     (("mu0", "mu0_err"), "μ0* (fit)"),
+                                     (("mu0_predicted", "mu0_predicted_err"), "(1 + β) μ0^∞")])]
+        if ages:
+            t += ["### Lifetimes (strain units): exponential decay times of broken bridges and ended contacts", "",
+                  _table(ages, [("Pstar", "P*"), ("I", "I"), (("tau_bridge", "tau_bridge_err"), "τ bridges"),
+                                ("n_bridge", "bridges broken"), (("tau_contact", "tau_contact_err"), "τ contacts"),
+                                ("n_contact", "contacts ended")])]
+    else:
+        t += ["No shear run has finished yet.", ""]
+    t += ["## Sensitivity (P* = 1, I = 0.0316)", ""]
+    if ref or sens:
+        t.append(_table(ref + sens, [("stage", "stage"), ("law", "law"), ("hysteresis", "hysteresis"),
+                                     ("kappa", "κ"), ("N", "N"), (("mu", "mu_err"), "μ*"), (("phi", "phi_err"), "Φ"),
+                                     (("z_c", "z_c_err"), "z_c"), (("z_d", "z_d_err"), "z_d"),
+                                     (("beta", "beta_err"), "β"), ("steady", "steady")]))
+    else:
+        t += ["Not run yet.", ""]
+    missing = [r for r in runs if not r.complete]
+    t += ["## Not run, and why", ""]
+    if missing:
+        by_stage = {}
+        for r in missing:
+            by_stage.setdefault(r.stage, []).append(r.folder.name)
+        t.append(f"{len(missing)} runs have no results: {NOT_RUN_REASON}.\n")
+        for stage, names in by_stage.items():
+            t.append(f"- `{stage}`: {len(names)} run(s): " + ", ".join(f"`{n}`" for n in names))
+        t.append("")
+    else:
+        t += ["Every run of the campaign file has results.", ""]
+    return "\n".join(t) + "\n"
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="python -m granular_wet reproduction", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--campaign", type=Path, default=CAMPAIGN, help="campaign file (default: %(default)s)")
+    p.add_argument("--archive", type=Path, help="archive folder (default: the campaign file's)")
+    p.add_argument("--out", type=Path, default=OUT, help="tables folder (default: %(default)s)")
+    p.add_argument("--docs", type=Path, default=DOCS, help="document to write (default: %(default)s)")
+    p.add_argument("--figures", type=Path, default=FIGURES, help="figures folder (default: %(default)s)")
+    a = p.parse_args(argv)
+    try:
+        res = build(a.archive, a.out, a.docs, a.figures, a.campaign)
+    except (ValueError, OSError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    for name, path in res["tables"].items():
+        print(f"table  {name}: {path}")
+    for name, path in res["figures"].items():
+        print(f"figure {name}: {path}")
+    print(f"docs: {res['docs']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

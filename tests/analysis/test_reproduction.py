@@ -1,0 +1,110 @@
+"""The reproduction report (granular_wet.reproduction) from a synthetic archive: known lambda and
+mu*(I) laws must come back out of the tables, and missing runs must be listed as not run."""
+
+import json
+import re
+import textwrap
+
+import numpy as np
+import pytest
+
+from granular_wet import reproduction
+from granular_wet.protocols import LEVEL_COLUMNS, SERIES_COLUMNS
+
+CAMPAIGN = textwrap.dedent('''\
+    [campaign]
+    name = "r"
+    dir = "runs"
+    archive = "archive"
+    [stages.assemble]
+    deck = "assemble.in"
+    vars = { N = 4000 }
+    grid = { seed = [1, 2] }
+    [stages.cycle]
+    deck = "compress.in"
+    after = "assemble"
+    from = { seed = [1] }
+    vars = { Pstar = 1 }
+    [stages.prepare]
+    deck = "compress.in"
+    after = "assemble"
+    from = { seed = [1] }
+    vars = { single = "yes" }
+    grid = { Pstar = ["inf", 1] }
+    [stages.shear_fast]
+    deck = "shear.in"
+    after = "prepare"
+    inherit = ["Pstar"]
+    grid = { I = [0.316, 0.1, 0.0316, 0.01] }
+    ''')
+LAMBDA, E1 = 0.12, 0.9
+MU0 = {"inf": 0.30, 1: 0.45}
+C, ALPHA = 0.8, 0.9
+
+
+def _done(folder, params):
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "done.json").write_text(json.dumps({"params": params, "wall_seconds": 1.0,
+                                                  "versions": {"git_commit": "abc"}}))
+
+
+def _series(folder, mu, rng):
+    rows = []
+    for k in range(400):
+        strain = 0.02 * k
+        vals = {c: 1.0 for c in SERIES_COLUMNS}
+        vals.update(step=k, strain=strain, phi=0.58 - 0.1 * mu + 0.001 * rng.standard_normal(), z_c=4.0,
+                    z_d=0.5, bridged=0.9, syycap=-0.2)
+        vals["sxy"] = mu * (1 + 0.01 * rng.standard_normal())
+        rows.append(" ".join(str(vals[c]) for c in SERIES_COLUMNS))
+    (folder / "state.series").write_text("# " + " ".join(SERIES_COLUMNS) + "\n" + "\n".join(rows) + "\n")
+
+
+@pytest.fixture
+def archive(tmp_path):
+    spec = tmp_path / "r.toml"
+    spec.write_text(CAMPAIGN)
+    from granular_wet import campaign
+
+    _, runs = campaign.load(spec)
+    rng = np.random.default_rng(3)
+    for r in runs:
+        if r.stage == "assemble" and r.params["seed"] == 2:
+            continue    # not run: must be listed as such
+        _done(r.archive, r.params)
+        if r.stage == "assemble":
+            (r.archive / "stdout.txt").write_text(
+                "ASSEMBLED status reached steps 1000 time 5 phi 0.3 z_c 3.9 z_d 0 clusters 1 maxF/F0 1e-5 maxT/aF0 1e-5\n")
+        elif r.stage == "cycle":
+            p = 10.0 ** (np.arange(-12, 17) / 4)
+            lines = [f"{q:.6g} load {1 / (1 + E1 - LAMBDA * np.log10(q)):.6f} {E1 - LAMBDA * np.log10(q):.6f} "
+                     "5 0.5 0.9 1 0 0 1 -0.1 1000 ok" for q in p]
+            (r.archive / "state.levels").write_text("# " + " ".join(LEVEL_COLUMNS) + "\n" + "\n".join(lines) + "\n")
+        elif r.stage == "prepare":
+            (r.archive / "state.levels").write_text("1 load 0.55 0.8 4 1 0.9 1 0 0 1 0 1000 ok\n")
+        else:
+            mu = MU0[r.params["Pstar"]] + C * r.params["I"] ** ALPHA
+            _series(r.archive, mu, rng)
+            (r.archive / "stdout.txt").write_text("SHEARED I 0.1 gdot 0.1 ly 10\n")
+    return spec, tmp_path
+
+
+def test_known_laws_come_back_out(archive):
+    spec, tmp = archive
+    res = reproduction.build(out=tmp / "tables", docs=tmp / "doc.md", figures=tmp / "fig", campaign_file=spec)
+    lam = np.genfromtxt(res["tables"]["lambda"], delimiter=",", names=True, dtype=None, encoding=None)
+    assert float(lam["lambda"]) == pytest.approx(LAMBDA, abs=1e-5)
+    fits = {str(r["Pstar"]): r for r in np.genfromtxt(res["tables"]["mu_of_I_fits"], delimiter=",", names=True,
+                                                       dtype=None, encoding=None)}
+    assert float(fits["inf"]["mu0"]) == pytest.approx(MU0["inf"], abs=0.01)
+    assert float(fits["1.0"]["mu0"]) == pytest.approx(MU0[1], abs=0.01)
+    doc = (tmp / "doc.md").read_text()
+    assert float(re.search(r"μ0\^∞ = ([0-9.]+)", doc).group(1)) == pytest.approx(MU0["inf"], abs=0.01)
+    assert "## Not run, and why" in doc and "`seed2`" in doc
+    for name in ("compression", "coordination", "shear", "mu0"):
+        assert res["figures"][name].exists()
+
+
+def test_cli_reports_a_bad_campaign_file(tmp_path, capsys):
+    assert reproduction.main(["--campaign", str(tmp_path / "none.toml")]) == 2
+    assert "no such campaign file" in capsys.readouterr().err
