@@ -22,20 +22,13 @@ ComputeGranularWetEnergy::ComputeGranularWetEnergy(LAMMPS *lmp, int narg, char *
   vector = values;
 }
 
-ComputeGranularWetEnergy::~ComputeGranularWetEnergy()
-{
-  if (pair) pair->request_ledger(-1);
-}
+ComputeGranularWetEnergy::~ComputeGranularWetEnergy() = default;
 
+// The pair style finds this compute at its own init and keeps the ledger while it exists.
 void ComputeGranularWetEnergy::init()
 {
-  auto *p = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
-  if (!p) error->all(FLERR, "Compute {} requires pair style granular/wet", style);
-  if (p != pair) {
-    if (pair) pair->request_ledger(-1);
-    pair = p;
-    pair->request_ledger(+1);
-  }
+  pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
+  if (!pair) error->all(FLERR, "Compute {} requires pair style granular/wet", style);
 }
 
 void ComputeGranularWetEnergy::compute_vector()

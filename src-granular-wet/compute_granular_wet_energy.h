@@ -9,7 +9,8 @@
      6  dissipated by tangential stiffness changes (Mindlin / Elata-Berryman)
      7  dissipated by bridge hysteresis (-U at each bridge formation)
      8  1+2+3 (stored),  9  4+5+6+7 (dissipated)
-   The scalar is 8 + 9. While the compute exists the pair style keeps the ledger on every step.
+   The scalar is 8 + 9. While the compute exists the pair style keeps the ledger on every step
+   (it looks for the compute at each init).
 ------------------------------------------------------------------------- */
 
 #ifdef COMPUTE_CLASS

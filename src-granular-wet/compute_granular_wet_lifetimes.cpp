@@ -42,19 +42,14 @@ ComputeGranularWetLifetimes::ComputeGranularWetLifetimes(LAMMPS *lmp, int narg, 
 
 ComputeGranularWetLifetimes::~ComputeGranularWetLifetimes()
 {
-  if (pair) pair->remove_lifetime_sink(this);
   memory->destroy(table);
 }
 
+// The pair style finds this compute at its own init and reports every ending to it.
 void ComputeGranularWetLifetimes::init()
 {
-  auto *p = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
-  if (!p) error->all(FLERR, "Compute granular/wet/lifetimes requires pair style granular/wet");
-  if (p != pair) {
-    if (pair) pair->remove_lifetime_sink(this);
-    pair = p;
-    pair->add_lifetime_sink(this);
-  }
+  pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
+  if (!pair) error->all(FLERR, "Compute granular/wet/lifetimes requires pair style granular/wet");
 }
 
 void ComputeGranularWetLifetimes::pair_ended(bool bridge, double lifetime, double weight)

@@ -2,9 +2,10 @@
    GRANULAR-WET package: common base of the computes that read the pair style's tallies
    (granular/wet/stress, granular/wet/coordination). Not a style of its own.
 
-   Such a compute takes no arguments and group all, registers itself with the pair style (which
-   then tallies on steps with a virial) and asks the integrator for the virial on the steps it
-   is invoked (pressflag), so the tallies cost nothing on other steps.
+   Such a compute takes no arguments and group all. The pair style finds the computes of these
+   styles at every init and then tallies on steps with a virial; the compute asks the
+   integrator for the virial on the steps it is invoked (pressflag), so the tallies cost nothing
+   on other steps.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_COMPUTE_GRANULAR_WET_TALLY_CLIENT_H
@@ -29,20 +30,10 @@ class ComputeGranularWetTallyClient : public Compute {
     timeflag = 1;
   }
 
-  ~ComputeGranularWetTallyClient() override
-  {
-    if (pair) pair->request_tally(-1);
-  }
-
   void init() override
   {
-    auto *p = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
-    if (!p) error->all(FLERR, "Compute {} requires pair style granular/wet", style);
-    if (p != pair) {
-      if (pair) pair->request_tally(-1);
-      pair = p;
-      pair->request_tally(+1);
-    }
+    pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
+    if (!pair) error->all(FLERR, "Compute {} requires pair style granular/wet", style);
   }
 
  protected:

@@ -8,6 +8,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "compute.h"
 #include "domain.h"
 #include "error.h"
 #include "fix_granular_wet_state.h"
@@ -46,7 +47,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     surface_tension(nullptr), volume(nullptr), angle(nullptr), hysteresis(nullptr), law(nullptr),
     explicit_coeff(nullptr), params(nullptr), cut_gap(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
     any_wet(false), any_friction(false), any_damping(false), law_in_use(LAW_PAPER),
-    store(nullptr), tally_clients(0), ledger_clients(0)
+    store(nullptr), tally_on(false), ledger_on(false)
 {
   single_enable = 1;
   restartinfo = 1;
@@ -305,6 +306,7 @@ void PairGranularWet::init_style()
                "omega and torque)");
   if (comm->ghost_velocity == 0)
     error->all(FLERR, "Pair style granular/wet requires ghost velocities: add 'comm_modify vel yes'");
+  find_clients();
   // Under pair hybrid the style would see a skip list and its per-pair store would not follow
   // the pairs of the other sub-styles: refuse rather than keep a wrong state.
   if (force->pair != this)
@@ -479,7 +481,7 @@ void PairGranularWet::setup()
 void PairGranularWet::compute(int eflag, int vflag)
 {
   ev_init(eflag, vflag);
-  const int do_tally = tally_clients > 0 && vflag != 0;
+  const int do_tally = tally_on && vflag != 0;
   if (do_tally) {
     std::memset(&tallies, 0, sizeof(tallies));
     tallies.step = update->ntimestep;
@@ -490,7 +492,7 @@ void PairGranularWet::compute(int eflag, int vflag)
                "were moved, added or reordered since the last neighbour build): use 'run N pre yes'");
   if (store && !update->setupflag) store->mark_advanced();
   if (neighbor->ago == 0) check_radii();
-  const int do_ledger = ledger_clients > 0;
+  const int do_ledger = ledger_on ? 1 : 0;
   if (do_ledger) ledger.clear_stored();
   (this->*kernel[evflag ? 1 : 0][do_tally][do_ledger])();
   if (vflag_fdotr) virial_fdotr_compute();
@@ -545,6 +547,9 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
   const double time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
   const double overlap_factor = 2.0 * max_overlap;    // times the smaller radius
   const bool track_lifetimes = advance && !lifetime_sinks.empty();
+  // the energy ledger books dissipation during dynamics only (not in setup, nor in minimizer
+  // iterations, whose velocities mean nothing)
+  [[maybe_unused]] const double ledger_dt = advance && update->whichflag == 1 ? dt : 0.0;
   PairState scratch, before;    // see the pair loop
 
   const int inum = list->inum;
@@ -578,7 +583,8 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
       if (rsq >= reach * reach) {
         if constexpr (F::stateful)
           if (advance && !slot[jj].empty()) {
-            if constexpr (LEDGER) account_pair_lost<F>(p, slot[jj], i, j, delx, dely, delz, newton_pair || j < nlocal);
+            if constexpr (LEDGER)
+              if (ledger_dt > 0.0) account_pair_lost<F>(p, slot[jj], i, j, delx, dely, delz, newton_pair || j < nlocal);
             if (!lifetime_sinks.empty())
               report_endings(slot[jj], PairState{}, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
             separate(slot[jj]);
@@ -607,7 +613,8 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
       if (category == Category::None) {
         if constexpr (F::stateful)
           if (advance && !s.empty()) {
-            if constexpr (LEDGER) account_pair_lost<F>(p, s, i, j, delx, dely, delz, newton_pair || j < nlocal);
+            if constexpr (LEDGER)
+              if (ledger_dt > 0.0) account_pair_lost<F>(p, s, i, j, delx, dely, delz, newton_pair || j < nlocal);
             if (!lifetime_sinks.empty())
               report_endings(s, PairState{}, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
             separate(s);
@@ -625,7 +632,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         if (category == Category::Bridge && s.contact != 0.0) {
           spring_left = stored_spring_energy(p, s);
           if constexpr (F::damped)
-            if (advance)
+            if (ledger_dt > 0.0)
               ledger.viscous += weight * contact_end(p, s, i, j, (v[i][0] - v[j][0]) * n.x +
                                                      (v[i][1] - v[j][1]) * n.y + (v[i][2] - v[j][2]) * n.z);
         }
@@ -652,7 +659,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
           TangentialLosses losses;
           pf = contact<F>(p, in, s, &losses);
           account_contact<F>(ledger, p, pf, s, losses, gap, radi, radius[j],
-                             dot(in.relative_velocity, n), !had_bridge && s.bridge != 0.0, dt, weight);
+                             dot(in.relative_velocity, n), !had_bridge && s.bridge != 0.0, ledger_dt, weight);
         } else {
           pf = contact<F>(p, in, s);
         }
@@ -662,7 +669,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
           const bool formed = !had_bridge && s.bridge != 0.0;
           const double approach = formed ? (v[i][0] - v[j][0]) * n.x + (v[i][1] - v[j][1]) * n.y +
                   (v[i][2] - v[j][2]) * n.z : 0.0;
-          account_bridge<F>(ledger, p, pf, gap, radi, radius[j], approach, spring_left, formed, dt, weight);
+          account_bridge<F>(ledger, p, pf, gap, radi, radius[j], approach, spring_left, formed, ledger_dt, weight);
         }
       }
       if constexpr (F::stateful)
@@ -847,10 +854,18 @@ void PairGranularWet::report_endings(const PairState &before, const PairState &a
   }
 }
 
-void PairGranularWet::remove_lifetime_sink(LifetimeSink *s)
+// The computes that read the tallies, the ledger or the pair endings, found again at every init:
+// nothing registers, so a deleted compute or a redefined pair style leaves no stale pointer.
+void PairGranularWet::find_clients()
 {
-  lifetime_sinks.erase(std::remove(lifetime_sinks.begin(), lifetime_sinks.end(), s),
-                       lifetime_sinks.end());
+  tally_on = !modify->get_compute_by_style("granular/wet/stress").empty() ||
+      !modify->get_compute_by_style("granular/wet/coordination").empty();
+  const bool ledger_was_on = ledger_on;
+  ledger_on = !modify->get_compute_by_style("granular/wet/energy").empty();
+  if (ledger_on && !ledger_was_on) ledger = EnergyLedger{};
+  lifetime_sinks.clear();
+  for (Compute *c : modify->get_compute_by_style("granular/wet/lifetimes"))
+    if (auto *sink = dynamic_cast<LifetimeSink *>(c)) lifetime_sinks.push_back(sink);
 }
 
 /* ---------------------------------------------------------------------- */

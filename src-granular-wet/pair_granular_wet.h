@@ -46,7 +46,7 @@ class PairGranularWet : public Pair {
   double memory_usage() override;
 
   // Per-contribution tallies (SPEC section 3), accumulated only on steps that compute the
-  // global virial while at least one client asked for them (see request_tally()).
+  // global virial while a compute granular/wet/stress or /coordination exists.
   enum Part { NORMAL_CONTACT = 0, CAPILLARY_CONTACT, TANGENTIAL, CAPILLARY_DISTANT, NPARTS };
   struct Tally {
     double virial[NPARTS][6];   // sum over pairs of F^a r^b, a<=b (xx,yy,zz,xy,xz,yz), this rank
@@ -55,23 +55,20 @@ class PairGranularWet : public Pair {
     double bridge_candidates;   // pairs with 0 < gap <= D0 (bridged or not)
     bigint step;                // timestep of the last accumulation (-1 = never)
   };
-  void request_tally(int delta) { tally_clients += delta; }
 
-  // Energy ledger (law/energy.h): kept on every step while at least one client asked for it;
-  // the dissipated parts add up from the first step after the first request.
-  void request_ledger(int delta) { ledger_clients += delta; }
+  // Energy ledger (law/energy.h): kept on every step while a compute granular/wet/energy
+  // exists; the dissipated parts add up from the first run with one (after a run without).
   const granular_wet::EnergyLedger &energy_ledger() const { return ledger; }
 
   // Clients told about every bridge that breaks and every contact that ends (on the rare steps
-  // where a pair changes state; nothing is done when there are none).
+  // where a pair changes state; nothing is done when there are none): the computes
+  // granular/wet/lifetimes, found at every init.
   struct LifetimeSink {
     virtual void pair_ended(bool bridge, double lifetime, double weight) = 0;
 
    protected:
     ~LifetimeSink() = default;    // not owned through this interface
   };
-  void add_lifetime_sink(LifetimeSink *s) { lifetime_sinks.push_back(s); }
-  void remove_lifetime_sink(LifetimeSink *s);
 
   // Forces of local pair (i, j) with state s, without advancing s (single(), computes).
   granular_wet::PairForce evaluate(int i, int j, double r, double gap, granular_wet::PairState &s) const;
@@ -94,9 +91,8 @@ class PairGranularWet : public Pair {
   bool any_wet, any_friction, any_damping;
   int law_in_use;
   class FixGranularWetState *store;
-  int tally_clients;
+  bool tally_on, ledger_on;
   Tally tallies;
-  int ledger_clients;
   granular_wet::EnergyLedger ledger;
   std::vector<LifetimeSink *> lifetime_sinks;
   void report_endings(const granular_wet::PairState &before, const granular_wet::PairState &after,
@@ -104,6 +100,7 @@ class PairGranularWet : public Pair {
   [[noreturn]] void overlap_too_large(int i, int j, double overlap, double diameter) const;
   [[noreturn]] void non_finite_force(int i) const;
   void check_radii() const;
+  void find_clients();
 
   using Kernel = void (PairGranularWet::*)();
   Kernel kernel[2][2][2];    // [evflag][tally][ledger]

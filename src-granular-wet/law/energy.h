@@ -74,7 +74,7 @@ inline void account_contact(EnergyLedger &e, const PairParams &p, const PairForc
   if (dt > 0.0) {
     if constexpr (F::damped) {
       const double overlap = -gap, before = overlap - approach_speed * dt;
-      const double c_ratio = before > 0.0 ? std::sqrt(std::sqrt(before / overlap)) : 0.0;
+      const double c_ratio = before > 0.0 && overlap > 0.0 ? std::sqrt(std::sqrt(before / overlap)) : 0.0;
       e.viscous += weight * pf.viscous * approach_speed * dt * (0.75 + 0.25 * c_ratio);
     }
     e.sliding += weight * losses.sliding;

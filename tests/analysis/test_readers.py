@@ -317,10 +317,12 @@ def test_ave_chunk(runs):
 
 def test_protocol_deck_outputs(runs):
     d = runs / "proto"
-    # shear.in: runs of chunkstrain, a fix ave/time series with a custom title2, a profile
+    # shear.in: a 'run 0' (the velocity ramp needs its computes current), then runs of
+    # chunkstrain, a fix ave/time series with a custom title2, a profile
     th = R.read_thermo_log(d / "sh.log")
-    assert len(th) == 4 and all(r.complete for r in th)
-    assert "v_mustar" in th[0] and th[-1]["Xy"][-1] > th[0]["Xy"][0]
+    assert len(th) == 5 and all(r.complete for r in th)
+    assert "v_mustar" not in th[0] and th[0]["Step"].size == 1
+    assert "v_mustar" in th[1] and th[-1]["Xy"][-1] > th[1]["Xy"][0]
     series = R.read_ave_time(d / "sh.series")
     ref = read_series(d / "sh.series")
     assert list(series)[:4] == ["step", "strain", "mu*", "syy/P"] and len(series) == len(ref)

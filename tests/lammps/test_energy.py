@@ -157,3 +157,36 @@ def test_energy_compute_needs_the_pair_style():
     with pytest.raises(Exception, match="requires pair style granular/wet"):
         lmp.command("run 0")
     lmp.close()
+
+
+def _collide(lmp, steps=3000):
+    lmp.command("velocity all set 0 0 0")
+    lmp.command("velocity one set 0.5 0 0")    # grain 1 at the origin runs into grain 2
+    lmp.command(f"run {steps}")
+
+
+def test_ledger_follows_computes_and_pair_styles_without_stale_state():
+    from helpers import two_grains
+
+    coeff = "young 1e5 poisson 0.3 friction 0.3 damping 0.5"
+    lmp = two_grains(coeff, 1.05)
+    lmp.command("group one id 1")
+    lmp.command("fix 1 all nve/sphere")
+    lmp.command("compute en all granular/wet/energy")
+    _collide(lmp)
+    first = lmp.numpy.extract_compute("en", 0, 1)[3]
+    assert first > 0    # the damped collision dissipated energy
+    # a redefined pair style finds the compute again at its init
+    lmp.command("pair_style granular/wet")
+    lmp.command(f"pair_coeff * * {coeff}")
+    lmp.command("set atom 1 x 0 y 0 z 0")
+    lmp.command("set atom 2 x 1.05 y 0 z 0")
+    _collide(lmp)
+    assert lmp.numpy.extract_compute("en", 0, 1)[3] > 0
+    # without the compute for a run, the ledger stops; a new compute starts from zero
+    lmp.command("uncompute en")
+    lmp.command("run 10")
+    lmp.command("compute en2 all granular/wet/energy")
+    lmp.command("run 0")
+    assert lmp.numpy.extract_compute("en2", 0, 1)[3] == 0.0
+    lmp.close()
