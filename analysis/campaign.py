@@ -252,6 +252,14 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
         print(f"[{finished}/{total}] {run.label} {state} in {_fmt(wall)}; "
               f"{len(running)} running, ETA {_fmt(eta)}", file=out, flush=True)
 
+    # a SIGTERM (kill, a batch system's time limit) stops the runs like Ctrl-C does, instead of
+    # leaving them running without a runner
+    def terminate(signum, frame):
+        raise KeyboardInterrupt
+    try:
+        previous = signal.signal(signal.SIGTERM, terminate)
+    except ValueError:    # not the main thread
+        previous = None
     try:
         while todo or running:
             for run, (proc, t0) in list(running.items()):
@@ -289,6 +297,9 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
         print(f"[campaign] interrupted: {len(running)} run(s) stopped; rerun to resume",
               file=out, flush=True)
         raise
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
     return failed
 
 

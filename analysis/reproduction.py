@@ -259,7 +259,7 @@ def lifetimes(done, stages=SHEAR_STAGES):
             try:
                 f = fit_exponential_decay(d[:, 0], counts, tmin=d[1, 0])
                 row[f"tau_{what}"], row[f"tau_{what}_err"] = f["tau"], f["tau_err"]
-            except (ValueError, RuntimeError):
+            except (ValueError, RuntimeError, OverflowError, FloatingPointError):
                 row[f"tau_{what}"] = row[f"tau_{what}_err"] = float("nan")
             row[f"n_{what}"] = int(counts.sum())
         out.append(row)

@@ -79,7 +79,8 @@ def test_dependency_order_and_each_run_once(sweep, monkeypatch, capsys):
     assert len(_starts(log)) == 6
 
 
-def test_interrupt_and_resume_runs_each_case_once(sweep):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_interrupt_and_resume_runs_each_case_once(sweep, sig):
     spec, log, env = sweep
     env["STUB_SLEEP"] = "1.0"
     cmd = [sys.executable, "-m", "granular_wet", "campaign", "run", str(spec)]
@@ -88,9 +89,16 @@ def test_interrupt_and_resume_runs_each_case_once(sweep):
     p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                          preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     t0 = time.time()
-    while len(_starts(log)) < 3 and time.time() - t0 < 30:   # assemblies done, shears started
-        time.sleep(0.1)
-    p.send_signal(signal.SIGINT)
+    out_dir = spec.parent / "out"
+
+    def finished():
+        return len(list(out_dir.glob("*/*/done.json")))
+
+    # both assemblies done and a shear started (on a loaded machine the second assembly can
+    # still be running when the first shear starts)
+    while (finished() < 2 or len(_starts(log)) < 3) and time.time() - t0 < 30:
+        time.sleep(0.05)
+    p.send_signal(sig)
     out = p.communicate(timeout=30)[0]
     assert p.returncode != 0 and "interrupted" in out
     settings, runs = campaign.load(spec)
