@@ -8,7 +8,7 @@ PLUGIN  := build/granularwetplugin.so
 JOBS    ?= 2
 PYTEST_ARGS ?=
 
-.PHONY: build venv test test-law test-lammps demo bench bench-quick stress cluster-check clean distclean
+.PHONY: build venv test test-law test-lammps demo bench bench-quick stress cluster-check campaign reproduction clean distclean
 
 build: $(PLUGIN)
 
@@ -74,6 +74,16 @@ stress: build
 # many-grain tests and two protocol decks under mpirun (about 30 min; not part of 'make test')
 cluster-check: build
 	.ci/cluster-check
+
+# The reproduction campaign (issue 7; many hours on 2 cores, resumable, skips what
+# results/reproduction/runs/ already holds), then its tables, figures and docs/reproduction.md
+campaign: build
+	$(PY) -m granular_wet campaign run campaigns/reproduction.toml
+	$(PY) -m granular_wet reproduction
+
+# tables, figures and docs/reproduction.md again from the committed archive (seconds)
+reproduction: venv
+	$(PY) -m granular_wet reproduction
 
 clean:
 	rm -rf build build.log

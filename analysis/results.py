@@ -26,15 +26,17 @@ def summarize_shear(folder):
     done = json.loads((folder / "done.json").read_text())
     row = {"run": folder.name, **{k: v for k, v in done["params"].items()}}
     strain = series["strain"]
-    steady_all = True
+    unsteady = []
     for q in QUANTITIES:
         s = steady_mean(strain, series[q])
         row[q] = s["mean"]
         row[q + "_err"] = s["stderr"]
-        steady_all &= bool(s["steady"])
+        if not s["steady"]:
+            unsteady.append(q)
         if q == "sxy":
             row["transient_strain"] = float(strain[s["start"]])
-    row["steady"] = steady_all
+    row["steady"] = not unsteady
+    row["unsteady"] = " ".join(unsteady)    # the quantities the detector found still drifting
     # mu* = <sigma12>/<sigma22>: the ratio of the mean stresses (a mean of the instantaneous
     # ratio is biased by the noise of the denominator)
     row["mu"] = row["sxy"] / row["syy"]
@@ -51,7 +53,7 @@ def summarize_shear(folder):
         from .readers import read_ave_chunk
 
         prof = read_ave_chunk(folder / "state.profile")
-        steps, blocks, cols = prof["steps"], prof["data"], prof["columns"]
+        blocks, cols = prof.data, prof.columns
         late = blocks[len(blocks) // 2:]
         mean = late.mean(axis=0)
         y = mean[:, cols.index("Coord1")]    # reduced units: the period is 1

@@ -70,10 +70,16 @@ def test_compression_cycle(compressed):
     assert np.allclose(lv["sNe"] + lv["scap"], total, atol=1e-3)  # printed to 5 digits
 
 
-def test_shear_holds_normal_stress_with_linear_profile(compressed):
+@pytest.fixture(scope="module")
+def sheared(compressed):
     d, _ = compressed
     r = _deck("shear.in", d, **{"in": "cmp.restart", "out": "sh", "I": 0.1, "strain": 2.0})
     assert r.returncode == 0, r.stdout[-3000:]
+    return d, r.stdout
+
+
+def test_shear_holds_normal_stress_with_linear_profile(sheared):
+    d, _ = sheared
     s = read_series(d / "sh.series")
     late = s["strain"] > 1.0
     assert s["syy"][late].mean() == pytest.approx(1.0, abs=0.05)
@@ -96,6 +102,25 @@ def test_shear_holds_normal_stress_with_linear_profile(compressed):
     resid = vx - (slope * y + icpt)
     assert slope > 0
     assert 1 - resid.var() / vx.var() > 0.9, "mean velocity profile should be linear"
+
+
+def test_campaign_summary_of_a_shear_run(sheared, tmp_path):
+    import json
+    import shutil
+
+    from granular_wet.results import summarize_shear
+
+    d, stdout = sheared
+    for ext in ("series", "profile", "ages"):
+        shutil.copy(d / f"sh.{ext}", tmp_path / f"state.{ext}")
+    (tmp_path / "stdout.txt").write_text(stdout)
+    (tmp_path / "done.json").write_text(json.dumps({"params": {"Pstar": 1, "I": 0.1}, "wall_seconds": 1,
+                                                    "versions": {}}))
+    row = summarize_shear(tmp_path)
+    assert "band_note" not in row, row.get("band_note")
+    # a homogeneous shear: the band index of the linear profile (0.2 for the 20 % window)
+    assert row["band_index"] == pytest.approx(0.2, abs=0.1)
+    assert row["syy"] == pytest.approx(1.0, abs=0.1) and row["mu"] > 0.1
 
 
 @pytest.mark.parametrize("deck", ["compress.in", "shear.in"])
