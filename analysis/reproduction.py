@@ -221,29 +221,31 @@ def figure_shear(shear, path):
     return _save(fig, path)
 
 
-def figure_mu0(fits, path, mohr=None):
+def figure_stress_parts(shear, path):
+    """The parts of sigma_22 (SPEC 3, both decompositions) at the smallest I of each wet P*."""
     from .figures import _plt, _save
 
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(5, 4))
-    pts = [f for f in fits if "mu0" in f]
-    x = [0.0 if not math.isfinite(f["Pstar"]) else 1 / f["Pstar"] for f in pts]
-    ax.errorbar(x, [f["mu0"] for f in pts], yerr=[f["mu0_err"] for f in pts], fmt="o", capsize=3,
-                label=r"$\mu_0^*$ (fit of $\mu^*(I)$)")
-    if mohr is not None:
-        xx = np.linspace(0, max(x + [1.0]), 50)
-        ax.plot(xx, mohr["mu1"] + mohr["c_reduced"] * xx, "--",
-                label=rf"Mohr-Coulomb, $P^* \geq 1$: {mohr['mu1']:.3f} + {mohr['c_reduced']:.3f}/$P^*$")
-    ax.set_xlabel(r"$1/P^*$")
-    ax.set_ylabel(r"$\mu_0^*$")
-    if ax.lines or pts:
-        ax.legend(fontsize=7)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    wet = sorted({r["Pstar"] for r in shear if math.isfinite(r["Pstar"])})
+    rows = [min((r for r in shear if r["Pstar"] == p), key=lambda r: r["I"]) for p in wet]
+    x = np.log10(wet)
+    for key, label in (("syyNc", r"$\sigma^{N,c}$"), ("syyT", r"$\sigma^T$"), ("syyd", r"$\sigma^d$"),
+                       ("syyNe", r"$\sigma^{Ne}$"), ("syycap", r"$\sigma^{cap}$")):
+        ax.errorbar(x, [r[key] for r in rows], yerr=[r[key + "_err"] for r in rows], fmt="o-", ms=4,
+                    capsize=2, label=label)
+    ax.axhline(0, color="gray", lw=0.5)
+    ax.set_xlabel(r"$\log_{10} P^*$ (smallest I of each)")
+    ax.set_ylabel(r"$\sigma_{22}$ part / P")
+    ax.legend(fontsize=7)
     return _save(fig, path)
 
 
 def lifetimes(done, stages=SHEAR_STAGES):
     """Exponential decay times (strain units) of the lifetimes of broken bridges and ended
-    contacts, per shear run (bins above the first, Poisson fit of the histogram)."""
+    contacts, per shear run: Poisson fit of the histogram from its peak (and at least the second
+    bin) on, without the last bin, which holds every lifetime beyond the histogram's range
+    (compute granular/wet/lifetimes), among them the pairs formed before the shear began."""
     from .fits import fit_exponential_decay
 
     out = []
@@ -253,16 +255,18 @@ def lifetimes(done, stages=SHEAR_STAGES):
         d = np.loadtxt(folder / "state.ages", comments="#", ndmin=2)
         row = {"stage": r.stage, "Pstar": _pstar_key(r.params["Pstar"]), "I": float(r.params["I"])}
         for k, what in ((1, "bridge"), (2, "contact")):
-            counts = d[:, k]
-            if counts.sum() < 20 or (counts > 0).sum() < 4:
+            counts = d[:-1, k]
+            row[f"n_{what}"] = int(d[:, k].sum())
+            row[f"beyond_{what}"] = int(d[-1, k])
+            start = max(int(np.argmax(counts)), 1)
+            if counts[start:].sum() < 20 or (counts[start:] > 0).sum() < 4:
                 row[f"tau_{what}"] = row[f"tau_{what}_err"] = float("nan")
                 continue
             try:
-                f = fit_exponential_decay(d[:, 0], counts, tmin=d[1, 0])
+                f = fit_exponential_decay(d[:-1, 0], counts, tmin=d[start, 0])
                 row[f"tau_{what}"], row[f"tau_{what}_err"] = f["tau"], f["tau_err"]
             except (ValueError, RuntimeError, OverflowError, FloatingPointError):
                 row[f"tau_{what}"] = row[f"tau_{what}_err"] = float("nan")
-            row[f"n_{what}"] = int(counts.sum())
         out.append(row)
     return out
 
@@ -320,7 +324,34 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         mohr = fit_mohr_coulomb(np.array([f["Pstar"] for f in fitted]), np.array([f["mu0"] for f in fitted]),
                                 pmin=1.0, mu0_err=np.array([f["mu0_err"] for f in fitted]))
     if fitted:
-        figs["mu0"] = figure_mu0(fits, figures / "repro_mu0", mohr)
+        from .figures import figure_mu0_vs_inverse_pstar
+
+        beta_slow = {}
+        for p in {r["Pstar"] for r in shear if math.isfinite(r["Pstar"])}:
+            beta_slow[p] = min((r for r in shear if r["Pstar"] == p), key=lambda r: r["I"])["beta"]
+        figs["mu0"] = figure_mu0_vs_inverse_pstar(
+            {f["Pstar"]: (f["mu0"], f["mu0_err"]) for f in fitted}, figures / "repro_mu0",
+            mu0_inf=mu0_inf["mu0"] if mu0_inf else None, beta=beta_slow, mohr_coulomb=mohr)
+    if any(math.isfinite(r["Pstar"]) for r in shear):
+        figs["stress_parts"] = figure_stress_parts(shear, figures / "repro_stress_parts")
+    cycle = [(r, f) for r, f in done if r.stage == "cycle"]
+    e0 = {f["Pstar"]: (f["e0"], f["e0_err"]) for f in fitted if "e0" in f and math.isfinite(f["Pstar"])}
+    if cycle and e0:
+        from .figures import figure_e0_vs_eiso
+
+        figs["e0_eiso"] = figure_e0_vs_eiso(e0, read_levels(cycle[0][1] / "state.levels"), figures / "repro_e0_eiso")
+    slowest_p1 = [r for r in shear if r["Pstar"] == 1]
+    if slowest_p1 and any(a["Pstar"] == 1 for a in ages):
+        from .figures import figure_lifetimes
+
+        point = min(slowest_p1, key=lambda r: r["I"])
+        run = next(f for r, f in done if r.deck == "shear.in" and r.stage in SHEAR_STAGES
+                   and _pstar_key(r.params["Pstar"]) == 1 and float(r.params["I"]) == point["I"])
+        tau = next(({"bridges": a.get("tau_bridge"), "contacts": a.get("tau_contact")} for a in ages
+                    if a["Pstar"] == 1 and a["I"] == point["I"]), None)
+        figs["lifetimes"] = figure_lifetimes(np.loadtxt(run / "state.ages", comments="#", ndmin=2),
+                                             figures / "repro_lifetimes", tau=tau,
+                                             title=f"P* = 1, I = {point['I']:g}")
 
     # per P*: the slowest shear point's beta, its effective-pressure prediction and the b bracket
     beta_rows = []
@@ -402,6 +433,8 @@ def _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ag
                              (("phi", "phi_err"), "Φ"), (("z_c", "z_c_err"), "z_c"), (("z_d", "z_d_err"), "z_d"),
                              (("beta", "beta_err"), "β"), ("band_index", "band index"),
                              ("transient_strain", "transient"), ("unsteady", "still drifting")]),
+              f"![parts of sigma_22]({_rel(figs['stress_parts'], docs)})" if "stress_parts" in figs else "",
+              "",
               "Band index: 0.2 for a linear velocity profile, near 1 for a shear band (`shear_band_index`,",
               "20 % window, last half of the run). Transient: the strain cut before averaging. Still drifting:",
               "the quantities whose steady-state test (`detect_steady_state`) failed; their means are",
@@ -426,11 +459,18 @@ def _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ag
                                      ("beta_Pstar", "β P*"), ("b_low", "z_c Φ/π"), ("b_high", "z Φ/π"),
                                      (("mu0", "mu0_err"), "μ0* (fit)"),
                                      (("mu0_predicted", "mu0_predicted_err"), "(1 + β) μ0^∞")])]
+        if "e0_eiso" in figs:
+            t += [f"![e0 against e_iso]({_rel(figs['e0_eiso'], docs)})", ""]
         if ages:
+            if "lifetimes" in figs:
+                t += [f"![lifetimes]({_rel(figs['lifetimes'], docs)})", ""]
             t += ["### Lifetimes (strain units): exponential decay times of broken bridges and ended contacts", "",
+                  "Lifetimes beyond the histogram's range (2 strain units) are counted apart (`beyond`); they",
+                  "include the bridges and contacts that formed before the shear began.", "",
                   _table(ages, [("Pstar", "P*"), ("I", "I"), (("tau_bridge", "tau_bridge_err"), "τ bridges"),
-                                ("n_bridge", "bridges broken"), (("tau_contact", "tau_contact_err"), "τ contacts"),
-                                ("n_contact", "contacts ended")])]
+                                ("n_bridge", "bridges broken"), ("beyond_bridge", "beyond"),
+                                (("tau_contact", "tau_contact_err"), "τ contacts"),
+                                ("n_contact", "contacts ended"), ("beyond_contact", "beyond")])]
     else:
         t += ["No shear run has finished yet.", ""]
     t += ["## Sensitivity (P* = 1, I = 0.0316)", ""]

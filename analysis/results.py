@@ -13,8 +13,8 @@ import numpy as np
 
 from .protocols import read_series
 
-QUANTITIES = ["sxy", "syy", "phi", "z_c", "z_d", "bridged", "sxyNc", "sxyT", "sxyd", "sxycap",
-              "syyNc", "syyT", "syyd", "syycap"]
+QUANTITIES = ["sxy", "syy", "phi", "z_c", "z_d", "bridged", "sxyNc", "sxyT", "sxyd", "sxyNe", "sxycap",
+              "syyNc", "syyT", "syyd", "syyNe", "syycap"]
 
 
 def summarize_shear(folder):

@@ -85,6 +85,13 @@ def archive(tmp_path):
         else:
             mu = MU0[r.params["Pstar"]] + C * r.params["I"] ** ALPHA
             _series(r.archive, mu, rng)
+            # lifetimes: exponential with tau = 0.1 strain below the 2-strain range, plus an
+            # overflow bin (lifetimes beyond the range) that the fit must leave out
+            centres = (np.arange(50) + 0.5) * 0.04
+            counts = np.round(1e5 * np.exp(-centres / 0.1) * (1 - np.exp(-0.04 / 0.1)))
+            counts[-1] = 5000
+            (r.archive / "state.ages").write_text("# lifetime bridges contacts\n" + "\n".join(
+                f"{c} {n} {n}" for c, n in zip(centres, counts)) + "\n")
             (r.archive / "stdout.txt").write_text("SHEARED I 0.1 gdot 0.1 ly 10\n")
     return spec, tmp_path
 
@@ -101,7 +108,10 @@ def test_known_laws_come_back_out(archive):
     doc = (tmp / "doc.md").read_text()
     assert float(re.search(r"μ0\^∞ = ([0-9.]+)", doc).group(1)) == pytest.approx(MU0["inf"], abs=0.01)
     assert "## Not run, and why" in doc and "`seed2`" in doc
-    for name in ("compression", "coordination", "shear", "mu0"):
+    ages = np.genfromtxt(res["tables"]["lifetimes"], delimiter=",", names=True, dtype=None, encoding=None)
+    assert np.allclose(ages["tau_contact"].astype(float), 0.1, rtol=0.02)
+    assert np.all(ages["beyond_contact"] == 5000)
+    for name in ("compression", "coordination", "shear", "mu0", "stress_parts", "e0_eiso", "lifetimes"):
         assert res["figures"][name].exists()
 
 
