@@ -132,7 +132,13 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
         s.bridge = 1.0;
         s.bridge_birth = in.time;
       }
+    } else {
+      s.bridge = 0.0;    // a dry pair holds no bridge (see below)
     }
+  } else {
+    // a dry pair holds no bridge: the flags a wet run left (a dried sample, a dry run from a
+    // wet state) go at the pair's first contact update instead of being counted as breaking
+    s.bridge = 0.0;
   }
 
   if (s.contact == 0.0) {

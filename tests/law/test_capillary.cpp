@@ -116,6 +116,18 @@ int main()
     const ContactInput c{{1, 0, 0}, -1e-6 * a, a / 2, a / 2, 1.0, {}, {}, {}, 0.0, 0.0};
     PairState sc;
     CHECK_NEAR((contact<Features<true, false, false, Willett>>(p, c, sc).capillary), F0, 1e-14, 0.0);
+    CHECK(sc.bridge == 1.0);
+    // a dried pair (dry scene, or a dry type pair in a wet one) drops the bridge flag of its
+    // wet past at its first contact update, and feels no attraction
+    PairState dried = sc;
+    CHECK((contact<Features<false, false, false>>(p, c, dried).capillary) == 0.0);
+    CHECK(dried.bridge == 0.0 && dried.contact == 1.0);
+    PairParams dry = p;
+    dry.rupture_distance = 0.0;
+    dry.tension_cos = 0.0;
+    dried = sc;
+    CHECK((contact<Features<true, false, false>>(dry, c, dried).capillary) == 0.0);
+    CHECK(dried.bridge == 0.0);
   }
 
   // Names stated in output headers.

@@ -28,8 +28,11 @@ def test_default_time_step_shears_with_small_overlaps(work):
     assert 0 < r["max_overlap_over_d"] < 0.01
 
 
-def test_conservative_long_run_keeps_its_energy(work):
-    r = stress.run_case("long_conservative", work, long_steps=100_000)
+# 1e5 steps of the two 1e6-step runs of make stress: dry frictionless undamped grains in a fixed
+# cell, and wet, frictional, damped grains (bridges forming and breaking) sheared at fixed L_y
+@pytest.mark.parametrize("case", ["long_conservative", "long_sheared"])
+def test_long_runs_keep_their_energy_balance(work, case):
+    r = stress.run_case(case, work, long_steps=100_000)
     assert r["passed"] and r["outcome"] == "ok", r
     assert r["steps"] == 100_000
     assert r["energy_error"] < stress.LONG_TOLERANCE
@@ -42,15 +45,6 @@ def test_judge_flags_silent_failures(tmp_path):
     assert stress.judge(1, "ERROR: Lost atoms: original 300 current 299", diag)[:2] == ("LOST ATOMS", False)
     assert stress.judge(1, "Segmentation fault", diag)[1] is False
     assert stress.judge(None, "", diag)[:2] == ("TIME-OUT", False)
-
-
-def test_sheared_wet_packing_keeps_its_energy_balance(work):
-    # 1e5 steps of the 1e6-step long_sheared case (make stress): wet, frictional, damped grains,
-    # bridges forming and breaking, Lees-Edwards work at fixed L_y
-    r = stress.run_case("long_sheared", work, long_steps=100_000)
-    assert r["passed"] and r["outcome"] == "ok", r
-    assert r["steps"] == 100_000
-    assert r["energy_error"] < stress.LONG_TOLERANCE
 
 
 def test_energy_error_only_where_the_balance_applies(tmp_path):
