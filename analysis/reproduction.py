@@ -488,11 +488,33 @@ def _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ag
         for r in missing:
             by_stage.setdefault(r.stage, []).append(r.folder.name)
         t.append(f"{len(missing)} runs have no results: {NOT_RUN_REASON}.\n")
+        walls = {}
+        for r, f in done:
+            walls.setdefault(r.stage, []).append(json.loads((f / "done.json").read_text())["wall_seconds"])
         for stage, names in by_stage.items():
-            t.append(f"- `{stage}`: {len(names)} run(s): " + ", ".join(f"`{n}`" for n in names))
+            cost = (f"about {np.mean(walls[stage]) / 60:.0f} min each on one core (the finished runs of "
+                    "this stage)" if stage in walls else "no run of this stage has finished yet")
+            t.append(f"- `{stage}`: {len(names)} run(s), {cost}: " + ", ".join(f"`{n}`" for n in names))
         t.append("")
     else:
         t += ["Every run of the campaign file has results.", ""]
+    pending = []
+    if not lam:
+        pending.append("λ and the compression curves: no compression cycle has finished")
+    if not any(r["stage"] == "cycle_dry" for r in levels):
+        pending.append("the dry comparison curve (stage `cycle_dry`)")
+    if not any(r["case"] != "cycle" for r in levels):
+        pending.append("unload/reload sub-cycles and drying (stages `subcycle`, `drying`)")
+    if not any("mu0" in f for f in fits):
+        pending.append("μ0*, C, α, Φ0 per P* (four inertial numbers each, from 0.316 to 0.01), hence μ0^∞, "
+                       "the effective-pressure prediction, the Mohr–Coulomb fit and e0(P*) against e_iso(P*)")
+    if mohr is None and any("mu0" in f for f in fits):
+        pending.append("the Mohr–Coulomb fit (needs μ0* at three P* ≥ 1)")
+    if not sens:
+        pending.append("the sensitivity checks (law, hysteresis, κ, N = 1000)")
+    if pending:
+        t += ["Derived results still missing, because their runs have not finished:", ""]
+        t += [f"- {x}" for x in pending] + [""]
     return "\n".join(t) + "\n"
 
 
