@@ -140,8 +140,9 @@ def load(path):
                 raise ValueError(f"{path}: stage '{name}': no run of stage '{st['after']}' matches "
                                  f"from = {st.get('from')}")
         inherit = st.get("inherit", [])
-        if inherit and "after" not in st:
-            raise ValueError(f"{path}: stage '{name}': 'inherit' needs 'after'")
+        for key in ("inherit", "from"):
+            if key in st and "after" not in st:
+                raise ValueError(f"{path}: stage '{name}': '{key}' needs 'after'")
         by_stage[name] = []
         for parent in parents:
             for combo in combos:
@@ -226,6 +227,7 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
     print(f"[campaign {settings['name']}] {total} runs, {finished} already done, "
           f"{jobs} at a time x {settings['nprocs']} rank(s)", file=out, flush=True)
     running, durations, failed, started = {}, {}, 0, 0
+    failed_here = set()    # runs that failed in this call: their children cannot start
     versions = _versions()
 
     def finish(run, proc, t0):
@@ -238,13 +240,14 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
             (run.folder / "done.json").write_text(json.dumps(record, indent=1))
             (run.folder / "failed.json").unlink(missing_ok=True)
             if run.archive is not None:
-                archive(run)
+                archive(run, out)
             durations.setdefault(run.deck, []).append(wall)
             finished += 1
             state = "done"
         else:
             (run.folder / "failed.json").write_text(json.dumps(record, indent=1))
             failed += 1
+            failed_here.add(run)
             state = f"FAILED (exit {proc.returncode}, see {run.folder / 'log.lammps'})"
         left = [r for r in todo if not r.done and r not in running]
         eta = sum(sum(durations.get(r.deck, [wall])) / len(durations.get(r.deck, [wall]))
@@ -267,8 +270,10 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
                     del running[run]
                     finish(run, proc, t0)
             ready = [r for r in todo if r not in running and (r.after is None or r.after.done)
-                     and not (r.after is not None and (r.after.folder / "failed.json").exists())]
-            blocked = [r for r in todo if r.after is not None and (r.after.folder / "failed.json").exists()]
+                     and r.after not in failed_here]
+            # a parent that failed before this call is retried (it is in todo): only a failure
+            # now blocks its children
+            blocked = [r for r in todo if r.after is not None and r.after in failed_here]
             for r in blocked:
                 todo.remove(r)
                 failed += 1
@@ -277,6 +282,7 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
                 run = ready.pop(0)
                 todo.remove(run)
                 run.folder.mkdir(parents=True, exist_ok=True)
+                (run.folder / "failed.json").unlink(missing_ok=True)    # a new try
                 run.command = command_for(run, settings, lmp)
                 log = open(run.folder / "stdout.txt", "w")
                 proc = subprocess.Popen(run.command, cwd=run.folder, stdout=log, stderr=subprocess.STDOUT,
@@ -307,15 +313,29 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
 NOT_ARCHIVED = ("*.restart", "log.lammps")
 
 
-def archive(run):
-    """Copy a finished run's small outputs to its archive folder (replacing what was there)."""
-    run.archive.mkdir(parents=True, exist_ok=True)
-    for old in run.archive.iterdir():
-        if old.is_file():
-            old.unlink()
-    for f in sorted(run.folder.iterdir()):
-        if f.is_file() and not any(f.match(pat) for pat in NOT_ARCHIVED):
-            shutil.copy2(f, run.archive / f.name)
+def archive(run, out=sys.stdout):
+    """Copy a finished run's small outputs to its archive folder, replacing what was there.
+
+    The copy goes to a temporary folder first, done.json last, and is then renamed into place,
+    so an interruption never leaves an archive that looks finished but is not. A run recomputed
+    for its restart file is compared with the archive it replaces: the same binary on the same
+    rank count must give the same outputs, and a difference is reported."""
+    tmp = run.archive.with_name(run.archive.name + ".partial")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    tmp.mkdir(parents=True)
+    files = [f for f in sorted(run.folder.iterdir())
+             if f.is_file() and not any(f.match(pat) for pat in NOT_ARCHIVED)]
+    for f in sorted(files, key=lambda f: f.name == "done.json"):
+        shutil.copy2(f, tmp / f.name)
+    if run.archive.exists():
+        differ = [f.name for f in files if f.name.startswith("state.") and (run.archive / f.name).exists()
+                  and (run.archive / f.name).read_bytes() != f.read_bytes()]
+        if differ:
+            print(f"[warning] {run.label}: recomputed outputs differ from the archived ones ({', '.join(differ)}); "
+                  "runs archived from the old state may not match it", file=out, flush=True)
+        shutil.rmtree(run.archive)
+    tmp.rename(run.archive)
 
 
 def status(settings, runs, out=sys.stdout):

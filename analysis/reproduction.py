@@ -1,8 +1,8 @@
 """The reproduction campaign (issue 7): tables, figures and docs/reproduction.md from the archive.
 
 ``campaigns/reproduction.toml`` archives every finished run's small outputs in
-``results/reproduction/runs/STAGE/RUN/``. This module reads only that archive, so the whole
-report regenerates from committed files:
+``results/reproduction/runs/STAGE/RUN/``. This module reads that archive (or a run's own folder
+under ``runs/`` where it is still there), so the whole report regenerates from committed files:
 
     .venv/bin/python -m granular_wet reproduction [--archive DIR] [--out DIR] [--docs FILE]
 
@@ -56,9 +56,33 @@ def _pstar_label(p):
     return "∞" if not math.isfinite(p) else f"{p:g}"
 
 
+def _check(run, folder):
+    """Raise if the outputs a report needs from this run are missing or unreadable."""
+    if run.deck == "assemble.in":
+        if "ASSEMBLED" not in (folder / "stdout.txt").read_text():
+            raise ValueError("no ASSEMBLED line in stdout.txt")
+    elif run.deck == "compress.in":
+        read_levels(folder / "state.levels")
+    elif run.deck == "shear.in":
+        if "SHEARED" not in (folder / "stdout.txt").read_text():
+            raise ValueError("no SHEARED line in stdout.txt")
+        summarize_shear(folder)
+    json.loads((folder / "done.json").read_text())["wall_seconds"]
+
+
 def finished_runs(settings, runs):
-    """The runs with archived (or local) results, as (run, folder)."""
-    return [(r, r.results) for r in runs if r.complete]
+    """(runs with usable results as (run, folder), runs whose results are incomplete as
+    (run, reason)): a run that finished but lost a file is reported, not fatal."""
+    done, incomplete = [], []
+    for r in runs:
+        if not r.complete:
+            continue
+        try:
+            _check(r, r.results)
+            done.append((r, r.results))
+        except (ValueError, OSError, KeyError, IndexError) as e:
+            incomplete.append((r, str(e)))
+    return done, incomplete
 
 
 # ---------------------------------------------------------------- assembly
@@ -89,7 +113,7 @@ def compression_levels(done):
         lv = read_levels(folder / "state.levels")
         case = "_".join(f"{k}{r.params[k]}" for k in ("reload_from", "reload_to", "dry_at") if k in r.params)
         for k in range(len(lv["Pstar"])):
-            rows.append({"stage": r.stage, "run": folder.name, "seed": r.after.params.get("seed") if r.after else None,
+            rows.append({"stage": r.stage, "run": r.label, "seed": r.after.params.get("seed") if r.after else None,
                          "liquid": "dry" if str(r.params.get("Pstar")) == "inf" else "wet", "case": case or "cycle",
                          "order": k, **{c: (lv[c][k] if c in ("phase", "status") else float(lv[c][k])) for c in lv}})
     return rows
@@ -107,10 +131,11 @@ def lambda_fits(levels, pmin=LAMBDA_RANGE[0], pmax=LAMBDA_RANGE[1]):
         if sel.sum() < 3:
             continue
         f = fit_compression_index(p, e, pmin=pmin * 0.999, pmax=pmax * 1.001)
-        out.append({"run": run, "stage": rows[0]["stage"], "liquid": rows[0]["liquid"], "seed": rows[0]["seed"],
-                    "pmin": pmin, "pmax": pmax, "n_levels": f["n"], "lambda": f["lambda"],
-                    "lambda_err": f["lambda_err"], "e1": f["e1"], "e1_err": f["e1_err"],
-                    "capped_levels": int(sum(r["status"] != "ok" for r in rows))})
+        out.append({"run": run, "stage": rows[0]["stage"], "case": rows[0]["case"], "liquid": rows[0]["liquid"],
+                    "seed": rows[0]["seed"], "pmin": float(p[sel].min()), "pmax": float(p[sel].max()),
+                    "n_levels": f["n"], "lambda": f["lambda"], "lambda_err": f["lambda_err"], "e1": f["e1"],
+                    "e1_err": f["e1_err"],
+                    "capped_levels": int(sum(r["status"] != "ok" for r, inside in zip(rows, sel) if inside))})
     return out
 
 
@@ -294,7 +319,7 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     if archive is not None:
         for r in runs:
             r.archive = Path(archive) / r.stage / r.folder.name
-    done = finished_runs(settings, runs)
+    done, incomplete = finished_runs(settings, runs)
     out, figures = Path(out), Path(figures)
     out.mkdir(parents=True, exist_ok=True)
     figures.mkdir(parents=True, exist_ok=True)
@@ -306,7 +331,11 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     shear = shear_rows(done)
     fits = mu_fits(shear)
     sens = shear_rows(done, stages=("sensitivity", "shear_n1000"))
-    ref = [r for r in shear if r["Pstar"] == 1 and abs(r["I"] - 0.0316) < 1e-9]
+    ref = [dict(r, case="reference: paper law, hysteresis, κ 8400, N 4000") for r in shear
+           if r["Pstar"] == 1 and abs(r["I"] - 0.0316) < 1e-9]
+    for r in sens:
+        r["case"] = ("N = 1000" if r["stage"] == "shear_n1000" else
+                     ", ".join(f"{k} {r[k]}" for k in ("law", "hysteresis", "kappa") if k in r and r[k] != ""))
     ages = lifetimes(done)
     for name, rows in (("assembly", asm), ("compression_levels", levels), ("lambda", lam), ("shear", shear),
                        ("mu_of_I_fits", fits), ("sensitivity", ref + sens), ("lifetimes", ages)):
@@ -344,14 +373,13 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     if slowest_p1 and any(a["Pstar"] == 1 for a in ages):
         from .figures import figure_lifetimes
 
-        point = min(slowest_p1, key=lambda r: r["I"])
+        point = min((a for a in ages if a["Pstar"] == 1), key=lambda a: a["I"])
         run = next(f for r, f in done if r.deck == "shear.in" and r.stage in SHEAR_STAGES
                    and _pstar_key(r.params["Pstar"]) == 1 and float(r.params["I"]) == point["I"])
-        tau = next(({"bridges": a.get("tau_bridge"), "contacts": a.get("tau_contact")} for a in ages
-                    if a["Pstar"] == 1 and a["I"] == point["I"]), None)
+        # no model line: the decay times (fitted from the peak, without the last bin) are in the table
         figs["lifetimes"] = figure_lifetimes(np.loadtxt(run / "state.ages", comments="#", ndmin=2),
-                                             figures / "repro_lifetimes", tau=tau,
-                                             title=f"P* = 1, I = {point['I']:g}")
+                                             figures / "repro_lifetimes",
+                                             title=f"P* = 1, I = {point['I']:g} (last bin: all lifetimes ≥ 1.96)")
 
     # per P*: the slowest shear point's beta, its effective-pressure prediction and the b bracket
     beta_rows = []
@@ -370,7 +398,7 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     if beta_rows:
         tables["beta"] = write_table(out / "beta.csv", beta_rows)
 
-    text = _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
+    text = _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
                      mu0_inf, mohr, figs, docs)
     Path(docs).write_text(text)
     return {"tables": tables, "figures": figs, "docs": Path(docs)}
@@ -383,8 +411,8 @@ def _rel(path, docs):
         return str(path)
 
 
-def _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows, mu0_inf,
-              mohr, figs, docs):
+def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
+              mu0_inf, mohr, figs, docs):
     n_done = len(done)
     commits = sorted({json.loads((f / "done.json").read_text())["versions"].get("git_commit", "")[:10]
                       for _, f in done})
@@ -395,7 +423,7 @@ def _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ag
          "which resumes where it stopped and skips every run already archived. Comparison with the published values",
          "is not made here. Error bars: steady-state standard errors with correlated samples",
          "(`granular_wet.stats.steady_mean`) for the shear points, linearised fit errors for the fits,",
-         "the scatter over seeds where there are several.", "",
+         "the scatter over seeds where there are several (so far the assembly).", "",
          f"**Status:** {n_done} of {len(runs)} runs of the campaign file have results "
          f"(git commits of the runs: {', '.join(commits) or '–'}).", ""]
     notes = OUT / "notes.md"
@@ -417,11 +445,12 @@ def _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ag
         t += [f"![compression]({_rel(figs['compression'], docs)})", "",
               f"![coordination along the cycle]({_rel(figs['coordination'], docs)})", ""]
         if lam:
-            t += [f"Compression index λ = −de/dlog10 P* on the loading branch, fit range P* ∈ "
-                  f"[{LAMBDA_RANGE[0]:g}, {LAMBDA_RANGE[1]:g}] (`fit_compression_index`):", "",
-                  _table(lam, [("stage", "stage"), ("liquid", "liquid"), ("seed", "seed"), ("n_levels", "levels"),
+            t += [f"Compression index λ = −de/dlog10 P* on the loading branch, over the levels with P* in "
+                  f"[{LAMBDA_RANGE[0]:g}, {LAMBDA_RANGE[1]:g}] that the run reached (`fit_compression_index`):", "",
+                  _table(lam, [("stage", "stage"), ("case", "case"), ("liquid", "liquid"), ("seed", "seed"),
+                               ("pmin", "from P*"), ("pmax", "to P*"), ("n_levels", "levels"),
                                (("lambda", "lambda_err"), "λ"), (("e1", "e1_err"), "e at P* = 1"),
-                               ("capped_levels", "levels at the step cap")])]
+                               ("capped_levels", "of them at the step cap")])]
         t += ["The levels are in `results/reproduction/compression_levels.csv` (Φ, e, z_c, z_d, bridged",
               "fraction, stress decomposition, steps, status per level).", ""]
     else:
@@ -448,7 +477,7 @@ def _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ag
         if mu0_inf is not None:
             t.append(f"μ0^∞ = {_fmt(mu0_inf['mu0'], mu0_inf['mu0_err'])}.\n")
         if mohr is not None:
-            t.append(f"Mohr–Coulomb over P* ≥ 1: μ0* = {_fmt(mohr['mu1'], mohr['mu1_err'])} + "
+            t.append(f"Mohr–Coulomb over P* ≥ 1 and the dry point (1/P* = 0): μ0* = {_fmt(mohr['mu1'], mohr['mu1_err'])} + "
                      f"({_fmt(mohr['c_reduced'], mohr['c_reduced_err'])}) / P*.\n")
         if "mu0" in figs:
             t += [f"![mu0]({_rel(figs['mu0'], docs)})", ""]
@@ -465,24 +494,31 @@ def _document(settings, runs, done, asm, levels, lam, shear, fits, sens, ref, ag
             if "lifetimes" in figs:
                 t += [f"![lifetimes]({_rel(figs['lifetimes'], docs)})", ""]
             t += ["### Lifetimes (strain units): exponential decay times of broken bridges and ended contacts", "",
-                  "Lifetimes beyond the histogram's range (2 strain units) are counted apart (`beyond`); they",
-                  "include the bridges and contacts that formed before the shear began.", "",
+                  "The last bin of the histogram (lifetimes ≥ 1.96 strain units) also holds every lifetime",
+                  "beyond its range, among them the pairs formed before the shear began: its count is `last bin`,",
+                  "and the fits leave it out.", "",
                   _table(ages, [("Pstar", "P*"), ("I", "I"), (("tau_bridge", "tau_bridge_err"), "τ bridges"),
-                                ("n_bridge", "bridges broken"), ("beyond_bridge", "beyond"),
+                                ("n_bridge", "bridges broken"), ("beyond_bridge", "last bin"),
                                 (("tau_contact", "tau_contact_err"), "τ contacts"),
-                                ("n_contact", "contacts ended"), ("beyond_contact", "beyond")])]
+                                ("n_contact", "contacts ended"), ("beyond_contact", "last bin")])]
     else:
         t += ["No shear run has finished yet.", ""]
     t += ["## Sensitivity (P* = 1, I = 0.0316)", ""]
     if ref or sens:
-        t.append(_table(ref + sens, [("stage", "stage"), ("law", "law"), ("hysteresis", "hysteresis"),
-                                     ("kappa", "κ"), ("N", "N"), (("mu", "mu_err"), "μ*"), (("phi", "phi_err"), "Φ"),
+        t.append(_table(ref + sens, [("case", "case"), (("mu", "mu_err"), "μ*"), (("phi", "phi_err"), "Φ"),
                                      (("z_c", "z_c_err"), "z_c"), (("z_d", "z_d_err"), "z_d"),
-                                     (("beta", "beta_err"), "β"), ("steady", "steady")]))
+                                     (("beta", "beta_err"), "β"), ("unsteady", "still drifting")]))
     else:
         t += ["Not run yet.", ""]
-    missing = [r for r in runs if not r.complete]
+    missing = [r for r in runs if not r.complete and not (r.folder / "failed.json").exists()]
+    failed = [r for r in runs if not r.complete and (r.folder / "failed.json").exists()]
     t += ["## Not run, and why", ""]
+    for r in failed:
+        t.append(f"- `{r.label}` FAILED: see `{r.folder / 'log.lammps'}` (it is retried by `campaign run`)")
+    for r, why in incomplete:
+        t.append(f"- `{r.label}`: results incomplete ({why}); delete its archive folder to rerun it")
+    if failed or incomplete:
+        t.append("")
     if missing:
         by_stage = {}
         for r in missing:

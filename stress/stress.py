@@ -122,7 +122,10 @@ def energy_error(diag):
     """The balance error of a diagnostics file (NaN where the balance does not apply)."""
     if not diag.exists():
         return float("nan")
-    d = np.loadtxt(diag, comments="#", ndmin=2)
+    try:
+        d = np.loadtxt(diag, comments="#", ndmin=2)
+    except ValueError:    # a line cut by a time-out or a crash: the run is judged on its own
+        return float("nan")
     if d.shape[0] < 2 or d.shape[1] < 10 or not np.all(d[:, 9] == 1):
         return float("nan")
     ke, ke_rot, stored, dissipated, work = d[:, 1], d[:, 5], d[:, 6], d[:, 7], d[:, 8]
@@ -216,7 +219,8 @@ def run_case(name, work, long_steps=1_000_000):
         rc, out, wall, diag = run(work, long_steps)
         outcome, passed, overlap, note = judge(rc, out, diag)
         err = energy_error(diag)
-        note = f"energy balance error {err:.2e} over {long_steps} steps; tolerance {LONG_TOLERANCE:g}"
+        note = "; ".join(x for x in (note, f"energy balance error {err:.2e} over {long_steps} steps; "
+                                           f"tolerance {LONG_TOLERANCE:g}") if x)
         if passed and not err < LONG_TOLERANCE:
             outcome, passed = "energy drift", False
         return {"case": name, "what": f"{long_steps} steps, {what}",

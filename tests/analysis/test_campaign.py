@@ -187,11 +187,18 @@ def test_archive_keeps_small_outputs_and_recomputes_only_needed_parents(sweep, m
     assert all(r.complete and not r.done for r in runs)
     assert campaign.execute(settings, runs) == 0
     assert len(_starts(log)) == 6    # nothing to do: nothing rerun, not even the assemblies
-    # one shear run's results are lost: it reruns, and so does its assembly (for the restart)
+    # one shear run's results are lost: it reruns, and so does its assembly (for the restart);
+    # the recomputed assembly is compared with its archive (here altered: a warning)
     lost = runs[3]
     shutil.rmtree(lost.archive)
+    parent_series = lost.after.archive / "state.series"
+    parent_series.write_text(parent_series.read_text() + "# altered\n")
     settings, runs = campaign.load(spec)
-    assert campaign.execute(settings, runs) == 0
+    import io
+    out = io.StringIO()
+    assert campaign.execute(settings, runs, out=out) == 0
     again = _starts(log)[6:]
     assert sorted(again) == sorted([str(lost.folder), str(lost.after.folder)])
     assert (lost.archive / "done.json").exists()
+    assert f"[warning] {lost.after.label}: recomputed outputs differ" in out.getvalue()
+    assert not list(kept.glob("*/*.partial"))

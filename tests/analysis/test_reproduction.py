@@ -118,3 +118,12 @@ def test_known_laws_come_back_out(archive):
 def test_cli_reports_a_bad_campaign_file(tmp_path, capsys):
     assert reproduction.main(["--campaign", str(tmp_path / "none.toml")]) == 2
     assert "no such campaign file" in capsys.readouterr().err
+
+
+def test_an_incomplete_run_is_listed_not_fatal(archive):
+    spec, tmp = archive
+    broken = next((tmp / "archive" / "shear_fast").iterdir())
+    (broken / "state.series").unlink()
+    res = reproduction.build(out=tmp / "tables", docs=tmp / "doc.md", figures=tmp / "fig", campaign_file=spec)
+    doc = res["docs"].read_text()
+    assert f"`shear_fast/{broken.name}`: results incomplete" in doc

@@ -56,3 +56,5 @@ def test_energy_error_only_where_the_balance_applies(tmp_path):
     assert abs(stress.energy_error(diag) - 0.1 / 9.0) < 1e-12
     diag.write_text(head + "0 10 0 0 1 0 -1 0 0 0\n100 4 0 0 1 0.5 -2 6.5 0 0\n")
     assert stress.energy_error(diag) != stress.energy_error(diag)    # NaN: does not apply
+    diag.write_text(head + "0 10 0 0 1 0 -1 0 0 1\n100 4 0 0 1 0.5 -2 6")    # cut short
+    assert stress.energy_error(diag) != stress.energy_error(diag)
