@@ -7,6 +7,7 @@ same run. Packings: random ones written once by bench/packing.in into build/benc
 the fcc lattice of the deck (--packing fcc). Variants:
   dry, wet, frictionless, undamped   granular/wet with features on or off
   tally                              dry plus the stress tallies on every step
+  ledger                             wet plus the energy ledger (compute granular/wet/energy)
   generic                            dry with the plugin built without -march=native
                                      (build/generic, made by 'make bench')
   granular, hertz                    pair granular (hertz/material + mindlin_rescale/force) and
@@ -28,13 +29,14 @@ from granular_wet.results import write_table
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 VENV = Path(sys.prefix)
-STYLES = ["dry", "wet", "frictionless", "undamped", "tally", "generic", "granular", "hertz"]
+STYLES = ["dry", "wet", "frictionless", "undamped", "tally", "ledger", "generic", "granular", "hertz"]
 LABELS = {
     "dry": "granular/wet dry (Hertz-Mindlin, damped)",
     "wet": "granular/wet wet (V = 1e-3 a^3, P* = 1)",
     "frictionless": "granular/wet dry, friction 0",
     "undamped": "granular/wet dry, damping 0",
     "tally": "granular/wet dry + stress tallies every step",
+    "ledger": "granular/wet wet + energy ledger (compute granular/wet/energy)",
     "generic": "granular/wet dry, generic x86-64 build",
     "granular": "pair granular hertz/material + mindlin_rescale/force",
     "hertz": "gran/hertz/history",
@@ -67,12 +69,13 @@ def packing_file(natoms, out_dir):
 def run(style, data, ranks, steps, warmup, n_fcc=10, plugin=None):
     """One run; returns particle-steps/s of the timed run, neighbours/atom, natoms, z_c, z_d.
     plugin: the folder to load granularwetplugin.so from (default: that of the style)."""
-    deck_style = {"tally": "dry", "generic": "dry"}.get(style, style)
+    deck_style = {"tally": "dry", "generic": "dry", "ledger": "wet"}.get(style, style)
     cmd = [str(lammps_binary()), "-in", str(HERE / "throughput.in"), "-log", "none",
            "-var", "style", deck_style, "-var", "packing", "fcc" if data == "fcc" else "data",
            "-var", "data", str(data), "-var", "n", str(n_fcc),
            "-var", "steps", str(steps), "-var", "warmup", str(warmup),
-           "-var", "tally", "yes" if style == "tally" else "no"]
+           "-var", "tally", "yes" if style == "tally" else "no",
+           "-var", "ledger", "yes" if style == "ledger" else "no"]
     if ranks > 1:
         cmd = [str(VENV / "bin" / "mpirun"), "-np", str(ranks)] + cmd
     env = dict(os.environ, OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(plugin or plugin_dir(style)),
