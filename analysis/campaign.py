@@ -32,7 +32,8 @@ so an interrupted campaign resumes where it stopped and never repeats a finished
 that failed writes ``failed.json`` and is retried on the next ``run``.
 
 ``archive = "DIR"`` (relative to the campaign file) keeps a copy of each finished run's small
-outputs (everything but restart files and log.lammps) in DIR/STAGE/RUN, for committing. A run
+outputs (everything but restart files and log.lammps; files over 32 kB gzipped) in
+DIR/STAGE/RUN, for committing. A run
 found there counts as finished on another machine too; it is recomputed only when a run still
 to do needs its restart file.
 
@@ -84,8 +85,9 @@ class Run:
 
     @property
     def results(self):
-        """The folder to read its outputs from (None if it has not run)."""
-        return self.folder if self.done else (self.archive if self.archived else None)
+        """The folder to read its outputs from (None if it has not run); archived .gz files
+        appear there unpacked."""
+        return self.folder if self.done else (unpacked(self.archive) if self.archived else None)
 
     @property
     def label(self):
@@ -311,6 +313,36 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
 
 # outputs too large for the archive (restart files), or repeated in stdout.txt (the log)
 NOT_ARCHIVED = ("*.restart", "log.lammps")
+GZIP_ABOVE = 32 * 1024    # archived files larger than this (bytes) are kept as NAME.gz
+
+
+def unpacked(folder):
+    """A folder with every NAME.gz of `folder` as NAME (a cached temporary copy), or `folder`
+    itself when it holds no .gz file: the readers then need no gzip support."""
+    import gzip
+    import tempfile
+
+    folder = Path(folder)
+    packed = list(folder.glob("*.gz"))
+    if not packed:
+        return folder
+    import hashlib
+
+    key = hashlib.sha1(str(folder.resolve()).encode()).hexdigest()[:16]
+    cache = Path(tempfile.gettempdir()) / "granular_wet_unpacked" / key
+    stamp = max(f.stat().st_mtime_ns for f in folder.iterdir())
+    marker = cache / ".stamp"
+    if not (marker.exists() and marker.read_text() == str(stamp)):
+        if cache.exists():
+            shutil.rmtree(cache)
+        cache.mkdir(parents=True)
+        for f in folder.iterdir():
+            if f.suffix == ".gz":
+                (cache / f.stem).write_bytes(gzip.decompress(f.read_bytes()))
+            elif f.is_file():
+                shutil.copy2(f, cache / f.name)
+        marker.write_text(str(stamp))
+    return cache
 
 
 def archive(run, out=sys.stdout):
@@ -326,11 +358,18 @@ def archive(run, out=sys.stdout):
     tmp.mkdir(parents=True)
     files = [f for f in sorted(run.folder.iterdir())
              if f.is_file() and not any(f.match(pat) for pat in NOT_ARCHIVED)]
+    import gzip
+
     for f in sorted(files, key=lambda f: f.name == "done.json"):
-        shutil.copy2(f, tmp / f.name)
+        if f.stat().st_size > GZIP_ABOVE and f.name != "done.json":
+            # mtime 0: the same content always gives the same bytes (no spurious git changes)
+            (tmp / (f.name + ".gz")).write_bytes(gzip.compress(f.read_bytes(), mtime=0))
+        else:
+            shutil.copy2(f, tmp / f.name)
     if run.archive.exists():
-        differ = [f.name for f in files if f.name.startswith("state.") and (run.archive / f.name).exists()
-                  and (run.archive / f.name).read_bytes() != f.read_bytes()]
+        old = unpacked(run.archive)
+        differ = [f.name for f in files if f.name.startswith("state.") and (old / f.name).exists()
+                  and (old / f.name).read_bytes() != f.read_bytes()]
         if differ:
             print(f"[warning] {run.label}: recomputed outputs differ from the archived ones ({', '.join(differ)}); "
                   "runs archived from the old state may not match it", file=out, flush=True)

@@ -202,3 +202,25 @@ def test_archive_keeps_small_outputs_and_recomputes_only_needed_parents(sweep, m
     assert (lost.archive / "done.json").exists()
     assert f"[warning] {lost.after.label}: recomputed outputs differ" in out.getvalue()
     assert not list(kept.glob("*/*.partial"))
+
+
+def test_large_archived_files_are_gzipped_and_read_back_unpacked(tmp_path):
+    import gzip
+
+    run_dir, arch = tmp_path / "runs" / "s" / "r", tmp_path / "kept" / "s" / "r"
+    run_dir.mkdir(parents=True)
+    big = "".join(f"{k} {k * 0.5}\n" for k in range(20000))
+    (run_dir / "state.series").write_text(big)
+    (run_dir / "state.ages").write_text("0 1 2\n")
+    (run_dir / "state.restart").write_text("binary")
+    (run_dir / "done.json").write_text("{}")
+    run = campaign.Run("s", "shear.in", {}, run_dir, archive=arch)
+    campaign.archive(run)
+    assert sorted(f.name for f in arch.iterdir()) == ["done.json", "state.ages", "state.series.gz"]
+    first = (arch / "state.series.gz").read_bytes()
+    campaign.archive(run)    # the same content gives the same bytes (no spurious git change)
+    assert (arch / "state.series.gz").read_bytes() == first
+    assert gzip.decompress(first).decode() == big
+    view = campaign.unpacked(arch)
+    assert (view / "state.series").read_text() == big and (view / "state.ages").read_text() == "0 1 2\n"
+    assert campaign.unpacked(run_dir) == run_dir
