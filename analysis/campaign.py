@@ -155,7 +155,11 @@ def load(path):
                                          f"run {parent.label} has no such parameter")
                     params[key] = parent.params[key]
                 params.update({**st.get("vars", {}), **combo})
-                tag = _slug(combo) + (f"__{parent.folder.name}" if parent else "")
+                # a stage without a grid names its runs after their parents (no "default__")
+                if parent and not combo:
+                    tag = parent.folder.name
+                else:
+                    tag = _slug(combo) + (f"__{parent.folder.name}" if parent else "")
                 run = Run(name, st["deck"], params, settings["dir"] / name / tag, parent)
                 if "archive" in settings:
                     run.archive = settings["archive"] / name / tag

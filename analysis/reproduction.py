@@ -16,6 +16,7 @@ run, with the reason given in ``NOT_RUN_REASON``.
 import argparse
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -34,7 +35,6 @@ FIGURES = REPO / "docs" / "figures"
 # the linear part of the loading curve e(log10 P*) used for lambda (SPEC 5D)
 LAMBDA_RANGE = (1.0, 1e3)
 SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow")
-CYCLE_STAGES = ("cycle", "cycle_seeds")
 NOT_RUN_REASON = ("not reached within the compute budget of the sessions so far (one core, "
                   "runs in the campaign file's order); `campaign run` resumes with them")
 
@@ -104,38 +104,77 @@ def assembly_table(done):
 
 
 # ---------------------------------------------------------------- compression
+def curve_of(run):
+    """Which compression curve a compress.in run belongs to: the pieces of one chain (stages
+    load_N / unload_N, seeds_..., dry_...) make one curve; sub-cycles and drying are their own."""
+    stage = run.stage
+    if re.fullmatch(r"(seeds_)?(load|unload)_\d+", stage) or stage in ("cycle", "cycle_seeds"):
+        return "primary"
+    if stage.startswith("dry_") or stage == "cycle_dry":
+        return "dry"
+    if stage.startswith("subcycle"):
+        return f"sub-cycle from {run.params.get('Pmax', run.params.get('reload_from'))}"
+    if stage.startswith("drying"):
+        return f"drying at {run.params.get('Pmax', run.params.get('dry_at'))}"
+    return stage
+
+
+def _seed(run):
+    while run is not None:
+        if "seed" in run.params:
+            return run.params["seed"]
+        run = run.after
+    return None
+
+
 def compression_levels(done):
-    """Every level of every compress.in run but the shear preparations, one row each."""
+    """Every level of every compress.in run but the shear preparations, one row each, with the
+    curve it belongs to and its place along it (run order in the campaign file, then level)."""
     rows = []
-    for r, folder in done:
+    for index, (r, folder) in enumerate(done):
         if r.deck != "compress.in" or r.params.get("single") == "yes":
             continue
         lv = read_levels(folder / "state.levels")
-        case = "_".join(f"{k}{r.params[k]}" for k in ("reload_from", "reload_to", "dry_at") if k in r.params)
+        curve = curve_of(r)
         for k in range(len(lv["Pstar"])):
-            rows.append({"stage": r.stage, "run": r.label, "seed": r.after.params.get("seed") if r.after else None,
-                         "liquid": "dry" if str(r.params.get("Pstar")) == "inf" else "wet", "case": case or "cycle",
-                         "order": k, **{c: (lv[c][k] if c in ("phase", "status") else float(lv[c][k])) for c in lv}})
+            rows.append({"curve": curve, "seed": _seed(r), "stage": r.stage, "run": r.label,
+                         "liquid": "dry" if str(r.params.get("Pstar")) == "inf" else "wet",
+                         "order": index * 1000 + k,
+                         **{c: (lv[c][k] if c in ("phase", "status") else float(lv[c][k])) for c in lv}})
     return rows
 
 
+def _curves(levels):
+    keys = sorted({(r["curve"], r["seed"]) for r in levels}, key=lambda c: (c[0] != "primary", c[0], c[1]))
+    return [(c, sorted((r for r in levels if (r["curve"], r["seed"]) == c), key=lambda r: r["order"]))
+            for c in keys]
+
+
 def lambda_fits(levels, pmin=LAMBDA_RANGE[0], pmax=LAMBDA_RANGE[1]):
+    """lambda on the loading branch of each curve and seed, over the levels in [pmin, pmax]."""
     from .fits import fit_compression_index
 
     out = []
-    for run in sorted({r["run"] for r in levels}):
-        rows = [r for r in levels if r["run"] == run and r["phase"] == "load"]
+    for (curve, seed), rows in _curves(levels):
+        rows = [r for r in rows if r["phase"] == "load"]
         p = np.array([r["Pstar"] for r in rows])
         e = np.array([r["e"] for r in rows])
         sel = (p >= pmin * 0.999) & (p <= pmax * 1.001)
         if sel.sum() < 3:
             continue
         f = fit_compression_index(p, e, pmin=pmin * 0.999, pmax=pmax * 1.001)
-        out.append({"run": run, "stage": rows[0]["stage"], "case": rows[0]["case"], "liquid": rows[0]["liquid"],
-                    "seed": rows[0]["seed"], "pmin": float(p[sel].min()), "pmax": float(p[sel].max()),
+        out.append({"curve": curve, "seed": seed, "liquid": rows[0]["liquid"],
+                    "pmin": float(p[sel].min()), "pmax": float(p[sel].max()),
                     "n_levels": f["n"], "lambda": f["lambda"], "lambda_err": f["lambda_err"], "e1": f["e1"],
                     "e1_err": f["e1_err"],
                     "capped_levels": int(sum(r["status"] != "ok" for r, inside in zip(rows, sel) if inside))})
+    wet = [f for f in out if f["curve"] == "primary"]
+    if len(wet) > 1:    # the scatter between samples
+        lam = np.array([f["lambda"] for f in wet])
+        out.append({"curve": "primary, mean of seeds", "seed": "", "liquid": "wet", "pmin": pmin, "pmax": pmax,
+                    "n_levels": "", "lambda": float(lam.mean()), "lambda_err": float(lam.std(ddof=1) / np.sqrt(len(lam))),
+                    "e1": float(np.mean([f["e1"] for f in wet])),
+                    "e1_err": float(np.std([f["e1"] for f in wet], ddof=1) / np.sqrt(len(wet))), "capped_levels": ""})
     return out
 
 
@@ -143,24 +182,23 @@ def figure_compression(levels, path):
     from .figures import _plt, _save
 
     plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    styles = {"load": "o-", "unload": "s--", "unload_sub": "v:", "reload": "^:", "dry": "x",
-              "unload_dry": "d-."}
-    for run in sorted({r["run"] for r in levels}):
-        rows = sorted((r for r in levels if r["run"] == run), key=lambda r: r["order"])
-        label0 = f"{rows[0]['stage']} {rows[0]['case']}".replace(" cycle", "")
-        ax = axes[1] if rows[0]["case"] != "cycle" else axes[0]
-        for phase, style in styles.items():
-            sel = [r for r in rows if r["phase"] == phase]
-            if sel:
-                ax.plot(np.log10([r["Pstar"] for r in sel]), [r["e"] for r in sel], style, ms=3,
-                        label=f"{label0} {phase}")
-    for ax, title in zip(axes, ["cycles (wet seeds, dry)", "unload/reload sub-cycles, drying"]):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for (curve, seed), rows in _curves(levels):
+        lp = np.log10([r["Pstar"] for r in rows])
+        e = [r["e"] for r in rows]
+        if curve in ("primary", "dry"):
+            axes[0].plot(lp, e, "o-" if curve == "primary" else "s--", ms=3, label=f"{curve}, seed {seed}")
+            if curve == "primary" and seed == 1:
+                axes[1].plot(lp, e, "-", color="0.7", lw=1, label="primary, seed 1")
+        else:
+            axes[1].plot(lp, e, "o-", ms=3, label=curve)
+    for ax, title in zip(axes, ["primary cycles (wet, each seed) and the dry curve",
+                                "unload/reload sub-cycles and drying (seed 1)"]):
         ax.set_xlabel(r"$\log_{10} P^*$")
         ax.set_ylabel("void ratio e")
         ax.set_title(title, fontsize=10)
         if ax.lines:
-            ax.legend(fontsize=6)
+            ax.legend(fontsize=7)
     return _save(fig, path)
 
 
@@ -169,16 +207,17 @@ def figure_compression_coordination(levels, path):
 
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    for run in sorted({r["run"] for r in levels if r["case"] == "cycle"}):
-        rows = sorted((r for r in levels if r["run"] == run), key=lambda r: r["order"])
+    for (curve, seed), rows in _curves(levels):
+        if curve not in ("primary", "dry") or seed != 1:
+            continue
         for phase, style in (("load", "-"), ("unload", "--")):
             sel = [r for r in rows if r["phase"] == phase]
             if not sel:
                 continue
             lp = np.log10([r["Pstar"] for r in sel])
-            tag = f"{rows[0]['liquid']} s{rows[0]['seed']} {phase}"
+            tag = f"{curve} {phase}"
             ax.plot(lp, [r["z_c"] for r in sel], "o" + style, ms=3, label=f"$z_c$ {tag}")
-            if rows[0]["liquid"] == "wet":
+            if curve == "primary":
                 ax.plot(lp, [r["z_d"] for r in sel], "^" + style, ms=3, label=f"$z_d$ {tag}")
                 ax.plot(lp, [r["bridged"] for r in sel], "." + style, ms=3, label=f"bridged fraction {tag}")
     ax.set_xlabel(r"$\log_{10} P^*$")
@@ -363,12 +402,14 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
             mu0_inf=mu0_inf["mu0"] if mu0_inf else None, beta=beta_slow, mohr_coulomb=mohr)
     if any(math.isfinite(r["Pstar"]) for r in shear):
         figs["stress_parts"] = figure_stress_parts(shear, figures / "repro_stress_parts")
-    cycle = [(r, f) for r, f in done if r.stage == "cycle"]
+    primary = [r for r in levels if r["curve"] == "primary" and r["seed"] == 1]
     e0 = {f["Pstar"]: (f["e0"], f["e0_err"]) for f in fitted if "e0" in f and math.isfinite(f["Pstar"])}
-    if cycle and e0:
+    if primary and e0:
         from .figures import figure_e0_vs_eiso
 
-        figs["e0_eiso"] = figure_e0_vs_eiso(e0, read_levels(cycle[0][1] / "state.levels"), figures / "repro_e0_eiso")
+        iso = {c: np.array([r[c] for r in primary]) for c in ("Pstar", "e")}
+        iso["phase"] = np.array([r["phase"] for r in primary])
+        figs["e0_eiso"] = figure_e0_vs_eiso(e0, iso, figures / "repro_e0_eiso")
     slowest_p1 = [r for r in shear if r["Pstar"] == 1]
     if slowest_p1 and any(a["Pstar"] == 1 for a in ages):
         from .figures import figure_lifetimes
@@ -447,7 +488,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         if lam:
             t += [f"Compression index λ = −de/dlog10 P* on the loading branch, over the levels with P* in "
                   f"[{LAMBDA_RANGE[0]:g}, {LAMBDA_RANGE[1]:g}] that the run reached (`fit_compression_index`):", "",
-                  _table(lam, [("stage", "stage"), ("case", "case"), ("liquid", "liquid"), ("seed", "seed"),
+                  _table(lam, [("curve", "curve"), ("liquid", "liquid"), ("seed", "seed"),
                                ("pmin", "from P*"), ("pmax", "to P*"), ("n_levels", "levels"),
                                (("lambda", "lambda_err"), "λ"), (("e1", "e1_err"), "e at P* = 1"),
                                ("capped_levels", "of them at the step cap")])]
@@ -537,10 +578,12 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
     pending = []
     if not lam:
         pending.append("λ and the compression curves: no compression cycle has finished")
-    if not any(r["stage"] == "cycle_dry" for r in levels):
-        pending.append("the dry comparison curve (stage `cycle_dry`)")
-    if not any(r["case"] != "cycle" for r in levels):
-        pending.append("unload/reload sub-cycles and drying (stages `subcycle`, `drying`)")
+    if not any(r["curve"] == "dry" for r in levels):
+        pending.append("the dry comparison curve (stages `dry_*`)")
+    if not any(r["curve"].startswith(("sub-cycle", "drying")) for r in levels):
+        pending.append("unload/reload sub-cycles and drying (stages `subcycle_*`, `drying_*`)")
+    if len({r["seed"] for r in levels if r["curve"] == "primary"}) < 3:
+        pending.append("the primary cycles of seeds 2 and 3, hence the scatter of λ between samples")
     if not any("mu0" in f for f in fits):
         pending.append("μ0*, C, α, Φ0 per P* (four inertial numbers each, from 0.316 to 0.01), hence μ0^∞, "
                        "the effective-pressure prediction, the Mohr–Coulomb fit and e0(P*) against e_iso(P*)")

@@ -20,11 +20,17 @@ CAMPAIGN = textwrap.dedent('''\
     deck = "assemble.in"
     vars = { N = 4000 }
     grid = { seed = [1, 2] }
-    [stages.cycle]
+    [stages.load_1]
     deck = "compress.in"
     after = "assemble"
     from = { seed = [1] }
-    vars = { Pstar = 1 }
+    inherit = ["seed"]
+    vars = { Pstar = 1, direction = "load", Pmin = 1e-3, Pmax = 1 }
+    [stages.load_2]
+    deck = "compress.in"
+    after = "load_1"
+    inherit = ["seed"]
+    vars = { Pstar = 1, direction = "load", Pmin = 1.78, Pmax = 1e4 }
     [stages.prepare]
     deck = "compress.in"
     after = "assemble"
@@ -75,8 +81,8 @@ def archive(tmp_path):
         if r.stage == "assemble":
             (r.archive / "stdout.txt").write_text(
                 "ASSEMBLED status reached steps 1000 time 5 phi 0.3 z_c 3.9 z_d 0 clusters 1 maxF/F0 1e-5 maxT/aF0 1e-5\n")
-        elif r.stage == "cycle":
-            p = 10.0 ** (np.arange(-12, 17) / 4)
+        elif r.stage.startswith("load_"):    # one loading curve in two chained pieces
+            p = 10.0 ** (np.arange(-12, 1) / 4) if r.stage == "load_1" else 10.0 ** (np.arange(1, 17) / 4)
             lines = [f"{q:.6g} load {1 / (1 + E1 - LAMBDA * np.log10(q)):.6f} {E1 - LAMBDA * np.log10(q):.6f} "
                      "5 0.5 0.9 1 0 0 1 -0.1 1000 ok" for q in p]
             (r.archive / "state.levels").write_text("# " + " ".join(LEVEL_COLUMNS) + "\n" + "\n".join(lines) + "\n")
@@ -101,6 +107,7 @@ def test_known_laws_come_back_out(archive):
     res = reproduction.build(out=tmp / "tables", docs=tmp / "doc.md", figures=tmp / "fig", campaign_file=spec)
     lam = np.genfromtxt(res["tables"]["lambda"], delimiter=",", names=True, dtype=None, encoding=None)
     assert float(lam["lambda"]) == pytest.approx(LAMBDA, abs=1e-5)
+    assert int(lam["n_levels"]) == 13 and str(lam["curve"]) == "primary"    # P* 1 to 1e3, both pieces
     fits = {str(r["Pstar"]): r for r in np.genfromtxt(res["tables"]["mu_of_I_fits"], delimiter=",", names=True,
                                                        dtype=None, encoding=None)}
     assert float(fits["inf"]["mu0"]) == pytest.approx(MU0["inf"], abs=0.01)

@@ -172,6 +172,36 @@ def test_single_level_prepares_a_state_at_exactly_that_pstar(assembled, tmp_path
     assert (lv["scap"][0] < 0) == (pstar != "inf")
 
 
+def test_cycle_in_chained_pieces(assembled, tmp_path):
+    """direction load / unload / subcycle / unload + dry: bounded runs that chain through their
+    restart files, with the levels and phases of one cycle."""
+    d, _ = assembled
+    common = {"Imax": 0.01, "maxsteps": 100000, "tolF": 1e-3}
+
+    def piece(out, start, **v):
+        r = _deck("compress.in", tmp_path, **{"in": start, "out": out, **common, **v})
+        assert r.returncode == 0, r.stdout[-3000:]
+        lv = read_levels(tmp_path / f"{out}.levels")
+        return [f"{ph}:{q:.3g}" for ph, q in zip(lv["phase"], lv["Pstar"])], lv
+
+    up, lv_up = piece("up", d / "asm.restart", direction="load", Pmin=0.1, Pmax=0.316)
+    assert up == ["load:0.1", "load:0.178", "load:0.316"]
+    sub, _ = piece("sub", tmp_path / "up.restart", direction="subcycle", Pmin=0.178, Pmax=0.316)
+    assert sub == ["unload_sub:0.316", "unload_sub:0.178", "reload:0.316"]
+    down, lv_down = piece("down", tmp_path / "up.restart", direction="unload", Pmin=0.1, Pmax=0.178)
+    assert down == ["unload:0.178", "unload:0.1"]
+    # the chain continues the same sample: unloading keeps most of the compaction
+    assert lv_down["phi"][-1] >= lv_up["phi"][0] - 1e-3
+    dried, lv_dry = piece("dried", tmp_path / "up.restart", direction="unload", dry="yes", Pmin=0.178,
+                          Pmax=0.316)
+    assert dried == ["dry:0.316", "unload_dry:0.178"]
+    assert np.all(lv_dry["scap"] == 0) and np.all(lv_dry["z_d"] == 0)
+    r = _deck("compress.in", tmp_path, **{"in": d / "asm.restart", "direction": "sideways"})
+    assert r.returncode != 0 and "-var direction must be cycle, load, unload or subcycle" in r.stdout
+    r = _deck("compress.in", tmp_path, **{"in": d / "asm.restart", "dry": "yes"})
+    assert r.returncode != 0 and "-var dry yes needs -var direction unload" in r.stdout
+
+
 def test_si_variant_is_the_same_dimensionless_run(tmp_path):
     """assemble.in in units si (glass beads in water) against units lj with the same kappa."""
     kappa = (77e9 / (3.141592653589793 * 0.073 / 1.15e-4)) ** (2 / 3)
