@@ -183,15 +183,22 @@ def figure_compression(levels, path):
 
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    capped_label = "level at the step cap (not in equilibrium)"
     for (curve, seed), rows in _curves(levels):
         lp = np.log10([r["Pstar"] for r in rows])
-        e = [r["e"] for r in rows]
+        e = np.array([r["e"] for r in rows])
+        capped = np.array([r["status"] != "ok" for r in rows])
         if curve in ("primary", "dry"):
-            axes[0].plot(lp, e, "o-" if curve == "primary" else "s--", ms=3, label=f"{curve}, seed {seed}")
+            ax = axes[0]
+            ax.plot(lp, e, "o-" if curve == "primary" else "s--", ms=3, label=f"{curve}, seed {seed}")
             if curve == "primary" and seed == 1:
                 axes[1].plot(lp, e, "-", color="0.7", lw=1, label="primary, seed 1")
         else:
-            axes[1].plot(lp, e, "o-", ms=3, label=curve)
+            ax = axes[1]
+            ax.plot(lp, e, "o-", ms=3, label=curve)
+        if capped.any():
+            ax.plot(lp[capped], e[capped], "kx", ms=6, label=capped_label)
+            capped_label = None
     for ax, title in zip(axes, ["primary cycles (wet, each seed) and the dry curve",
                                 "unload/reload sub-cycles and drying (seed 1)"]):
         ax.set_xlabel(r"$\log_{10} P^*$")
@@ -492,7 +499,11 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                                ("pmin", "from P*"), ("pmax", "to P*"), ("n_levels", "levels"),
                                (("lambda", "lambda_err"), "λ"), (("e1", "e1_err"), "e at P* = 1"),
                                ("capped_levels", "of them at the step cap")])]
-        t += ["The levels are in `results/reproduction/compression_levels.csv` (Φ, e, z_c, z_d, bridged",
+        n_capped = sum(r["status"] != "ok" for r in levels)
+        t += [f"{n_capped} of {len(levels)} levels ended at the step cap without meeting the equilibrium and",
+              "stress tolerances (marked × in the figure; status CAP_HIT in the table): their Φ is not a",
+              "quasi-static value at that P*.", "",
+              "The levels are in `results/reproduction/compression_levels.csv` (Φ, e, z_c, z_d, bridged",
               "fraction, stress decomposition, steps, status per level).", ""]
     else:
         t += ["No compression cycle has finished yet.", ""]
