@@ -219,7 +219,13 @@ def run_case(name, work, long_steps=1_000_000):
         rc, out, wall, diag = run(work, long_steps)
         outcome, passed, overlap, note = judge(rc, out, diag)
         err = energy_error(diag)
-        note = "; ".join(x for x in (note, f"energy balance error {err:.2e} over {long_steps} steps; "
+        totals = ""
+        try:
+            last = np.loadtxt(diag, comments="#", ndmin=2)[-1]
+            totals = f" (work {last[8]:.4g}, dissipated {last[7]:.4g})"
+        except (OSError, ValueError, IndexError):
+            pass
+        note = "; ".join(x for x in (note, f"energy balance error {err:.2e} over {long_steps} steps{totals}; "
                                            f"tolerance {LONG_TOLERANCE:g}") if x)
         if passed and not err < LONG_TOLERANCE:
             outcome, passed = "energy drift", False

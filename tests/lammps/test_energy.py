@@ -86,7 +86,9 @@ def test_kinetic_plus_stored_plus_dissipated_minus_work_is_constant(tmp_path, st
     e, _ = _run(tmp_path, start, gdot=gdot, law=law)
     balance = e["ke"] + e["rot"] + e["stored"] + e["dissipated"] - e["work"]
     scale = max(e["ke"][0], e["dissipated"][-1], abs(e["work"][-1]))
-    assert np.max(np.abs(balance - balance[0])) < 1e-3 * scale    # measured 3.5e-4 to 3.7e-4
+    error = np.max(np.abs(balance - balance[0])) / scale
+    print(f"energy balance error {error:.2e} (gdot {gdot}, law {law})")    # pytest -s shows it
+    assert error < 1e-3    # measured 6.4e-4 (fixed cell), 3.5e-4 to 3.7e-4 (shear)
     # every channel is exercised by this scene, and the kinetic energy really went somewhere
     for c in ("viscous", "sliding", "stiffness", "bridge"):
         assert e[c][-1] > 1e-4 * scale, c
