@@ -503,9 +503,8 @@ void PairGranularWet::compute(int eflag, int vflag)
 template <class F>
 void PairGranularWet::account_pair_lost(const granular_wet::PairParams &p,
                                         const granular_wet::PairState &s, int i, int j,
-                                        double delx, double dely, double delz, bool owned)
+                                        double delx, double dely, double delz, double weight)
 {
-  const double weight = owned ? 1.0 : 0.5;
   ledger.stiffness += weight * stored_spring_energy(p, s);
   double **v = atom->v;
   const double r = std::sqrt(delx * delx + dely * dely + delz * delz);
@@ -571,6 +570,8 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
+      // 1/2 for a pair that two ranks both evaluate (newton off, j a ghost): every tally of it
+      [[maybe_unused]] const double weight = (newton_pair || j < nlocal) ? 1.0 : 0.5;
       const int jtype = type[j];
       const double delx = xi - x[j][0];
       const double dely = yi - x[j][1];
@@ -584,9 +585,9 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         if constexpr (F::stateful)
           if (advance && !slot[jj].empty()) {
             if constexpr (LEDGER)
-              if (ledger_dt > 0.0) account_pair_lost<F>(p, slot[jj], i, j, delx, dely, delz, newton_pair || j < nlocal);
+              if (ledger_dt > 0.0) account_pair_lost<F>(p, slot[jj], i, j, delx, dely, delz, weight);
             if (!lifetime_sinks.empty())
-              report_endings(slot[jj], PairState{}, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
+              report_endings(slot[jj], PairState{}, time, weight);
             separate(slot[jj]);
           }
         continue;
@@ -609,14 +610,14 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
       const Category category = classify<F>(p, gap, s);
       if constexpr (TALLY)
         if (gap > 0.0 && gap <= p.rupture_distance)
-          tallies.bridge_candidates += (newton_pair || j < nlocal) ? 1.0 : 0.5;
+          tallies.bridge_candidates += weight;
       if (category == Category::None) {
         if constexpr (F::stateful)
           if (advance && !s.empty()) {
             if constexpr (LEDGER)
-              if (ledger_dt > 0.0) account_pair_lost<F>(p, s, i, j, delx, dely, delz, newton_pair || j < nlocal);
+              if (ledger_dt > 0.0) account_pair_lost<F>(p, s, i, j, delx, dely, delz, weight);
             if (!lifetime_sinks.empty())
-              report_endings(s, PairState{}, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
+              report_endings(s, PairState{}, time, weight);
             separate(s);
           }
         continue;
@@ -624,7 +625,6 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
 
       if constexpr (F::stateful)
         if (track_lifetimes) before = s;
-      [[maybe_unused]] const double weight = (newton_pair || j < nlocal) ? 1.0 : 0.5;
       [[maybe_unused]] bool had_bridge = false;
       [[maybe_unused]] double spring_left = 0.0;
       if constexpr (LEDGER) {
@@ -674,7 +674,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
       }
       if constexpr (F::stateful)
         if (track_lifetimes && before.contact != s.contact)
-          report_endings(before, s, time, (newton_pair || j < nlocal) ? 1.0 : 0.5);
+          report_endings(before, s, time, weight);
 
       const double fn = pf.normal();
       const Vec3 fij = fn * n + pf.tangential;
@@ -701,7 +701,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fij.x, fij.y, fij.z, delx, dely, delz);
       }
       if constexpr (TALLY) {
-        const double w = (newton_pair || j < nlocal) ? 1.0 : 0.5;
+        const double w = weight;
         auto add = [&](Part part, Vec3 fv) {
           double *t = tallies.virial[part];
           t[0] += w * delx * fv.x;

@@ -109,7 +109,7 @@ class PairGranularWet : public Pair {
                      double) const;
   template <class F>
   void account_pair_lost(const granular_wet::PairParams &, const granular_wet::PairState &, int, int,
-                         double, double, double, bool);
+                         double, double, double, double);
   template <class F> void select_ev_tally();
   template <bool W, bool Fr> void select_damping();
   template <bool W, bool Fr, bool D> void select_law();
