@@ -70,6 +70,26 @@ def test_compression_cycle(compressed):
     assert np.allclose(lv["sNe"] + lv["scap"], total, atol=1e-3)  # printed to 5 digits
 
 
+def test_servo_holds_stiff_grains_at_small_pstar(compressed, tmp_path):
+    """Glass stiffness at P* = 0.0316: one step at the rate cap moves the stress by about P, so
+    the servo of relative gain (servo rate) oscillates about the target and never meets tolP;
+    the default servo widens its band to the stiffness and settles the level."""
+    d, _ = compressed
+    common = {"in": d / "cmp.restart", "direction": "load", "Pmin": 0.0316, "Pmax": 0.0316,
+              "kappa": 1.14e5, "Imax": 0.01, "tolF": 1e-3, "maxsteps": 60000, "quench": 0.05}
+    status = {}
+    for servo in ["stiffness", "rate"]:
+        r = _deck("compress.in", tmp_path, out=servo, servo=servo, **common)
+        assert r.returncode == 0, r.stdout[-3000:]
+        lv = read_levels(tmp_path / f"{servo}.levels")
+        status[servo] = lv["status"][0]
+        if servo == "stiffness":
+            assert lv["sNc"][0] + lv["sT"][0] + lv["sd"][0] == pytest.approx(1.0, abs=2e-3)
+    assert status == {"stiffness": "ok", "rate": "CAP_HIT"}
+    r = _deck("compress.in", tmp_path, **{**common, "servo": "pid"})
+    assert r.returncode != 0 and "-var servo must be stiffness or rate, got pid" in r.stdout
+
+
 @pytest.fixture(scope="module")
 def sheared(compressed):
     d, _ = compressed
