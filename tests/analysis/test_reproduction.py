@@ -134,3 +134,29 @@ def test_an_incomplete_run_is_listed_not_fatal(archive):
     res = reproduction.build(out=tmp / "tables", docs=tmp / "doc.md", figures=tmp / "fig", campaign_file=spec)
     doc = res["docs"].read_text()
     assert f"`shear_fast/{broken.name}`: results incomplete" in doc
+
+
+def test_the_committed_campaign_archive_is_not_ignored_by_git():
+    """The archive is the campaign's evidence: an ignore rule that matches it (as 'runs/' once
+    did) silently drops every run from the commits."""
+    import shutil
+    import subprocess
+    from pathlib import Path
+
+    from granular_wet import campaign
+
+    repo = Path(__file__).resolve().parents[2]
+    if shutil.which("git") is None or not (repo / ".git").exists():
+        pytest.skip("not a git checkout")
+    for toml in sorted((repo / "campaigns").glob("*.toml")):
+        settings, runs = campaign.load(toml)
+        if "archive" not in settings:
+            continue
+        for run in runs[:3] + runs[-3:]:
+            probe = (run.archive / "done.json").relative_to(repo)
+            r = subprocess.run(["git", "-C", str(repo), "check-ignore", "-v", str(probe)],
+                               capture_output=True, text=True)
+            assert r.returncode == 1, f"{toml.name}: {probe} is ignored by {r.stdout.strip()}"
+    # and the runs folders themselves stay out of the commits
+    r = subprocess.run(["git", "-C", str(repo), "check-ignore", "-q", "runs/reproduction/x"])
+    assert r.returncode == 0
