@@ -96,6 +96,7 @@ def assembly_table(done):
         info = dict(zip(f[0::2], f[1::2]))
         phi = float(info["phi"])
         rows.append({"stage": r.stage, "N": r.params.get("N"), "seed": r.params.get("seed"),
+                     "kappa": r.params.get("kappa", "8400 (deck default)"),
                      "status": info["status"], "steps": int(info["steps"]), "time": float(info["time"]),
                      "phi": phi, "e": 1 / phi - 1, "z_c": float(info["z_c"]), "z_d": float(info["z_d"]),
                      "clusters": int(float(info["clusters"])), "maxF_over_F0": float(info["maxF/F0"]),
@@ -480,14 +481,15 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
 
     t += ["## A. Assembly (N = 4000, Φ0 = 0.3, V0/V* = 0.2, V = 1e-3 a³)", ""]
     if asm:
-        t.append(_table(asm, [("stage", "stage"), ("N", "N"), ("seed", "seed"), ("status", "status"),
-                              ("e", "e"), ("z_c", "z_c"), ("z_d", "z_d"), ("clusters", "clusters"),
-                              ("steps", "steps"), ("wall_s", "wall s")]))
-        big = [r for r in asm if r["N"] == 4000]
-        if len(big) > 1:
-            zc = np.array([r["z_c"] for r in big])
-            t.append(f"Over the {len(big)} seeds: z_c = {zc.mean():.3f} ± {zc.std(ddof=1):.3f} (sd), "
-                     f"e = {big[0]['e']:.3f} (fixed cell).\n")
+        t.append(_table(asm, [("stage", "stage"), ("N", "N"), ("seed", "seed"), ("kappa", "κ"),
+                              ("status", "status"), ("e", "e"), ("z_c", "z_c"), ("z_d", "z_d"),
+                              ("clusters", "clusters"), ("steps", "steps"), ("wall_s", "wall s")]))
+        for stage in dict.fromkeys(r["stage"] for r in asm):
+            big = [r for r in asm if r["N"] == 4000 and r["stage"] == stage]
+            if len(big) > 1:
+                zc = np.array([r["z_c"] for r in big])
+                t.append(f"`{stage}`, over the {len(big)} seeds: z_c = {zc.mean():.3f} ± "
+                         f"{zc.std(ddof=1):.3f} (sd), e = {big[0]['e']:.3f} (fixed cell).\n")
     t += ["## B. Isotropic compression", ""]
     if levels:
         t += [f"![compression]({_rel(figs['compression'], docs)})", "",
