@@ -35,8 +35,9 @@ FIGURES = REPO / "docs" / "figures"
 # the linear part of the loading curve e(log10 P*) used for lambda (SPEC 5D)
 LAMBDA_RANGE = (1.0, 1e3)
 SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow")
-NOT_RUN_REASON = ("not reached within the compute budget of the sessions so far (one core, "
-                  "runs in the campaign file's order); `campaign run` resumes with them")
+NOT_RUN_REASON = ("not reached within the compute budget of the sessions so far (one or two runs "
+                  "at a time, one core each, in the campaign file's order); `campaign run` "
+                  "resumes with them")
 
 
 def _fmt(v, err=None, digits=4):
