@@ -3,12 +3,15 @@ mu*(I) laws must come back out of the tables, and missing runs must be listed as
 
 import json
 import re
+import shutil
+import subprocess
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from granular_wet import reproduction
+from granular_wet import campaign, reproduction
 from granular_wet.protocols import LEVEL_COLUMNS, SERIES_COLUMNS
 
 CAMPAIGN = textwrap.dedent('''\
@@ -139,12 +142,6 @@ def test_an_incomplete_run_is_listed_not_fatal(archive):
 def test_the_committed_campaign_archive_is_not_ignored_by_git():
     """The archive is the campaign's evidence: an ignore rule that matches it (as 'runs/' once
     did) silently drops every run from the commits."""
-    import shutil
-    import subprocess
-    from pathlib import Path
-
-    from granular_wet import campaign
-
     repo = Path(__file__).resolve().parents[2]
     if shutil.which("git") is None or not (repo / ".git").exists():
         pytest.skip("not a git checkout")
