@@ -73,8 +73,6 @@ def _series(folder, mu, rng):
 def archive(tmp_path):
     spec = tmp_path / "r.toml"
     spec.write_text(CAMPAIGN)
-    from granular_wet import campaign
-
     _, runs = campaign.load(spec)
     rng = np.random.default_rng(3)
     for r in runs:
