@@ -449,7 +449,7 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         tables["beta"] = write_table(out / "beta.csv", beta_rows)
 
     text = _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
-                     mu0_inf, mohr, figs, docs)
+                     mu0_inf, mohr, figs, docs, Path(out) / "notes.md")
     Path(docs).write_text(text)
     return {"tables": tables, "figures": figs, "docs": Path(docs)}
 
@@ -462,7 +462,7 @@ def _rel(path, docs):
 
 
 def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
-              mu0_inf, mohr, figs, docs):
+              mu0_inf, mohr, figs, docs, notes):
     n_done = len(done)
     commits = sorted({json.loads((f / "done.json").read_text())["versions"].get("git_commit", "")[:10]
                       for _, f in done})
@@ -476,8 +476,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
          "the scatter over seeds where there are several (so far the assembly).", "",
          f"**Status:** {n_done} of {len(runs)} runs of the campaign file have results "
          f"(git commits of the runs: {', '.join(commits) or '–'}).", ""]
-    notes = OUT / "notes.md"
-    if notes.exists():
+    if notes.exists():    # hand-written, next to the tables
         t += ["## Observations", "", notes.read_text().strip(), ""]
 
     t += ["## A. Assembly (N = 4000, Φ0 = 0.3, V0/V* = 0.2, V = 1e-3 a³)", ""]
