@@ -37,6 +37,12 @@ DIR/STAGE/RUN, for committing. A run
 found there counts as finished on another machine too; it is recomputed only when a run still
 to do needs its restart file.
 
+``restarts = "DIR"`` with ``keep_restart = true`` in a stage keeps the restart files of that
+stage's runs too, gzipped, in DIR/STAGE/RUN/state.restart.gz, for committing: a run still to do
+that starts from one of them then starts from the kept file instead of recomputing its parent
+(meant for the pieces of a chain too long for one sitting, whose later pieces would otherwise
+recompute every earlier one).
+
 Environment: ``GRANULAR_WET_LMP`` runs another LAMMPS executable (an in-tree build),
 ``GRANULAR_WET_INPUTS`` takes the decks from another folder (a frozen copy for a long campaign).
 """
@@ -68,6 +74,7 @@ class Run:
     restart_in: str | None = None
     command: list = field(default_factory=list)
     archive: Path | None = None    # where its small outputs are kept (committed), if anywhere
+    kept_restart: Path | None = None    # where its restart file is kept, gzipped, if anywhere
 
     @property
     def done(self):
@@ -114,6 +121,8 @@ def load(path):
     settings["dir"] = (path.parent / settings.get("dir", f"runs/{settings['name']}")).resolve()
     if "archive" in settings:
         settings["archive"] = (path.parent / settings["archive"]).resolve()
+    if "restarts" in settings:
+        settings["restarts"] = (path.parent / settings["restarts"]).resolve()
     settings.setdefault("nprocs", 1)
     settings.setdefault("jobs", 1)
     runs, by_stage = [], {}
@@ -142,6 +151,9 @@ def load(path):
                 raise ValueError(f"{path}: stage '{name}': no run of stage '{st['after']}' matches "
                                  f"from = {st.get('from')}")
         inherit = st.get("inherit", [])
+        if st.get("keep_restart") and not ("restarts" in settings and "archive" in settings):
+            raise ValueError(f"{path}: stage '{name}': keep_restart needs restarts = \"DIR\" and "
+                             "archive = \"DIR\" in [campaign]")
         for key in ("inherit", "from"):
             if key in st and "after" not in st:
                 raise ValueError(f"{path}: stage '{name}': '{key}' needs 'after'")
@@ -163,6 +175,8 @@ def load(path):
                 run = Run(name, st["deck"], params, settings["dir"] / name / tag, parent)
                 if "archive" in settings:
                     run.archive = settings["archive"] / name / tag
+                if st.get("keep_restart"):
+                    run.kept_restart = settings["restarts"] / name / tag / "state.restart.gz"
                 if parent:
                     run.restart_in = str(parent.folder / "state.restart")
                 by_stage[name].append(run)
@@ -219,14 +233,16 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
     """
     cores = os.cpu_count() or 1
     jobs = max(1, min(int(settings["jobs"]), cores // max(1, int(settings["nprocs"]))))
-    for r in runs:    # finished before the campaign had an archive
+    for r in runs:    # finished before the campaign had an archive, or kept restart files
         if r.done and r.archive is not None and not r.archived:
             archive(r)
-    # every run without results, and the runs whose restart files those need (recomputed when
-    # only their archived outputs are here); parents come before children in `runs`
+        if r.done and r.kept_restart is not None and not r.kept_restart.exists():
+            keep_restart(r, out)
+    # every run without results, and the runs whose restart files those need (taken from the
+    # kept restart files, else recomputed); parents come before children in `runs`
     wanted = {r for r in runs if not r.complete}
     for r in reversed(runs):
-        if r in wanted and r.after is not None and not r.after.done:
+        if r in wanted and r.after is not None and not r.after.done and not restore(r.after, out):
             wanted.add(r.after)
     todo = [r for r in runs if r in wanted]
     total, finished = len(runs), sum(r.complete and r not in wanted for r in runs)
@@ -247,6 +263,8 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
             (run.folder / "failed.json").unlink(missing_ok=True)
             if run.archive is not None:
                 archive(run, out)
+            if run.kept_restart is not None:
+                keep_restart(run, out)
             durations.setdefault(run.deck, []).append(wall)
             finished += 1
             state = "done"
@@ -379,6 +397,42 @@ def archive(run, out=sys.stdout):
                   "runs archived from the old state may not match it", file=out, flush=True)
         shutil.rmtree(run.archive)
     tmp.rename(run.archive)
+
+
+def keep_restart(run, out=sys.stdout):
+    """Keep a finished run's restart file, gzipped (mtime 0: the same state gives the same bytes),
+    written to a temporary name first; a recomputed state that differs from the kept one is
+    reported, like its outputs are by archive()."""
+    import gzip
+
+    data = gzip.compress((run.folder / "state.restart").read_bytes(), mtime=0)
+    kept = run.kept_restart
+    if kept.exists() and kept.read_bytes() != data:
+        print(f"[warning] {run.label}: recomputed restart file differs from the kept one", file=out, flush=True)
+    kept.parent.mkdir(parents=True, exist_ok=True)
+    tmp = kept.with_name(kept.name + ".partial")
+    tmp.write_bytes(data)
+    tmp.rename(kept)
+
+
+def restore(run, out=sys.stdout):
+    """Put an archived run with a kept restart file back into its folder, so that the runs that
+    start from it need not recompute it. Returns whether it did."""
+    if not (run.archived and run.kept_restart is not None and run.kept_restart.exists()):
+        return False
+    import gzip
+
+    tmp = run.folder.with_name(run.folder.name + ".partial")
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    shutil.copytree(unpacked(run.archive), tmp)
+    (tmp / ".stamp").unlink(missing_ok=True)
+    (tmp / "state.restart").write_bytes(gzip.decompress(run.kept_restart.read_bytes()))
+    if run.folder.exists():
+        shutil.rmtree(run.folder)
+    tmp.rename(run.folder)
+    print(f"[restore] {run.label}: from its archive and kept restart file", file=out, flush=True)
+    return True
 
 
 def status(settings, runs, out=sys.stdout):

@@ -204,6 +204,51 @@ def test_archive_keeps_small_outputs_and_recomputes_only_needed_parents(sweep, m
     assert not list(kept.glob("*/*.partial"))
 
 
+def test_kept_restart_files_spare_recomputing_the_parents(sweep, monkeypatch):
+    import gzip
+    import io
+    import shutil
+
+    spec, log, env = sweep
+    for k, v in env.items():
+        monkeypatch.setenv(k, v)
+    text = spec.read_text().replace('dir = "out"', 'dir = "out"\narchive = "kept"\nrestarts = "states"')
+    spec.write_text(text.replace('grid = { seed = [1, 2] }', 'grid = { seed = [1, 2] }\nkeep_restart = true'))
+    settings, runs = campaign.load(spec)
+    assert campaign.execute(settings, runs) == 0
+    states = spec.parent / "states"
+    for r in runs:    # only the stage that asks keeps its restart files
+        kept = states / r.stage / r.folder.name / "state.restart.gz"
+        assert kept.exists() == (r.stage == "assemble")
+        assert r.kept_restart == (kept if r.stage == "assemble" else None)
+    assert gzip.decompress((states / "assemble" / "seed1" / "state.restart.gz").read_bytes()) == b"stub"
+    # a new machine, one shear run lost: it reruns from its assembly's kept restart file
+    shutil.rmtree(settings["dir"])
+    lost = runs[3]
+    shutil.rmtree(lost.archive)
+    settings, runs = campaign.load(spec)
+    out = io.StringIO()
+    assert campaign.execute(settings, runs, out=out) == 0
+    assert _starts(log)[6:] == [str(lost.folder)]
+    assert f"[restore] {lost.after.label}" in out.getvalue()
+    parent = lost.after.folder
+    assert (parent / "state.restart").read_bytes() == b"stub" and (parent / "done.json").exists()
+    assert not list(settings["dir"].glob("*/*.partial"))
+    # without a kept file the parent is recomputed, as before
+    shutil.rmtree(settings["dir"])
+    shutil.rmtree(lost.archive)
+    (states / lost.after.stage / lost.after.folder.name / "state.restart.gz").unlink()
+    settings, runs = campaign.load(spec)
+    assert campaign.execute(settings, runs) == 0
+    assert sorted(_starts(log)[7:]) == sorted([str(lost.folder), str(lost.after.folder)])
+    assert (states / lost.after.stage / lost.after.folder.name / "state.restart.gz").exists()
+    # keep_restart needs both folders
+    spec.write_text(text.replace('restarts = "states"\n', '').replace(
+        'grid = { seed = [1, 2] }', 'grid = { seed = [1, 2] }\nkeep_restart = true'))
+    with pytest.raises(ValueError, match="stage 'assemble': keep_restart needs restarts"):
+        campaign.load(spec)
+
+
 def test_large_archived_files_are_gzipped_and_read_back_unpacked(tmp_path):
     import gzip
 

@@ -138,8 +138,9 @@ def test_an_incomplete_run_is_listed_not_fatal(archive):
 
 
 def test_the_committed_campaign_archive_is_not_ignored_by_git():
-    """The archive is the campaign's evidence: an ignore rule that matches it (as 'runs/' once
-    did) silently drops every run from the commits."""
+    """The archive is the campaign's evidence, and the kept restart files carry its chains from
+    one machine to the next: an ignore rule that matches them (as 'runs/' once did the archive)
+    silently drops them from the commits."""
     repo = Path(__file__).resolve().parents[2]
     if shutil.which("git") is None or not (repo / ".git").exists():
         pytest.skip("not a git checkout")
@@ -147,8 +148,9 @@ def test_the_committed_campaign_archive_is_not_ignored_by_git():
         settings, runs = campaign.load(toml)
         if "archive" not in settings:
             continue
-        for run in runs[:3] + runs[-3:]:
-            probe = (run.archive / "done.json").relative_to(repo)
+        kept = [r.kept_restart for r in runs if r.kept_restart is not None]
+        for probe in [r.archive / "done.json" for r in runs[:3] + runs[-3:]] + kept[:3] + kept[-3:]:
+            probe = probe.relative_to(repo)
             r = subprocess.run(["git", "-C", str(repo), "check-ignore", "-v", str(probe)],
                                capture_output=True, text=True)
             assert r.returncode == 1, f"{toml.name}: {probe} is ignored by {r.stdout.strip()}"

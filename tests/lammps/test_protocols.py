@@ -223,7 +223,8 @@ def test_cycle_in_chained_pieces(assembled, tmp_path):
 
 
 def test_si_variant_is_the_same_dimensionless_run(tmp_path):
-    """assemble.in in units si (glass beads in water) against units lj with the same kappa."""
+    """assemble.in, then compress.in and shear.in from its state, in units si (glass beads in
+    water) against units lj with the same kappa: the same run in other units."""
     kappa = (77e9 / (3.141592653589793 * 0.073 / 1.15e-4)) ** (2 / 3)
     runs = {}
     for units in ("lj", "si"):
@@ -239,6 +240,43 @@ def test_si_variant_is_the_same_dimensionless_run(tmp_path):
     assert np.allclose(si[:, 1:5], lj[:, 1:5], rtol=1e-9)           # phi, z_c, z_d, clusters
     assert np.allclose(si[:, 5:7], lj[:, 5:7], rtol=1e-3, atol=1e-9)  # force/torque ratios
     assert np.allclose(si[:, 7] / (F0 * a), lj[:, 7], rtol=1e-3)    # kinetic energy
+
+    # two compression levels (P* 1 and 1.78) from each state, then a short shear: before
+    # 2026-12-16 compress.in took P* F0 for the pressure (no a^2), both decks took the strain
+    # rate as I sqrt(P) (no a/m) and a neighbour skin of 0.02 length units (0.02 m in si)
+    levels, series, shear = {}, {}, {}
+    for units in ("lj", "si"):
+        r = _deck("compress.in", tmp_path, units=units, kappa=kappa, **{"in": f"u{units}.restart"},
+                  out=f"c{units}", direction="load", Pmin=1, Pmax=1.78, quench=0.05, Imax=0.01,
+                  maxsteps=2000)
+        assert r.returncode == 0, r.stdout[-2000:]
+        levels[units] = read_levels(tmp_path / f"c{units}.levels")
+        r = _deck("shear.in", tmp_path, units=units, kappa=kappa, **{"in": f"c{units}.restart"},
+                  out=f"s{units}", I=0.1, strain=0.02, chunkstrain=0.01, every=20)
+        assert r.returncode == 0, r.stdout[-2000:]
+        series[units] = read_series(tmp_path / f"s{units}.series")
+        shear[units] = r.stdout.split("SHEAR:")[1].split()
+    lj, si = levels["lj"], levels["si"]
+    assert list(lj["Pstar"]) == list(si["Pstar"]) == pytest.approx([1, 10**0.25])
+    assert list(lj["steps"]) == list(si["steps"])
+    for k in ("phi", "z_c", "z_d", "bridged"):
+        assert np.allclose(si[k], lj[k], rtol=1e-6), k
+    for k in ("sNc", "sT", "sd", "sNe", "scap"):     # stress parts in units of P
+        assert np.allclose(si[k], lj[k], rtol=1e-3, atol=1e-6), k
+    gdot = {u: float(shear[u][shear[u].index("gdot") + 1]) for u in shear}
+    assert gdot["si"] * t0 == pytest.approx(gdot["lj"], rel=1e-9)
+    assert shear["si"][shear["si"].index("steps") + 1] == shear["lj"][shear["lj"].index("steps") + 1]
+    # the first half of the shear, before rounding differences grow in the collisions; the
+    # stresses (in units of P), not mu*, which is ill-conditioned where sigma_yy nears 0
+    n = len(series["lj"]["strain"]) // 2
+    for k in ("strain", "syy", "sxy", "phi"):
+        assert np.allclose(series["si"][k][:n], series["lj"][k][:n], rtol=1e-3, atol=1e-4), k
+    # the old servo's time step is written for units lj only
+    r = _deck("compress.in", tmp_path, units="si", kappa=kappa, servo="rate", **{"in": "usi.restart"})
+    assert r.returncode != 0 and "-var servo rate needs units lj" in r.stdout
+    for deck in ("compress.in", "shear.in"):    # a state in si read as lj
+        r = _deck(deck, tmp_path, units="lj", kappa=kappa, **{"in": "usi.restart"})
+        assert r.returncode != 0 and f"ERROR: {deck}: the grains of usi.restart have diameter" in r.stdout
 
 
 @pytest.mark.parametrize("pstar", ["0.436", "1e-3", "inf"])
