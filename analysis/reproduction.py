@@ -142,7 +142,9 @@ def compression_levels(done):
             rows.append({"curve": curve, "seed": _seed(r), "stage": r.stage, "run": r.label,
                          "liquid": "dry" if str(r.params.get("Pstar")) == "inf" else "wet",
                          "order": index * 1000 + k,
-                         **{c: (lv[c][k] if c in ("phase", "status") else float(lv[c][k])) for c in lv}})
+                         **{c: (lv[c][k] if c in ("phase", "status") else float(lv[c][k])) for c in lv},
+                         # the contact stress the level ended at, in units of its target P
+                         "stress": float(sum(lv[c][k] for c in ("sNc", "sT", "sd", "sNe", "scap")))})
     return rows
 
 
@@ -507,6 +509,14 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
               "quasi-static value at that P*.", "",
               "The levels are in `results/reproduction/compression_levels.csv` (Φ, e, z_c, z_d, bridged",
               "fraction, stress decomposition, steps, status per level).", ""]
+        for (curve, seed), rows in _curves(levels):
+            if seed != 1 or curve not in ("primary", "dry"):
+                continue
+            t += [f"Levels of the {curve} curve, seed 1 (σ/P: the contact stress at the level's end over its "
+                  "target; one state per level, so no error bar):", "",
+                  _table(rows, [("Pstar", "P*"), ("phase", "phase"), ("phi", "Φ"), ("e", "e"), ("z_c", "z_c"),
+                                ("z_d", "z_d"), ("bridged", "bridged fraction"), ("stress", "σ/P"),
+                                ("steps", "steps"), ("status", "status")])]
     else:
         t += ["No compression cycle has finished yet.", ""]
     t += ["## C. Steady shear (κ = 8400, μ = 0.3, V = 1e-3 a³)", ""]
