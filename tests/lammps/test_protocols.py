@@ -1,5 +1,6 @@
 """The protocol decks A-C on tiny packings: each does what SPEC 5 says and reports honestly."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -85,6 +86,15 @@ def test_servo_holds_stiff_grains_at_small_pstar(compressed, tmp_path):
         status[servo] = lv["status"][0]
         if servo == "stiffness":
             assert lv["sNc"][0] + lv["sT"][0] + lv["sd"][0] == pytest.approx(1.0, abs=2e-3)
+            # the SERVO line against the Hertz contact carrying F1 = F0 = 1 (units lj, P* = 1
+            # grains): M = K_N / a, one capped step moves the stress by M Imax sqrt(P) dt
+            step, band = map(float, re.search(r"SERVO level P\* 0.0316228: one step at the rate cap moves "
+                                              r"the stress by (\S+) P; band (\S+) P", r.stdout).groups())
+            P, Etilde = 10**-1.5, 1.14e5**1.5
+            K_N = Etilde * np.sqrt((3 / Etilde) ** (2 / 3)) / 2
+            dt = 0.02 * np.pi * np.sqrt(0.5 / K_N)
+            assert step == pytest.approx(K_N * 0.01 * np.sqrt(P) * dt / P, rel=1e-3)
+            assert band == pytest.approx(max(0.1, 4 * step), rel=1e-3)
     assert status == {"stiffness": "ok", "rate": "CAP_HIT"}
     r = _deck("compress.in", tmp_path, **{**common, "servo": "pid"})
     assert r.returncode != 0 and "-var servo must be stiffness or rate, got pid" in r.stdout
