@@ -26,7 +26,10 @@ def _save(fig, path):
     path = Path(path)
     fig.tight_layout()
     fig.savefig(path.with_suffix(".png"), dpi=120)
-    fig.savefig(path.with_suffix(".svg"))
+    # no date and fixed element ids: the same figure gives the same SVG bytes, so a regenerated
+    # report only changes the committed figures whose content changed
+    with _plt().rc_context({"svg.hashsalt": "granular-wet"}):
+        fig.savefig(path.with_suffix(".svg"), metadata={"Date": None})
     _plt().close(fig)
     return path.with_suffix(".png")
 

@@ -143,8 +143,10 @@ def compression_levels(done):
                          "liquid": "dry" if str(r.params.get("Pstar")) == "inf" else "wet",
                          "order": index * 1000 + k,
                          **{c: (lv[c][k] if c in ("phase", "status") else float(lv[c][k])) for c in lv},
-                         # the contact stress the level ended at, in units of its target P
-                         "stress": float(sum(lv[c][k] for c in ("sNc", "sT", "sd", "sNe", "scap")))})
+                         "steps": int(lv["steps"][k]),
+                         # the contact stress the level ended at, in units of its target P: rows
+                         # Nc + T + d of compute granular/wet/stress (= Ne + T + cap)
+                         "stress": float(lv["sNc"][k] + lv["sT"][k] + lv["sd"][k])})
     return rows
 
 

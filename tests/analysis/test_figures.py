@@ -69,3 +69,20 @@ def test_other_figures(tmp_path):
 def test_report_fits_mu_of_I(tmp_path):
     text = write_report(_rows(), tmp_path).read_text()
     assert "Fits per P*" in text and "| inf |" in text.split("Fits per P*")[1]
+
+
+def test_the_same_figure_gives_the_same_files(tmp_path):
+    """Regenerating the report must not change committed figures whose content is the same (an
+    SVG used to carry the date and random element ids)."""
+    from granular_wet.figures import _plt, _save
+
+    out = []
+    for k in range(2):
+        plt = _plt()
+        fig, ax = plt.subplots()
+        ax.plot([0, 1, 2], [1, 0, 2], "o-", label="a")
+        ax.legend()
+        png = _save(fig, tmp_path / f"f{k}")
+        out.append((png.read_bytes(), png.with_suffix(".svg").read_bytes()))
+    assert out[0][1] == out[1][1]
+    assert out[0][0] == out[1][0]

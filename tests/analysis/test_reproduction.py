@@ -119,10 +119,11 @@ def test_known_laws_come_back_out(archive):
     ages = np.genfromtxt(res["tables"]["lifetimes"], delimiter=",", names=True, dtype=None, encoding=None)
     assert np.allclose(ages["tau_contact"].astype(float), 0.1, rtol=0.02)
     assert np.all(ages["beyond_contact"] == 5000)
-    # the table of seed 1's levels, with the contact stress reached (the sum of the five parts)
+    # the table of seed 1's levels, with the contact stress reached: Nc + T + d (1 + 0 + 0 in
+    # the synthetic levels, whose Ne and cap parts, 1 and -0.1, are a split of Nc)
     assert "Levels of the primary curve, seed 1" in doc
     row = next(l for l in doc.splitlines() if l.startswith("| 1 | load"))
-    assert [c.strip() for c in row.strip("|").split("|")][7] == "1.9"
+    assert [c.strip() for c in row.strip("|").split("|")][7] == "1"
     for name in ("compression", "coordination", "shear", "mu0", "stress_parts", "e0_eiso", "lifetimes"):
         assert res["figures"][name].exists()
 
