@@ -236,7 +236,7 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
     for r in runs:    # finished before the campaign had an archive, or kept restart files
         if r.done and r.archive is not None and not r.archived:
             archive(r)
-        if r.done and r.kept_restart is not None and not r.kept_restart.exists():
+        if r.done and r.kept_restart is not None:    # missing, or older than a recomputed run
             keep_restart(r, out)
     # every run without results, and the runs whose restart files those need (taken from the
     # kept restart files, else recomputed); parents come before children in `runs`
@@ -401,13 +401,15 @@ def archive(run, out=sys.stdout):
 
 def keep_restart(run, out=sys.stdout):
     """Keep a finished run's restart file, gzipped (mtime 0: the same state gives the same bytes),
-    written to a temporary name first; a recomputed state that differs from the kept one is
-    reported, like its outputs are by archive()."""
+    written to a temporary name first; a recomputed state that differs from the kept one replaces
+    it, with a warning, like its outputs do in archive()."""
     import gzip
 
     data = gzip.compress((run.folder / "state.restart").read_bytes(), mtime=0)
     kept = run.kept_restart
-    if kept.exists() and kept.read_bytes() != data:
+    if kept.exists():
+        if kept.read_bytes() == data:
+            return
         print(f"[warning] {run.label}: recomputed restart file differs from the kept one", file=out, flush=True)
     kept.parent.mkdir(parents=True, exist_ok=True)
     tmp = kept.with_name(kept.name + ".partial")
@@ -439,8 +441,10 @@ def status(settings, runs, out=sys.stdout):
     for r in runs:
         if r.done:
             state = "done"
+        elif r.archived and r.kept_restart is not None and r.kept_restart.exists():
+            state = "kept"    # results and restart file kept: restored when a run needs it
         elif r.archived:
-            state = "archived"    # results kept, restart file not here
+            state = "archived"    # results kept, restart file not here (recomputed if needed)
         else:
             state = "FAILED" if (r.folder / "failed.json").exists() else "todo"
         print(f"{state:8s} {r.label}", file=out)

@@ -228,11 +228,15 @@ def test_kept_restart_files_spare_recomputing_the_parents(sweep, monkeypatch):
     shutil.rmtree(lost.archive)
     settings, runs = campaign.load(spec)
     out = io.StringIO()
+    campaign.status(settings, runs, out=out)
+    assert f"kept     {lost.after.label}" in out.getvalue() and f"todo     {lost.label}" in out.getvalue()
+    out = io.StringIO()
     assert campaign.execute(settings, runs, out=out) == 0
     assert _starts(log)[6:] == [str(lost.folder)]
     assert f"[restore] {lost.after.label}" in out.getvalue()
     parent = lost.after.folder
     assert (parent / "state.restart").read_bytes() == b"stub" and (parent / "done.json").exists()
+    assert (parent / "state.series").read_text() == (lost.after.archive / "state.series").read_text()
     assert not list(settings["dir"].glob("*/*.partial"))
     # without a kept file the parent is recomputed, as before
     shutil.rmtree(settings["dir"])
@@ -241,7 +245,18 @@ def test_kept_restart_files_spare_recomputing_the_parents(sweep, monkeypatch):
     settings, runs = campaign.load(spec)
     assert campaign.execute(settings, runs) == 0
     assert sorted(_starts(log)[7:]) == sorted([str(lost.folder), str(lost.after.folder)])
-    assert (states / lost.after.stage / lost.after.folder.name / "state.restart.gz").exists()
+    kept = states / lost.after.stage / lost.after.folder.name / "state.restart.gz"
+    assert kept.exists()
+    # a parent recomputed (its archive lost) to another state replaces its kept file, and says so
+    shutil.rmtree(settings["dir"])
+    shutil.rmtree(lost.archive)
+    shutil.rmtree(lost.after.archive)
+    kept.write_bytes(gzip.compress(b"older state"))
+    settings, runs = campaign.load(spec)
+    out = io.StringIO()
+    assert campaign.execute(settings, runs, out=out) == 0
+    assert f"[warning] {lost.after.label}: recomputed restart file differs from the kept one" in out.getvalue()
+    assert gzip.decompress(kept.read_bytes()) == b"stub"
     # keep_restart needs both folders
     spec.write_text(text.replace('restarts = "states"\n', '').replace(
         'grid = { seed = [1, 2] }', 'grid = { seed = [1, 2] }\nkeep_restart = true'))

@@ -85,7 +85,7 @@ def archive(tmp_path):
         elif r.stage.startswith("load_"):    # one loading curve in two chained pieces
             p = 10.0 ** (np.arange(-12, 1) / 4) if r.stage == "load_1" else 10.0 ** (np.arange(1, 17) / 4)
             lines = [f"{q:.6g} load {1 / (1 + E1 - LAMBDA * np.log10(q)):.6f} {E1 - LAMBDA * np.log10(q):.6f} "
-                     "5 0.5 0.9 1 0 0 1 -0.1 1000 ok" for q in p]
+                     "5 0.5 0.9 1 0 0 1.1 -0.1 1000 ok" for q in p]
             (r.archive / "state.levels").write_text("# " + " ".join(LEVEL_COLUMNS) + "\n" + "\n".join(lines) + "\n")
         elif r.stage == "prepare":
             (r.archive / "state.levels").write_text("1 load 0.55 0.8 4 1 0.9 1 0 0 1 0 1000 ok\n")
@@ -120,7 +120,7 @@ def test_known_laws_come_back_out(archive):
     assert np.allclose(ages["tau_contact"].astype(float), 0.1, rtol=0.02)
     assert np.all(ages["beyond_contact"] == 5000)
     # the table of seed 1's levels, with the contact stress reached: Nc + T + d (1 + 0 + 0 in
-    # the synthetic levels, whose Ne and cap parts, 1 and -0.1, are a split of Nc)
+    # the synthetic levels, = Ne + T + cap = 1.1 + 0 - 0.1)
     assert "Levels of the primary curve, seed 1" in doc
     row = next(l for l in doc.splitlines() if l.startswith("| 1 | load"))
     assert [c.strip() for c in row.strip("|").split("|")][7] == "1"
