@@ -34,6 +34,11 @@ CAMPAIGN = textwrap.dedent('''\
     after = "load_1"
     inherit = ["seed"]
     vars = { Pstar = 1, direction = "load", Pmin = 1.78, Pmax = 1e4 }
+    [stages.drying_1e0]
+    deck = "compress.in"
+    after = "load_1"
+    inherit = ["seed"]
+    vars = { Pstar = 1, direction = "unload", dry = "yes", Pmin = 0.562, Pmax = 1 }
     [stages.prepare]
     deck = "compress.in"
     after = "assemble"
@@ -87,6 +92,9 @@ def archive(tmp_path):
             lines = [f"{q:.6g} load {1 / (1 + E1 - LAMBDA * np.log10(q)):.6f} {E1 - LAMBDA * np.log10(q):.6f} "
                      "5 0.5 0.9 1 0 0 1.1 -0.1 1000 ok" for q in p]
             (r.archive / "state.levels").write_text("# " + " ".join(LEVEL_COLUMNS) + "\n" + "\n".join(lines) + "\n")
+        elif r.stage == "drying_1e0":    # the coordination compute says 1 without liquid
+            (r.archive / "state.levels").write_text("1 dry 0.5 1.0 4 0 1.0 1 0 0 1 0 1000 ok\n"
+                                                    "0.562341 unload_dry 0.5 1.0 4 0 1.0 1 0 0 1 0 1000 ok\n")
         elif r.stage == "prepare":
             (r.archive / "state.levels").write_text("1 load 0.55 0.8 4 1 0.9 1 0 0 1 0 1000 ok\n")
         else:
@@ -119,6 +127,11 @@ def test_known_laws_come_back_out(archive):
     ages = np.genfromtxt(res["tables"]["lifetimes"], delimiter=",", names=True, dtype=None, encoding=None)
     assert np.allclose(ages["tau_contact"].astype(float), 0.1, rtol=0.02)
     assert np.all(ages["beyond_contact"] == 5000)
+    levels = np.genfromtxt(res["tables"]["compression_levels"], delimiter=",", names=True, dtype=None,
+                           encoding=None)
+    drying = levels["stage"] == "drying_1e0"
+    assert drying.sum() == 2 and np.all(levels["bridged"][drying] == 0)
+    assert np.all(levels["bridged"][levels["stage"] == "load_1"] == 0.9)
     # the table of seed 1's levels, with the contact stress reached: Nc + T + d (1 + 0 + 0 in
     # the synthetic levels, = Ne + T + cap = 1.1 + 0 - 0.1)
     assert "Levels of the primary curve, seed 1" in doc
