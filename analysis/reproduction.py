@@ -35,6 +35,8 @@ FIGURES = REPO / "docs" / "figures"
 # the linear part of the loading curve e(log10 P*) used for lambda (SPEC 5D)
 LAMBDA_RANGE = (1.0, 1e3)
 SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow")
+# SPEC 5C: I from 1e-4 in factors of sqrt(10), and 0.562 at the top
+SPEC_SHEAR_I = (0.562,) + tuple(10.0 ** (k / 2) for k in range(-1, -9, -1))
 NOT_RUN_REASON = ("not reached within the compute budget of the sessions so far (one or two runs "
                   "at a time, one core each, in the campaign file's order); `campaign run` "
                   "resumes with them")
@@ -353,6 +355,38 @@ def lifetimes(done, stages=SHEAR_STAGES):
 
 
 # ---------------------------------------------------------------- the document
+def shear_rates_not_run(done):
+    """Lines for the inertial numbers of SPEC 5C that no shear stage runs, with their cost
+    estimated from the slowest rate that did run (wall time per unit strain scales as 1/I)."""
+    runs = [(r, json.loads((f / "done.json").read_text())) for r, f in done
+            if r.deck == "shear.in" and r.stage in SHEAR_STAGES]
+    if not runs:
+        return []
+    rates = {float(r.params["I"]) for r, _ in runs}
+    missing = [I for I in SPEC_SHEAR_I if not any(abs(I / x - 1) < 0.02 for x in rates)]
+    if not missing:
+        return []
+    slowest = min(rates)
+    per_strain = np.mean([d["wall_seconds"] / float(r.params.get("strain", 2.0)) for r, d in runs    # 2: shear.in's default
+                          if abs(float(r.params["I"]) / slowest - 1) < 0.02])
+    n_p = len({str(r.params["Pstar"]) for r, _ in runs})
+    out = ["Inertial numbers of SPEC 5C (1e-4 to 0.562) that the campaign file does not run:", ""]
+    for I in missing:
+        if I > max(rates):
+            out.append(f"- I = {I:.3g}: not attempted. At I = 0.316 the start-up transient already blew the "
+                       "packing up into a granular gas unless the dilation of L_y was capped (`ymax 0.25`, "
+                       "see the notes); a faster rate is further into that regime.")
+            continue
+        hours = per_strain * slowest / I * 4 / 3600
+        out.append(f"- I = {I:.3g}: about {hours:.1f} h per run on one core at strain 4 ({n_p} P*: "
+                   f"{n_p * hours:.0f} core-hours), from the {per_strain / 60:.1f} min per unit strain of the "
+                   f"finished I = {slowest:.3g} runs, × {slowest:.3g}/I; "
+                   + ("longer than one ~2 h piece: it would need restart-chained pieces, whose series the "
+                      "analysis does not join yet." if hours > 2 else
+                      "not in the file yet: the compression chains come first."))
+    return out + [""]
+
+
 def _table(rows, cols):
     head = "| " + " | ".join(h for _, h in cols) + " |\n|" + "---|" * len(cols) + "\n"
     body = ""
@@ -604,6 +638,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         t.append("")
     else:
         t += ["Every run of the campaign file has results.", ""]
+    t += shear_rates_not_run(done)
     pending = []
     if not lam:
         pending.append("λ and the compression curves: no compression cycle has finished")

@@ -124,6 +124,11 @@ def test_known_laws_come_back_out(archive):
     doc = (tmp / "doc.md").read_text()
     assert float(re.search(r"μ0\^∞ = ([0-9.]+)", doc).group(1)) == pytest.approx(MU0["inf"], abs=0.01)
     assert "## Not run, and why" in doc and "`seed2`" in doc
+    # the rates of SPEC 5C outside the file, with a cost from the I = 0.01 runs (1 s, strain 2 in
+    # the synthetic archive: 0.5 s per unit strain, x 0.01 / 0.001 x strain 4 = 20 s)
+    assert "- I = 0.562: not attempted" in doc
+    assert re.search(r"- I = 0\.001: about 0\.0 h per run", doc) and "- I = 0.0001:" in doc
+    assert "- I = 0.01:" not in doc and "- I = 0.0316:" not in doc
     ages = np.genfromtxt(res["tables"]["lifetimes"], delimiter=",", names=True, dtype=None, encoding=None)
     assert np.allclose(ages["tau_contact"].astype(float), 0.1, rtol=0.02)
     assert np.all(ages["beyond_contact"] == 5000)
