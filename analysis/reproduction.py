@@ -34,6 +34,7 @@ FIGURES = REPO / "docs" / "figures"
 
 # the linear part of the loading curve e(log10 P*) used for lambda (SPEC 5D)
 LAMBDA_RANGE = (1.0, 1e3)
+STEEPEST_WINDOW = 4
 SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow")
 # SPEC 5C: I from 1e-4 in factors of sqrt(10), and 0.562 at the top
 SPEC_SHEAR_I = (0.562,) + tuple(10.0 ** (k / 2) for k in range(-1, -9, -1))
@@ -180,10 +181,28 @@ def lambda_fits(levels, pmin=LAMBDA_RANGE[0], pmax=LAMBDA_RANGE[1]):
                     "n_levels": f["n"], "lambda": f["lambda"], "lambda_err": f["lambda_err"], "e1": f["e1"],
                     "e1_err": f["e1_err"],
                     "capped_levels": int(sum(r["status"] != "ok" for r, inside in zip(rows, sel) if inside))})
+    # the fixed range may miss the steep part of a curve (a collapse below P* = 1): the steepest
+    # run of STEEPEST_WINDOW consecutive loading levels, wherever it lies, is reported too, and
+    # the steepest among the runs whose levels all reached equilibrium
+    for (curve, seed), rows in _curves(levels):
+        rows = [r for r in rows if r["phase"] == "load"]
+        best = {}
+        for k in range(len(rows) - STEEPEST_WINDOW + 1):
+            win = rows[k:k + STEEPEST_WINDOW]
+            f = fit_compression_index([r["Pstar"] for r in win], [r["e"] for r in win])
+            kinds = ["steepest"] + (["steepest in equilibrium"] if all(r["status"] == "ok" for r in win) else [])
+            for kind in kinds:
+                if kind not in best or f["lambda"] > best[kind][0]["lambda"]:
+                    best[kind] = (f, win)
+        for kind, (f, win) in best.items():
+            out.append({"curve": f"{curve} ({kind}, {STEEPEST_WINDOW} levels)".replace(",", ";"), "seed": seed,
+                        "liquid": win[0]["liquid"], "pmin": win[0]["Pstar"], "pmax": win[-1]["Pstar"],
+                        "n_levels": f["n"], "lambda": f["lambda"], "lambda_err": f["lambda_err"], "e1": f["e1"],
+                        "e1_err": f["e1_err"], "capped_levels": int(sum(r["status"] != "ok" for r in win))})
     wet = [f for f in out if f["curve"] == "primary"]
     if len(wet) > 1:    # the scatter between samples
         lam = np.array([f["lambda"] for f in wet])
-        out.append({"curve": "primary, mean of seeds", "seed": "", "liquid": "wet", "pmin": pmin, "pmax": pmax,
+        out.append({"curve": "primary (mean of seeds)", "seed": "", "liquid": "wet", "pmin": pmin, "pmax": pmax,
                     "n_levels": "", "lambda": float(lam.mean()), "lambda_err": float(lam.std(ddof=1) / np.sqrt(len(lam))),
                     "e1": float(np.mean([f["e1"] for f in wet])),
                     "e1_err": float(np.std([f["e1"] for f in wet], ddof=1) / np.sqrt(len(wet))), "capped_levels": ""})
@@ -538,7 +557,10 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
               f"![coordination along the cycle]({_rel(figs['coordination'], docs)})", ""]
         if lam:
             t += [f"Compression index λ = −de/dlog10 P* on the loading branch, over the levels with P* in "
-                  f"[{LAMBDA_RANGE[0]:g}, {LAMBDA_RANGE[1]:g}] that the run reached (`fit_compression_index`):", "",
+                  f"[{LAMBDA_RANGE[0]:g}, {LAMBDA_RANGE[1]:g}] that the run reached, and over the steepest "
+                  f"{STEEPEST_WINDOW} consecutive loading levels wherever they are, and over the steepest "
+                  f"{STEEPEST_WINDOW} that all reached equilibrium (`fit_compression_index`; the error is the "
+                  "fit's, from the scatter about the line):", "",
                   _table(lam, [("curve", "curve"), ("liquid", "liquid"), ("seed", "seed"),
                                ("pmin", "from P*"), ("pmax", "to P*"), ("n_levels", "levels"),
                                (("lambda", "lambda_err"), "λ"), (("e1", "e1_err"), "e at P* = 1"),

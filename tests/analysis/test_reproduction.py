@@ -115,8 +115,9 @@ def test_known_laws_come_back_out(archive):
     spec, tmp = archive
     res = reproduction.build(out=tmp / "tables", docs=tmp / "doc.md", figures=tmp / "fig", campaign_file=spec)
     lam = np.genfromtxt(res["tables"]["lambda"], delimiter=",", names=True, dtype=None, encoding=None)
+    lam = lam[lam["curve"] == "primary"][0]
     assert float(lam["lambda"]) == pytest.approx(LAMBDA, abs=1e-5)
-    assert int(lam["n_levels"]) == 13 and str(lam["curve"]) == "primary"    # P* 1 to 1e3, both pieces
+    assert int(lam["n_levels"]) == 13    # P* 1 to 1e3, both pieces
     fits = {str(r["Pstar"]): r for r in np.genfromtxt(res["tables"]["mu_of_I_fits"], delimiter=",", names=True,
                                                        dtype=None, encoding=None)}
     assert float(fits["inf"]["mu0"]) == pytest.approx(MU0["inf"], abs=0.01)
@@ -180,3 +181,25 @@ def test_the_committed_campaign_archive_is_not_ignored_by_git():
     # and the runs folders themselves stay out of the commits
     r = subprocess.run(["git", "-C", str(repo), "check-ignore", "-q", "runs/reproduction/x"])
     assert r.returncode == 0
+
+
+def test_lambda_also_on_the_steepest_levels():
+    """A curve that collapses below P* = 1 (slope 0.8 from P* 0.1 to 1) and flattens above
+    (slope 0.05): the fixed range [1, 1e3] gives the flat slope, the steepest four levels the
+    collapse, wherever they are."""
+    levels = []
+    for k in range(-12, 13):
+        lp = k / 4
+        e = 2.0 - 0.8 * (min(max(lp, -1), 0) + 1) - 0.05 * max(lp, 0)
+        levels.append({"curve": "primary", "seed": 1, "phase": "load", "liquid": "wet", "Pstar": 10**lp, "e": e,
+                       "status": "CAP_HIT" if lp < 0 else "ok", "order": k})
+    fits = {f["curve"]: f for f in reproduction.lambda_fits(levels)}
+    assert fits["primary"]["lambda"] == pytest.approx(0.05, abs=1e-9)
+    # in equilibrium only from P* = 1 up: the flat part
+    assert fits["primary (steepest in equilibrium; 4 levels)"]["lambda"] == pytest.approx(0.05, abs=1e-9)
+    assert fits["primary (steepest in equilibrium; 4 levels)"]["pmin"] >= 0.999
+    steep = fits["primary (steepest; 4 levels)"]
+    assert steep["lambda"] == pytest.approx(0.8, abs=1e-9)
+    assert 0.1 * 0.99 <= steep["pmin"] and steep["pmax"] <= 1.01 and steep["n_levels"] == 4
+    assert steep["capped_levels"] == sum(1 for r in levels if 0.099 <= r["Pstar"] <= steep["pmax"] * 1.001
+                                         and r["Pstar"] >= steep["pmin"] * 0.999 and r["status"] != "ok")
