@@ -141,8 +141,8 @@ def compression_levels(done):
             continue
         lv = read_levels(folder / "state.levels")
         curve = curve_of(r)
-        # compute granular/wet/coordination's bridged fraction counts every contact as bridged,
-        # so a packing without liquid reports 1: there it is 0, no grain holds a bridge
+        # before 2026-12-16 compute granular/wet/coordination counted every contact as bridged,
+        # so the packings without liquid archived with that plugin say 1: there it is 0
         dry_run = str(r.params.get("Pstar")) == "inf"
         lv["bridged"] = np.where(dry_run | np.isin(lv["phase"], ["dry", "unload_dry"]), 0.0, lv["bridged"])
         for k in range(len(lv["Pstar"])):

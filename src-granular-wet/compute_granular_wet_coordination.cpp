@@ -25,15 +25,15 @@ void ComputeGranularWetCoordination::compute_vector()
 {
   invoked_vector = update->ntimestep;
   const PairGranularWet::Tally &t = current_tally();
-  const double local[3] = {t.contacts, t.distant_bridges, t.bridge_candidates};
-  double global[3];
-  MPI_Allreduce(local, global, 3, MPI_DOUBLE, MPI_SUM, world);
+  const double local[4] = {t.contacts, t.distant_bridges, t.bridge_candidates, t.bridged_contacts};
+  double global[4];
+  MPI_Allreduce(local, global, 4, MPI_DOUBLE, MPI_SUM, world);
   const double n = atom->natoms > 0 ? static_cast<double>(atom->natoms) : 1.0;
   values[0] = 2.0 * global[0] / n;
   values[1] = 2.0 * global[1] / n;
   values[2] = values[0] + values[1];
   const double within = global[0] + global[2];
-  values[3] = within > 0.0 ? (global[0] + global[1]) / within : 0.0;
+  values[3] = within > 0.0 ? (global[3] + global[1]) / within : 0.0;
   values[4] = global[0];
   values[5] = global[1];
   values[6] = global[2];

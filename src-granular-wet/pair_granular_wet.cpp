@@ -713,6 +713,8 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         };
         if (category == Category::Contact) {
           tallies.contacts += w;
+          if constexpr (F::wet)
+            if (p.rupture_distance > 0.0) tallies.bridged_contacts += w;
           add(NORMAL_CONTACT, -(pf.elastic + pf.viscous) * n);
           add(CAPILLARY_CONTACT, pf.capillary * n);
           add(TANGENTIAL, pf.tangential);

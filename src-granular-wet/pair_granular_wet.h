@@ -51,6 +51,7 @@ class PairGranularWet : public Pair {
   struct Tally {
     double virial[NPARTS][6];   // sum over pairs of F^a r^b, a<=b (xx,yy,zz,xy,xz,yz), this rank
     double contacts;            // pairs in contact (owned-pair weighted, like the virial)
+    double bridged_contacts;    // of them, wet pairs (a wet contact always holds a bridge)
     double distant_bridges;     // bridges between separated grains
     double bridge_candidates;   // pairs with 0 < gap <= D0 (bridged or not)
     bigint step;                // timestep of the last accumulation (-1 = never)

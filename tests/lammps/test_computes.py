@@ -37,7 +37,14 @@ def test_coordination_matches_pair_local_counts(prep):
     assert co[4] == contacts and co[5] == bridges - contacts
     assert co[0] == pytest.approx(2 * contacts / natoms)
     assert co[2] == pytest.approx(2 * bridges / natoms)
-    assert 0 < co[3] <= 1
+    # every wet contact holds a bridge: (contacts + distant bridges) / (contacts + separated
+    # pairs within D0)
+    assert 0 < co[3] < 1 and co[3] == pytest.approx(bridges / (contacts + co[6]))
+    # the same packing without liquid: contacts, but no bridge at all (it used to say 1)
+    lmp.command("pair_coeff * * young 1e4 poisson 0.3 friction 0.3 damping 0")
+    lmp.command("run 0 post no")
+    co = _vector(lmp, "co")
+    assert co[4] > 0 and co[5] == 0 and co[3] == 0
     lmp.close()
 
 
