@@ -35,7 +35,7 @@ FIGURES = REPO / "docs" / "figures"
 # the linear part of the loading curve e(log10 P*) used for lambda (SPEC 5D)
 LAMBDA_RANGE = (1.0, 1e3)
 STEEPEST_WINDOW = 4
-SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow")
+SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow", "shear_vslow")
 # SPEC 5C: I from 1e-4 in factors of sqrt(10), and 0.562 at the top
 SPEC_SHEAR_I = (0.562,) + tuple(10.0 ** (k / 2) for k in range(-1, -9, -1))
 NOT_RUN_REASON = ("not reached within the compute budget of the sessions so far (one or two runs "
@@ -374,15 +374,17 @@ def lifetimes(done, stages=SHEAR_STAGES):
 
 
 # ---------------------------------------------------------------- the document
-def shear_rates_not_run(done):
-    """Lines for the inertial numbers of SPEC 5C that no shear stage runs, with their cost
-    estimated from the slowest rate that did run (wall time per unit strain scales as 1/I)."""
+def shear_rates_not_run(campaign_runs, done):
+    """Lines for the inertial numbers of SPEC 5C that no shear stage of the campaign file runs,
+    with their cost estimated from the slowest rate that did run (wall time per unit strain
+    scales as 1/I)."""
+    in_file = {float(r.params["I"]) for r in campaign_runs if r.deck == "shear.in" and r.stage in SHEAR_STAGES}
     runs = [(r, json.loads((f / "done.json").read_text())) for r, f in done
             if r.deck == "shear.in" and r.stage in SHEAR_STAGES]
     if not runs:
         return []
     rates = {float(r.params["I"]) for r, _ in runs}
-    missing = [I for I in SPEC_SHEAR_I if not any(abs(I / x - 1) < 0.02 for x in rates)]
+    missing = [I for I in SPEC_SHEAR_I if not any(abs(I / x - 1) < 0.02 for x in in_file | rates)]
     if not missing:
         return []
     slowest = min(rates)
@@ -401,8 +403,7 @@ def shear_rates_not_run(done):
                    f"{n_p * hours:.0f} core-hours), from the {per_strain / 60:.1f} min per unit strain of the "
                    f"finished I = {slowest:.3g} runs, × {slowest:.3g}/I; "
                    + ("longer than one ~2 h piece: it would need restart-chained pieces, whose series the "
-                      "analysis does not join yet." if hours > 2 else
-                      "not in the file yet: the compression chains come first."))
+                      "analysis does not join yet." if hours > 2 else "not in the campaign file."))
     return out + [""]
 
 
@@ -660,7 +661,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         t.append("")
     else:
         t += ["Every run of the campaign file has results.", ""]
-    t += shear_rates_not_run(done)
+    t += shear_rates_not_run(runs, done)
     pending = []
     if not lam:
         pending.append("λ and the compression curves: no compression cycle has finished")
