@@ -34,6 +34,7 @@ FIGURES = REPO / "docs" / "figures"
 
 # the linear part of the loading curve e(log10 P*) used for lambda (SPEC 5D)
 LAMBDA_RANGE = (1.0, 1e3)
+# and the number of consecutive loading levels over which its steepest part is looked for
 STEEPEST_WINDOW = 4
 SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow", "shear_vslow")
 # SPEC 5C: I from 1e-4 in factors of sqrt(10), and 0.562 at the top
@@ -195,7 +196,7 @@ def lambda_fits(levels, pmin=LAMBDA_RANGE[0], pmax=LAMBDA_RANGE[1]):
                 if kind not in best or f["lambda"] > best[kind][0]["lambda"]:
                     best[kind] = (f, win)
         for kind, (f, win) in best.items():
-            out.append({"curve": f"{curve} ({kind}, {STEEPEST_WINDOW} levels)".replace(",", ";"), "seed": seed,
+            out.append({"curve": f"{curve} ({kind}; {STEEPEST_WINDOW} levels)", "seed": seed,
                         "liquid": win[0]["liquid"], "pmin": win[0]["Pstar"], "pmax": win[-1]["Pstar"],
                         "n_levels": f["n"], "lambda": f["lambda"], "lambda_err": f["lambda_err"], "e1": f["e1"],
                         "e1_err": f["e1_err"], "capped_levels": int(sum(r["status"] != "ok" for r in win))})
