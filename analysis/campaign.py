@@ -380,12 +380,9 @@ def archive(run, out=sys.stdout):
     tmp.mkdir(parents=True)
     files = [f for f in sorted(run.folder.iterdir())
              if f.is_file() and not any(f.match(pat) for pat in NOT_ARCHIVED)]
-    import gzip
-
     for f in sorted(files, key=lambda f: f.name == "done.json"):
         if f.stat().st_size > GZIP_ABOVE and f.name != "done.json":
-            # mtime 0: the same content always gives the same bytes (no spurious git changes)
-            (tmp / (f.name + ".gz")).write_bytes(gzip.compress(f.read_bytes(), mtime=0))
+            (tmp / (f.name + ".gz")).write_bytes(_gzipped(f))
         else:
             shutil.copy2(f, tmp / f.name)
     if run.archive.exists():
@@ -399,13 +396,19 @@ def archive(run, out=sys.stdout):
     tmp.rename(run.archive)
 
 
-def keep_restart(run, out=sys.stdout):
-    """Keep a finished run's restart file, gzipped (mtime 0: the same state gives the same bytes),
-    written to a temporary name first; a recomputed state that differs from the kept one replaces
-    it, with a warning, like its outputs do in archive()."""
+def _gzipped(path):
+    """A file's bytes gzipped with mtime 0: the same content always gives the same bytes (no
+    spurious git changes)."""
     import gzip
 
-    data = gzip.compress((run.folder / "state.restart").read_bytes(), mtime=0)
+    return gzip.compress(Path(path).read_bytes(), mtime=0)
+
+
+def keep_restart(run, out=sys.stdout):
+    """Keep a finished run's restart file, gzipped, written to a temporary name first; a
+    recomputed state that differs from the kept one replaces it, with a warning, like its outputs
+    do in archive()."""
+    data = _gzipped(run.folder / "state.restart")
     kept = run.kept_restart
     if kept.exists():
         if kept.read_bytes() == data:

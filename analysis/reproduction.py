@@ -148,7 +148,7 @@ def compression_levels(done):
         lv["bridged"] = np.where(dry_run | np.isin(lv["phase"], ["dry", "unload_dry"]), 0.0, lv["bridged"])
         for k in range(len(lv["Pstar"])):
             rows.append({"curve": curve, "seed": _seed(r), "stage": r.stage, "run": r.label,
-                         "liquid": "dry" if str(r.params.get("Pstar")) == "inf" else "wet",
+                         "liquid": "dry" if dry_run else "wet",
                          "order": index * 1000 + k,
                          **{c: (lv[c][k] if c in ("phase", "status") else float(lv[c][k])) for c in lv},
                          "steps": int(lv["steps"][k]),
