@@ -60,6 +60,7 @@ set(GRANULAR_WET_SOURCES
   src-granular-wet/compute_granular_wet_equilibrium.cpp
   src-granular-wet/compute_granular_wet_clusters.cpp
   src-granular-wet/compute_granular_wet_lifetimes.cpp
+  src-granular-wet/compute_granular_wet_ages.cpp
   src-granular-wet/compute_granular_wet_pairs.cpp)
 
 add_library(granularwetplugin MODULE ${GRANULAR_WET_SOURCES})

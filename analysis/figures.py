@@ -114,22 +114,27 @@ def figure_mu0_vs_inverse_pstar(mu0, path, mu0_inf=None, beta=None, mohr_coulomb
 def figure_lifetimes(ages, path, tau=None, title=None):
     """Histograms of the lifetimes (in strain) of broken bridges and ended contacts.
 
-    ages: array with columns bin centre, bridges, contacts (the shear deck's .ages file);
+    ages: array with columns bin centre, bridges, contacts (the shear deck's .ages file) and
+    optionally the existing bridges' and contacts' ages (open symbols);
     tau: optional dict kind -> decay time for the exponential lines."""
     plt = _plt()
     ages = np.asarray(ages, float)
     fig, ax = plt.subplots(figsize=(5, 4))
     width = ages[1, 0] - ages[0, 0] if len(ages) > 1 else 1.0
-    for col, kind in [(1, "bridges"), (2, "contacts")]:
+    columns = [(1, "bridges", "o", "C0"), (2, "contacts", "o", "C1")]
+    if ages.shape[1] >= 5:
+        columns += [(3, "bridge ages (existing)", "s", "C0"), (4, "contact ages (existing)", "s", "C1")]
+    for col, kind, marker, colour in columns:
         n = ages[:, col]
         if n.sum() == 0:
             continue
         dens = n / (n.sum() * width)
-        ax.semilogy(ages[:, 0], np.where(dens > 0, dens, np.nan), "o", label=kind)
+        ax.semilogy(ages[:, 0], np.where(dens > 0, dens, np.nan), marker, color=colour, label=kind,
+                    mfc="none" if col >= 3 else colour)
         if tau and kind in tau and np.isfinite(tau[kind]):
             ax.semilogy(ages[:, 0], np.exp(-ages[:, 0] / tau[kind]) / tau[kind], "-",
                         label=rf"$\tau_{{{kind}}}$ = {tau[kind]:.3g}")
-    ax.set_xlabel("lifetime (strain units)")
+    ax.set_xlabel("lifetime or age (strain units)")
     ax.set_ylabel("probability density")
     ax.legend()
     if title:

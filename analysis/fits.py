@@ -557,22 +557,27 @@ def fit_mohr_coulomb(pstar, mu0, pmin=1.0, mu0_err=None, *, absolute_sigma=False
 # exponential decay of age / lifetime distributions
 # --------------------------------------------------------------------------------------------
 
-def _decay_binned(ages, counts, tmin, absolute_sigma):
+def _decay_binned(ages, counts, tmin, absolute_sigma, exposure=None):
     c = _arr(counts, "counts")
     a = _arr(ages, "ages")
     if np.any(c < 0) or np.any(~np.isfinite(c)):
         raise ValueError("counts must be finite and >= 0")
+    x = np.ones(c.size) if exposure is None else _arr(exposure, "exposure")
+    if x.size != c.size:
+        raise ValueError("exposure must have one value per bin (the length of counts)")
+    if np.any(~(x > 0)) or np.any(~np.isfinite(x)):
+        raise ValueError("exposure must be finite and > 0")
     if a.size == c.size + 1:
         lo_e, hi_e = a[:-1], a[1:]
         if np.any(hi_e <= lo_e):
             raise ValueError("bin edges must increase")
         keep = lo_e >= (tmin if tmin is not None else -np.inf)
-        lo_e, hi_e, c = lo_e[keep], hi_e[keep], c[keep]
+        lo_e, hi_e, c, x = lo_e[keep], hi_e[keep], c[keep], x[keep]
         centres = 0.5 * (lo_e + hi_e)
         model_kind = "edges"
     elif a.size == c.size:
         keep = a >= (tmin if tmin is not None else -np.inf)
-        centres, c = a[keep], c[keep]
+        centres, c, x = a[keep], c[keep], x[keep]
         model_kind = "centres"
     else:
         raise ValueError("ages must be bin centres (len(counts)) or edges (len(counts) + 1)")
@@ -593,13 +598,13 @@ def _decay_binned(ages, counts, tmin, absolute_sigma):
             mu = A * tau * (El - Eh)
             J = np.column_stack([tau * (El - Eh),
                                  A * ((El - Eh) + ((lo_e - t0) * El - (hi_e - t0) * Eh) / tau)])
-        return mu, J
+        return mu * x, J * x[:, None]
 
     # start: weighted log-linear fit on non-empty bins
     pos = c > 0
     if pos.sum() >= 2:
         w = c[pos]
-        sl, ic = np.polyfit(centres[pos] - t0, np.log(c[pos]), 1, w=np.sqrt(w))
+        sl, ic = np.polyfit(centres[pos] - t0, np.log(c[pos] / x[pos]), 1, w=np.sqrt(w))
     else:
         sl, ic = -1.0, 0.0
     tau0 = -1.0 / sl if sl < 0 else max(np.average(centres - t0, weights=c), 1e-12)
@@ -720,7 +725,7 @@ def _decay_samples(ages, tmin, tmax, censored):
 
 
 def fit_exponential_decay(ages, counts=None, *, tmin=None, tmax=None, censored=None,
-                          absolute_sigma=False):
+                          absolute_sigma=False, exposure=None):
     """Decay time tau of an exponential age or lifetime distribution ``p(t) ~ exp(-t/tau)``.
 
     Histogram (``counts`` given): Poisson maximum likelihood on the bins, i.e. minimise
@@ -732,8 +737,12 @@ def fit_exponential_decay(ages, counts=None, *, tmin=None, tmax=None, censored=N
     * ``ages`` = bin centres (length len(counts)): ``mu_k = A e^{-(t_k-t0)/tau}`` (exact for
       equal-width bins; A = counts per bin at t0),
 
-    with t0 the first bin kept.  Bins whose lower edge (or centre) is below ``tmin`` are
-    dropped (use it to skip a non-exponential short-age part).  Counts must be raw counts (not densities).  The
+    with t0 the first bin kept, each times ``exposure[k]`` if given (default 1): the relative
+    chance that an object of that age is seen at all.  Lifetimes observed over a window of
+    length S, of objects born at a steady rate inside it, have exposure ``S - t`` (an object
+    can only end inside the window if it was born at least t before its end).  Bins whose lower
+    edge (or centre) is below ``tmin`` are dropped (use it to skip a non-exponential short-age
+    part).  Counts must be raw counts (not densities).  The
     covariance is the inverse Poisson Fisher information ``(sum_k J_k J_k^T / mu_k)^-1``
     (Poisson weights 1/mu_k) times the residual scale ``chi2_Pearson / dof`` (module
     docstring), which absorbs over-dispersion; ``absolute_sigma=True`` keeps pure Poisson
@@ -768,7 +777,7 @@ def fit_exponential_decay(ages, counts=None, *, tmin=None, tmax=None, censored=N
         return _decay_samples(ages, tmin, tmax, censored)
     if tmax is not None or censored is not None:
         raise ValueError("tmax / censored apply to raw samples, not to a histogram")
-    return _decay_binned(ages, counts, tmin, absolute_sigma)
+    return _decay_binned(ages, counts, tmin, absolute_sigma, exposure)
 
 
 # --------------------------------------------------------------------------------------------

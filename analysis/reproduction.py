@@ -344,34 +344,89 @@ def figure_stress_parts(shear, path):
     return _save(fig, path)
 
 
-def lifetimes(done, stages=SHEAR_STAGES):
-    """Exponential decay times (strain units) of the lifetimes of broken bridges and ended
-    contacts, per shear run: Poisson fit of the histogram from its peak (and at least the second
-    bin) on, without the last bin, which holds every lifetime beyond the histogram's range
-    (compute granular/wet/lifetimes), among them the pairs formed before the shear began."""
-    from .fits import fit_exponential_decay
+def read_ages(path):
+    """A shear.in ``.ages`` file: (table, born_before).  Table columns: bin centre (strain),
+    bridges broken, contacts ended and, from the decks with compute granular/wet/ages, the mean
+    numbers of existing bridges and contacts per snapshot.  born_before: the comment line's
+    counts of the pairs born before the shear (dict), or None for files of the older decks,
+    whose histograms also hold those pairs."""
+    text = Path(path).read_text()
+    m = re.search(r"^# born before the shear \(not in the histograms\): (.*)$", text, re.M)
+    before = None
+    if m:
+        words = m.group(1).split()
+        before = {k: float(v) for k, v in zip(words[::2], words[1::2])}
+    return np.loadtxt(path, comments="#", ndmin=2), before
 
+
+def _decay_fit(centres, counts, exposure=None, stop_at_minimum=False):
+    """Poisson fit of exp(-t/tau) to a histogram without its overflow bin, from the peak (and at
+    least the second bin) on; with stop_at_minimum, only up to the minimum of the 3-bin running
+    mean after the peak (the older files, where the pairs born before the shear make a second
+    hump at long lifetimes).  Returns (tau, tau_err, fitted from, fitted to), NaN if too few."""
+    nan = (float("nan"),) * 4
+    start = max(int(np.argmax(counts)), 1)
+    stop = counts.size
+    if stop_at_minimum and stop - start > 3:
+        smooth = np.convolve(counts[start:], np.ones(3) / 3, mode="same")
+        stop = start + int(np.argmin(smooth[1:-1])) + 2
+    c = counts[start:stop]
+    if c.sum() < 20 or (c > 0).sum() < 4:
+        return nan
+    from .fits import fit_exponential_decay
+    try:
+        f = fit_exponential_decay(centres[start:stop], c,
+                                  exposure=None if exposure is None else exposure[start:stop])
+    except (ValueError, RuntimeError, OverflowError, FloatingPointError):
+        return nan
+    return f["tau"], f["tau_err"], float(centres[start]), float(centres[stop - 1])
+
+
+def lifetimes(done, stages=SHEAR_STAGES):
+    """Exponential decay times (strain units) per shear run, from its ``.ages`` file
+    (compute granular/wet/lifetimes and granular/wet/ages of shear.in):
+
+    * lifetimes of broken bridges and ended contacts: a pair born at a steady rate during a
+      shear of strain S is seen to end with a lifetime t only if it was born before S - t, so
+      the fit weights each bin by its exposure S - t (``fit_exponential_decay``);
+    * ages of the bridges and contacts that exist (snapshots in the last half, S/2 <= s <= S,
+      of pairs born during the shear, all younger than S/2 within the histogram's range): the
+      survival function of the lifetimes, exp(-t/tau) for exponential ones, without exposure.
+
+    The last bin holds every lifetime or age beyond the range and is left out. Files of the
+    older decks count the pairs born before the shear in the histograms, where they make a
+    second hump at long lifetimes: those fits stop at the minimum before it (``pre_shear``)."""
     out = []
     for r, folder in done:
         if r.deck != "shear.in" or r.stage not in stages or not (folder / "state.ages").exists():
             continue
-        d = np.loadtxt(folder / "state.ages", comments="#", ndmin=2)
-        row = {"stage": r.stage, "Pstar": _pstar_key(r.params["Pstar"]), "I": float(r.params["I"])}
+        d, before = read_ages(folder / "state.ages")
+        strain = float(r.params.get("strain", 2.0))    # 2: shear.in's default
+        centres = d[:-1, 0]
+        row = {"stage": r.stage, "Pstar": _pstar_key(r.params["Pstar"]), "I": float(r.params["I"]),
+               "strain": strain, "pre_shear": "in the histograms" if before is None else "apart"}
         for k, what in ((1, "bridge"), (2, "contact")):
             counts = d[:-1, k]
             row[f"n_{what}"] = int(d[:, k].sum())
             row[f"beyond_{what}"] = int(d[-1, k])
-            start = max(int(np.argmax(counts)), 1)
-            if counts[start:].sum() < 20 or (counts[start:] > 0).sum() < 4:
-                row[f"tau_{what}"] = row[f"tau_{what}_err"] = float("nan")
-                continue
-            try:
-                f = fit_exponential_decay(d[:-1, 0], counts, tmin=d[start, 0])
-                row[f"tau_{what}"], row[f"tau_{what}_err"] = f["tau"], f["tau_err"]
-            except (ValueError, RuntimeError, OverflowError, FloatingPointError):
-                row[f"tau_{what}"] = row[f"tau_{what}_err"] = float("nan")
+            tau, err, lo, hi = _decay_fit(centres, counts, exposure=strain - centres,
+                                          stop_at_minimum=before is None)
+            row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": _window(lo, hi)})
+            if before is not None:
+                row[f"born_before_{what}"] = int(before["bridges_broken" if k == 1 else "contacts_ended"])
+        if before is not None and d.shape[1] >= 5:
+            width = centres[1] - centres[0] if centres.size > 1 else 0.0
+            # ages above S/2 cannot be reached at the first snapshots: under-counted
+            young = centres + width / 2 <= strain / 2 * (1 + 1e-9)
+            for k, what in ((3, "bridge_age"), (4, "contact_age")):
+                tau, err, lo, hi = _decay_fit(centres[young], d[:-1, k][young])
+                row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": _window(lo, hi)})
         out.append(row)
     return out
+
+
+def _window(lo, hi):
+    return "" if not math.isfinite(lo) else f"{lo:.2g}–{hi:.2g}"
 
 
 # ---------------------------------------------------------------- the document
@@ -490,7 +545,7 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         run = next(f for r, f in done if r.deck == "shear.in" and r.stage in SHEAR_STAGES
                    and _pstar_key(r.params["Pstar"]) == 1 and float(r.params["I"]) == point["I"])
         # no model line: the decay times (fitted from the peak, without the last bin) are in the table
-        figs["lifetimes"] = figure_lifetimes(np.loadtxt(run / "state.ages", comments="#", ndmin=2),
+        figs["lifetimes"] = figure_lifetimes(read_ages(run / "state.ages")[0],
                                              figures / "repro_lifetimes",
                                              title=f"P* = 1, I = {point['I']:g} (last bin: all lifetimes ≥ 1.96)")
 
@@ -621,14 +676,26 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         if ages:
             if "lifetimes" in figs:
                 t += [f"![lifetimes]({_rel(figs['lifetimes'], docs)})", ""]
-            t += ["### Lifetimes (strain units): exponential decay times of broken bridges and ended contacts", "",
-                  "The last bin of the histogram (lifetimes ≥ 1.96 strain units) also holds every lifetime",
-                  "beyond its range, among them the pairs formed before the shear began: its count is `last bin`,",
-                  "and the fits leave it out.", "",
+            t += ["### Lifetimes and ages (strain units): exponential decay times", "",
+                  "Lifetimes of broken bridges and ended contacts (compute granular/wet/lifetimes), fitted",
+                  "with the exposure S − t of a shear of strain S (a pair is seen to end with lifetime t only",
+                  "if it was born before S − t), from the histogram's peak on (`fit`: the bins used). The last",
+                  "bin (lifetimes ≥ 1.96) holds every longer lifetime: its count is `last bin`, and the fits",
+                  "leave it out. `pre-shear` says where the pairs born before the shear are: the runs made",
+                  "before compute granular/wet/ages existed (every run so far but those marked `apart`) count them",
+                  "in the histograms, where they make a second hump at lifetimes of 1–2 at I ≤ 0.0316; their",
+                  "fits stop at the minimum before it. The runs marked `apart` also give the ages of the",
+                  "bridges and contacts that exist (mean histogram of snapshots in the last half, ages below",
+                  "S/2): for a steady population with exponential lifetimes the age distribution decays with",
+                  "the same τ (`lifetimes` in `granular_wet.reproduction`). –: nothing to fit (no bridges",
+                  "without liquid, fewer than 4 non-empty bins in the window, or no ages in the older files).", "",
                   _table(ages, [("Pstar", "P*"), ("I", "I"), (("tau_bridge", "tau_bridge_err"), "τ bridges"),
-                                ("n_bridge", "bridges broken"), ("beyond_bridge", "last bin"),
-                                (("tau_contact", "tau_contact_err"), "τ contacts"),
-                                ("n_contact", "contacts ended"), ("beyond_contact", "last bin")])]
+                                ("fit_bridge", "fit"), ("n_bridge", "bridges broken"), ("beyond_bridge", "last bin"),
+                                (("tau_contact", "tau_contact_err"), "τ contacts"), ("fit_contact", "fit"),
+                                ("n_contact", "contacts ended"), ("beyond_contact", "last bin"),
+                                ("pre_shear", "pre-shear"),
+                                (("tau_bridge_age", "tau_bridge_age_err"), "τ bridge ages"),
+                                (("tau_contact_age", "tau_contact_age_err"), "τ contact ages")])]
     else:
         t += ["No shear run has finished yet.", ""]
     t += ["## Sensitivity (P* = 1, I = 0.0316)", ""]

@@ -35,6 +35,12 @@ ComputeGranularWetLifetimes::ComputeGranularWetLifetimes(LAMMPS *lmp, int narg, 
   size_array_rows = nbins;
   size_array_cols = 3;
   extarray = 0;
+  vector_flag = 1;
+  size_vector = 2;
+  extvector = 0;
+  vector = born_before_all;
+  born_before[0] = born_before[1] = born_before_all[0] = born_before_all[1] = 0.0;
+  defined_at = update->atime + (update->ntimestep - update->atimestep) * update->dt;
   local.assign(2 * nbins, 0.0);
   memory->create(table, nbins, 3, "granular/wet/lifetimes:array");
   array = table;
@@ -52,9 +58,14 @@ void ComputeGranularWetLifetimes::init()
   if (!pair) error->all(FLERR, "Compute granular/wet/lifetimes requires pair style granular/wet");
 }
 
-void ComputeGranularWetLifetimes::pair_ended(bool bridge, double lifetime, double weight)
+void ComputeGranularWetLifetimes::pair_ended(bool bridge, double birth, double end, double weight)
 {
-  const double x = lifetime * scale;
+  // a pair born on the step the compute was defined after is 'before' too: half a step of slack
+  if (birth < defined_at + 0.5 * update->dt) {
+    born_before[bridge ? 0 : 1] += weight;
+    return;
+  }
+  const double x = (end - birth) * scale;
   int bin = static_cast<int>(x / max_lifetime * nbins);
   bin = std::min(std::max(bin, 0), nbins - 1);
   local[2 * bin + (bridge ? 0 : 1)] += weight;
@@ -70,4 +81,10 @@ void ComputeGranularWetLifetimes::compute_array()
     table[b][1] = global[2 * b];
     table[b][2] = global[2 * b + 1];
   }
+}
+
+void ComputeGranularWetLifetimes::compute_vector()
+{
+  invoked_vector = update->ntimestep;
+  MPI_Allreduce(born_before, born_before_all, 2, MPI_DOUBLE, MPI_SUM, world);
 }

@@ -2,10 +2,14 @@
    GRANULAR-WET package: compute granular/wet/lifetimes.
 
    Histogram of the lifetimes of the bridges that broke and of the contacts that ended since
-   the compute was defined. Global array of NBINS rows:
+   the compute was defined, among the pairs born after it was defined. Global array of NBINS
+   rows:
      1 bin centre (time, or strain with 'strain RATE': lifetime x RATE)
      2 bridges broken in the bin   3 contacts ended in the bin
    Bins are uniform on [0, MAX); longer lifetimes are counted in the last bin.
+   Global vector of 2: bridges broken and contacts ended that were born before the compute was
+   defined (their lifetimes span the earlier runs, e.g. a preparation before a shear, so they
+   are counted apart).
      compute ID all granular/wet/lifetimes NBINS MAX [strain RATE]
 ------------------------------------------------------------------------- */
 
@@ -31,11 +35,15 @@ class ComputeGranularWetLifetimes : public Compute, public PairGranularWet::Life
   ~ComputeGranularWetLifetimes() override;
   void init() override;
   void compute_array() override;
-  void pair_ended(bool bridge, double lifetime, double weight) override;
+  void compute_vector() override;
+  void pair_ended(bool bridge, double birth, double end, double weight) override;
 
  private:
   int nbins;
   double max_lifetime, scale;
+  double defined_at;            // time at which the compute was defined
+  double born_before[2];        // bridges, contacts born before defined_at (this rank)
+  double born_before_all[2];
   PairGranularWet *pair;
   std::vector<double> local;    // nbins x 2 (bridges, contacts)
   double **table;

@@ -850,9 +850,9 @@ void PairGranularWet::report_endings(const PairState &before, const PairState &a
 {
   for (LifetimeSink *sink : lifetime_sinks) {
     if (before.bridge != 0.0 && after.bridge == 0.0)
-      sink->pair_ended(true, time - before.bridge_birth, weight);
+      sink->pair_ended(true, before.bridge_birth, time, weight);
     if (before.contact != 0.0 && after.contact == 0.0)
-      sink->pair_ended(false, time - before.contact_birth, weight);
+      sink->pair_ended(false, before.contact_birth, time, weight);
   }
 }
 

@@ -65,7 +65,8 @@ class PairGranularWet : public Pair {
   // where a pair changes state; nothing is done when there are none): the computes
   // granular/wet/lifetimes, found at every init.
   struct LifetimeSink {
-    virtual void pair_ended(bool bridge, double lifetime, double weight) = 0;
+    // birth and end in time units; weight 1/2 for a pair that two ranks both report
+    virtual void pair_ended(bool bridge, double birth, double end, double weight) = 0;
 
    protected:
     ~LifetimeSink() = default;    // not owned through this interface

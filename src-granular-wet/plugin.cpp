@@ -7,6 +7,7 @@
    Not compiled for in-tree builds, where the PairStyle/FixStyle macros register the styles.
 ------------------------------------------------------------------------- */
 
+#include "compute_granular_wet_ages.h"
 #include "compute_granular_wet_clusters.h"
 #include "compute_granular_wet_coordination.h"
 #include "compute_granular_wet_energy.h"
@@ -104,6 +105,8 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
        &create_compute<ComputeGranularWetClusters>},
       {"granular/wet/lifetimes", "GRANULAR-WET: lifetimes of broken bridges and contacts",
        &create_compute<ComputeGranularWetLifetimes>},
+      {"granular/wet/ages", "GRANULAR-WET: ages of the existing bridges and contacts",
+       &create_compute<ComputeGranularWetAges>},
       {"granular/wet/pairs", "GRANULAR-WET: per-pair local output",
        &create_compute<ComputeGranularWetPairs>},
       {"granular/wet/energy", "GRANULAR-WET: stored and dissipated energies by channel",

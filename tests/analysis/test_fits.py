@@ -231,6 +231,30 @@ def test_decay_histogram_centres_and_log_bins():
     check_coverage(fit_l, {"tau": 3.0})
 
 
+def test_decay_histogram_of_lifetimes_seen_in_a_window():
+    # pairs born at a steady rate during a shear of strain S, lifetimes exponential (tau 1.5):
+    # only those that end before S are seen, so a lifetime t is seen with a chance ~ (S - t)
+    S, tau = 4.0, 1.5
+    edges = np.linspace(0, 2.0, 51)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+
+    def seen(rng):
+        birth = rng.uniform(0, S, 40000)
+        life = rng.exponential(tau, birth.size)
+        c, _ = np.histogram(life[birth + life < S], bins=edges)
+        return c
+
+    def fit(rng):
+        return F.fit_exponential_decay(centres, seen(rng), exposure=S - centres)
+
+    check_coverage(fit, {"tau": tau})
+    # without the exposure the fit mistakes the window for a faster decay
+    naive = F.fit_exponential_decay(centres, seen(np.random.default_rng(3)))
+    assert naive["tau"] < 0.8 * tau and abs(naive["tau"] - tau) > 5 * naive["tau_err"]
+    with pytest.raises(ValueError, match="exposure"):
+        F.fit_exponential_decay(centres, seen(np.random.default_rng(3)), exposure=S - centres[:-1])
+
+
 def test_decay_samples_ml():
     check_coverage(lambda rng: F.fit_exponential_decay(rng.exponential(3.0, 300)), {"tau": 3.0})
     r = F.fit_exponential_decay(np.array([1.0, 2.0, 3.0, 6.0]), tmin=1.0)

@@ -100,13 +100,29 @@ def archive(tmp_path):
         else:
             mu = MU0[r.params["Pstar"]] + C * r.params["I"] ** ALPHA
             _series(r.archive, mu, rng)
-            # lifetimes: exponential with tau = 0.1 strain below the 2-strain range, plus an
-            # overflow bin (lifetimes beyond the range) that the fit must leave out
+            # lifetimes: exponential with tau = 0.1 strain below the 2-strain range, seen with the
+            # exposure S - t of a shear of strain S, plus an overflow bin (lifetimes beyond the
+            # range) that the fit must leave out
+            S = float(r.params.get("strain", 2.0))
             centres = (np.arange(50) + 0.5) * 0.04
-            counts = np.round(1e5 * np.exp(-centres / 0.1) * (1 - np.exp(-0.04 / 0.1)))
+            counts = np.round(1e5 * np.exp(-centres / 0.1) * (1 - np.exp(-0.04 / 0.1)) * (S - centres))
             counts[-1] = 5000
-            (r.archive / "state.ages").write_text("# lifetime bridges contacts\n" + "\n".join(
-                f"{c} {n} {n}" for c, n in zip(centres, counts)) + "\n")
+            if r.params["I"] > 0.05:
+                # the older decks: the pairs born before the shear in the histograms, a hump at
+                # lifetimes 1.3-1.8 that the fit must stop before
+                hump = counts + np.where((centres > 1.3) & (centres < 1.8), 300.0, 0.0)
+                (r.archive / "state.ages").write_text("# lifetime bridges contacts\n" + "\n".join(
+                    f"{c} {n} {n}" for c, n in zip(centres, hump)) + "\n")
+            else:
+                # compute granular/wet/ages: those pairs apart, and the ages of the existing ones
+                # (bridges tau 0.3, contacts 0.1; mean counts per snapshot, not integers)
+                bridge_age = 50.0 * np.exp(-centres / 0.3)
+                contact_age = 80.0 * np.exp(-centres / 0.1)
+                (r.archive / "state.ages").write_text(
+                    "# lifetime_or_age_bin_centre(strain) bridges_broken contacts_ended bridges_existing contacts_existing\n"
+                    "# born before the shear (not in the histograms): bridges_broken 7 contacts_ended 9 "
+                    "bridges_existing 3.5 contacts_existing 0\n" + "\n".join(
+                        f"{c} {n} {n} {b} {k}" for c, n, b, k in zip(centres, counts, bridge_age, contact_age)) + "\n")
             (r.archive / "stdout.txt").write_text("SHEARED I 0.1 gdot 0.1 ly 10\n")
     return spec, tmp_path
 
@@ -132,7 +148,13 @@ def test_known_laws_come_back_out(archive):
     assert "- I = 0.01:" not in doc and "- I = 0.0316:" not in doc
     ages = np.genfromtxt(res["tables"]["lifetimes"], delimiter=",", names=True, dtype=None, encoding=None)
     assert np.allclose(ages["tau_contact"].astype(float), 0.1, rtol=0.02)
+    assert np.allclose(ages["tau_bridge"].astype(float), 0.1, rtol=0.02)
     assert np.all(ages["beyond_contact"] == 5000)
+    new = ages["pre_shear"] == "apart"
+    assert 0 < new.sum() < new.size
+    assert np.allclose(ages["tau_bridge_age"][new].astype(float), 0.3, rtol=0.02)
+    assert np.allclose(ages["tau_contact_age"][new].astype(float), 0.1, rtol=0.02)
+    assert np.all(ages["born_before_contact"][new].astype(float) == 9)
     levels = np.genfromtxt(res["tables"]["compression_levels"], delimiter=",", names=True, dtype=None,
                            encoding=None)
     drying = levels["stage"] == "drying_1e0"

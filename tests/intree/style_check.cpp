@@ -3,6 +3,7 @@
 // once with <KIND>_CLASS defined inside the registration functions of force.cpp/modify.cpp,
 // where the PairStyle/FixStyle/ComputeStyle macros expand to map insertions. Built by CMake
 // (target intree_style_check) with the plugin's flags but without plugin.cpp.
+#include "compute_granular_wet_ages.h"
 #include "compute_granular_wet_clusters.h"
 #include "compute_granular_wet_coordination.h"
 #include "compute_granular_wet_energy.h"
@@ -53,6 +54,7 @@ std::map<std::string, ComputeCreator> in_tree_compute_styles()
   std::map<std::string, ComputeCreator> m;
 #define COMPUTE_CLASS
 #define ComputeStyle(key, Class) m[#key] = &compute_creator<Class>;
+#include "compute_granular_wet_ages.h"
 #include "compute_granular_wet_clusters.h"
 #include "compute_granular_wet_coordination.h"
 #include "compute_granular_wet_energy.h"

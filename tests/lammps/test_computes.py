@@ -124,6 +124,68 @@ def test_lifetimes_of_a_contact_and_a_bridge():
     assert abs(bridge_life - 51 * dt) <= width / 2
 
 
+def test_lifetimes_of_pairs_born_before_the_compute_are_counted_apart():
+    # a contact and bridge made in an earlier run (a preparation) end after the compute is
+    # defined: their lifetimes span the earlier run, so they go to the vector, not the histogram
+    lmp = two_grains(WET, 1.0 - 1e-3)
+    lmp.command("run 10")
+    lmp.command("compute life all granular/wet/lifetimes 10 0.01")
+    lmp.command("thermo_style custom step c_life[1]")
+    lmp.command("set atom 2 x 1.05")
+    lmp.command("run 5")                      # the old contact ends, the bridge holds
+    lmp.command("set atom 2 x 1.2")
+    lmp.command("run 1")                      # the old bridge breaks
+    lmp.command("set atom 2 x 1.0 vx 0")
+    lmp.command("run 20")                     # a new contact and bridge, born after the compute
+    lmp.command("set atom 2 x 1.05")
+    lmp.command("run 1")                      # ... and the new contact ends after 20 steps
+    h, before = _array(lmp, "life"), _vector(lmp, "life")
+    lmp.close()
+    assert before.tolist() == [1.0, 1.0]
+    assert h[:, 1].sum() == 0 and h[:, 2].sum() == 1
+    width = h[1, 0] - h[0, 0]
+    assert abs(h[np.argmax(h[:, 2]), 0] - 20 * 1e-4) <= width / 2
+
+
+def test_ages_of_the_existing_contact_and_bridge():
+    dt = 1e-4
+    lmp = two_grains(WET, 1.0 - 1e-3)
+    lmp.command("run 5")                      # born in an earlier run: counted apart
+    lmp.command("compute old all granular/wet/ages 10 0.01")
+    lmp.command("set atom 2 x 1.2")
+    lmp.command("run 1")                      # separated: no pair left
+    lmp.command("compute ages all granular/wet/ages 10 0.01 strain 2.0")
+    lmp.command("thermo_style custom step c_old[1] c_ages[1]")
+    lmp.command("set atom 2 x 1.0 vx 0")
+    lmp.command("run 1")                      # contact and bridge born at this step
+    lmp.command("run 25")
+    lmp.command("set atom 2 x 1.05")
+    lmp.command("run 10")                     # contact over at step 27, bridge 36 steps old
+    old, old_before = _array(lmp, "old"), _vector(lmp, "old")
+    ages, ages_before = _array(lmp, "ages"), _vector(lmp, "ages")
+    lmp.close()
+    # 'old' was defined before the first pair broke: the second pair is new to both computes
+    assert old_before.tolist() == [0.0, 0.0] and ages_before.tolist() == [0.0, 0.0]
+    assert old[:, 1].sum() == 1 and old[:, 2].sum() == 0
+    assert ages[:, 1].sum() == 1 and ages[:, 2].sum() == 0
+    width = old[1, 0] - old[0, 0]
+    assert abs(old[np.argmax(old[:, 1]), 0] - 35 * dt) <= width / 2
+    # in strain units: age x 2.0
+    width = ages[1, 0] - ages[0, 0]
+    assert abs(ages[np.argmax(ages[:, 1]), 0] - 2.0 * 35 * dt) <= width / 2
+
+
+def test_ages_of_pairs_born_before_the_compute_are_counted_apart():
+    lmp = two_grains(WET, 1.0 - 1e-3)
+    lmp.command("run 5")
+    lmp.command("compute ages all granular/wet/ages 10 0.01")
+    lmp.command("thermo_style custom step c_ages[1] c_ages[2]")
+    lmp.command("run 3")
+    h, before = _array(lmp, "ages"), _vector(lmp, "ages")
+    lmp.close()
+    assert before.tolist() == [1.0, 1.0] and h[:, 1:].sum() == 0
+
+
 def test_pairs_local_output(tmp_path):
     lmp = two_grains(WET, 1.0 - 1e-3)
     lmp.command("compute pp all granular/wet/pairs")

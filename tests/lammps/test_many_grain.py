@@ -30,6 +30,13 @@ def _run(prep, name, nprocs=1, **var):
     return {c: data[:, k] for k, c in enumerate(cols)}, glob
 
 
+def _ages_count_every_pair_once(g):
+    # compute granular/wet/ages: histogram sum + pairs born before the run = the bridges and
+    # contacts that compute pair/local counts (columns of dense_wet.in's .global file)
+    bridges, contacts = g[6], g[7]
+    assert g[11] + g[13] == bridges and g[14] + g[16] == contacts
+
+
 def _forces(a):
     return np.column_stack([a[c] for c in ("fx", "fy", "fz", "tqx", "tqy", "tqz")])
 
@@ -42,6 +49,9 @@ def test_step0_forces_identical_across_ranks_and_newton(prep, nprocs, newton):
     assert np.abs(_forces(got) - _forces(ref)).max() <= 1e-12 * scale
     assert g[6:8].tolist() == gref[6:8].tolist()  # bridge and contact counts
     assert gref[6] > 2 * gref[7] > 0, "the packing should hold many distant bridges"
+    # ages and lifetimes histograms (of the stored states, which the setup of run 0 leaves as
+    # they were: compared with pair/local in the sheared test)
+    assert g[11:].tolist() == gref[11:].tolist()
     assert np.allclose(g[:6], gref[:6], rtol=0, atol=1e-12 * np.abs(gref[:6]).max())
 
 
@@ -52,6 +62,10 @@ def test_sheared_trajectories_agree_across_ranks(prep, nprocs, newton):
     pos = lambda a: np.column_stack([a["x"], a["y"], a["z"]])
     assert np.abs(pos(got) - pos(ref)).max() < 1e-8
     assert g[6:8].tolist() == gref[6:8].tolist()
+    assert g[11:].tolist() == gref[11:].tolist()  # ages and lifetimes histograms
+    _ages_count_every_pair_once(g)
+    assert gref[11] > 0 and gref[14] > 0, "pairs should form during the shear"
+    assert gref[17] + gref[20] > 0 and gref[19] + gref[22] > 0, "pairs should end during the shear"
 
 
 def test_momentum_conserved(prep):

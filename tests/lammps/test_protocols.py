@@ -134,6 +134,27 @@ def test_shear_holds_normal_stress_with_linear_profile(sheared):
     assert 1 - resid.var() / vx.var() > 0.9, "mean velocity profile should be linear"
 
 
+def test_shear_ages_file_counts_the_existing_pairs(sheared):
+    d, _ = sheared
+    text = (d / "sh.ages").read_text()
+    before = dict(zip(*[iter(re.search(r"# born before the shear \(not in the histograms\): (.*)",
+                                       text).group(1).split())] * 2))
+    h = np.loadtxt(d / "sh.ages", comments="#")
+    s = read_series(d / "sh.series")
+    late = s["strain"] > 1.0                  # the snapshots of the existing pairs: last half
+    n = N
+    contacts = h[:, 4].sum() + float(before["contacts_existing"])
+    bridges = h[:, 3].sum() + float(before["bridges_existing"])
+    # every contact of the wet packing holds a bridge; the series averages every step, the
+    # histogram every 'every' steps: the same means within a percent or two
+    assert contacts == pytest.approx(s["z_c"][late].mean() * n / 2, rel=0.03)
+    assert bridges == pytest.approx((s["z_c"][late] + s["z_d"][late]).mean() * n / 2, rel=0.03)
+    assert h[:, 3].sum() > 0 and h[:, 4].sum() > 0, "pairs should form during the shear"
+    # pairs born during the shear are younger than its strain (2.0 = the histogram's range)
+    assert h[-1, 3] + h[-1, 4] < 0.01 * (h[:, 3].sum() + h[:, 4].sum())
+    assert float(before["contacts_ended"]) > 0
+
+
 def test_campaign_summary_of_a_shear_run(sheared, tmp_path):
     import json
     import shutil

@@ -1,0 +1,127 @@
+/* ----------------------------------------------------------------------
+   GRANULAR-WET package: compute granular/wet/ages (see the header).
+------------------------------------------------------------------------- */
+
+#include "compute_granular_wet_ages.h"
+
+#include "atom.h"
+#include "error.h"
+#include "fix_granular_wet_state.h"
+#include "force.h"
+#include "memory.h"
+#include "neigh_list.h"
+#include "pair_granular_wet.h"
+#include "update.h"
+
+#include <algorithm>
+#include <cstring>
+
+using namespace LAMMPS_NS;
+using namespace granular_wet;
+
+ComputeGranularWetAges::ComputeGranularWetAges(LAMMPS *lmp, int narg, char **arg) :
+    Compute(lmp, narg, arg), scale(1.0), pair(nullptr), counted_at(-1), table(nullptr)
+{
+  if (narg != 5 && narg != 7)
+    error->all(FLERR, "Compute granular/wet/ages: expected 'compute ID all granular/wet/ages "
+                      "NBINS MAX [strain RATE]'");
+  if (igroup != 0) error->all(FLERR, "Compute granular/wet/ages must use group all");
+  nbins = utils::inumeric(FLERR, arg[3], false, lmp);
+  max_age = utils::numeric(FLERR, arg[4], false, lmp);
+  if (nbins < 1) error->all(FLERR, "Compute granular/wet/ages: NBINS must be >= 1, got {}", nbins);
+  if (!(max_age > 0.0)) error->all(FLERR, "Compute granular/wet/ages: MAX must be > 0, got {}", arg[4]);
+  if (narg == 7) {
+    if (strcmp(arg[5], "strain") != 0)
+      error->all(FLERR, "Compute granular/wet/ages: unknown keyword '{}' (known: strain)", arg[5]);
+    scale = utils::numeric(FLERR, arg[6], false, lmp);
+    if (!(scale > 0.0)) error->all(FLERR, "Compute granular/wet/ages: strain RATE must be > 0, got {}", arg[6]);
+  }
+  array_flag = 1;
+  size_array_rows = nbins;
+  size_array_cols = 3;
+  extarray = 0;
+  vector_flag = 1;
+  size_vector = 2;
+  extvector = 0;
+  vector = born_before;
+  born_before[0] = born_before[1] = 0.0;
+  local.assign(2 * nbins + 2, 0.0);
+  global.assign(2 * nbins + 2, 0.0);
+  memory->create(table, nbins, 3, "granular/wet/ages:array");
+  array = table;
+  defined_at = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+}
+
+ComputeGranularWetAges::~ComputeGranularWetAges()
+{
+  memory->destroy(table);
+}
+
+void ComputeGranularWetAges::init()
+{
+  pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
+  if (!pair) error->all(FLERR, "Compute granular/wet/ages requires pair style granular/wet");
+}
+
+// One pass over the stored pair states fills both the array and the vector; a second request on
+// the same step reuses it.
+void ComputeGranularWetAges::count()
+{
+  if (counted_at == update->ntimestep) return;
+  counted_at = update->ntimestep;
+  FixGranularWetState *store = pair->state_store();
+  if (!store)
+    error->all(FLERR, "Compute granular/wet/ages: the pair style keeps no pair state (dry and "
+                      "frictionless), so there are no ages to count");
+  if (!store->slots_valid())
+    error->all(FLERR, "Compute granular/wet/ages can only be invoked during a run");
+  NeighList *list = pair->neighbor_list();
+  const tagint *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const double time = pair->current_time();
+  const double before = defined_at + 0.5 * update->dt;
+  std::fill(local.begin(), local.end(), 0.0);
+
+  auto tally = [&](double birth, int column) {
+    if (birth < before) {
+      local[2 * nbins + column] += 1.0;
+      return;
+    }
+    int bin = static_cast<int>((time - birth) * scale / max_age * nbins);
+    bin = std::min(std::max(bin, 0), nbins - 1);
+    local[2 * bin + column] += 1.0;
+  };
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    const PairState *slot = store->slots_of(i);
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      const int j = jlist[jj] & NEIGHMASK;
+      if (!newton_pair && j >= nlocal && tag[i] > tag[j]) continue;    // the other rank has it
+      const PairState &s = slot[jj];
+      if (s.bridge != 0.0) tally(s.bridge_birth, 0);
+      if (s.contact != 0.0) tally(s.contact_birth, 1);
+    }
+  }
+  MPI_Allreduce(local.data(), global.data(), 2 * nbins + 2, MPI_DOUBLE, MPI_SUM, world);
+  for (int b = 0; b < nbins; b++) {
+    table[b][0] = (b + 0.5) * max_age / nbins;
+    table[b][1] = global[2 * b];
+    table[b][2] = global[2 * b + 1];
+  }
+  born_before[0] = global[2 * nbins];
+  born_before[1] = global[2 * nbins + 1];
+}
+
+void ComputeGranularWetAges::compute_array()
+{
+  invoked_array = update->ntimestep;
+  count();
+}
+
+void ComputeGranularWetAges::compute_vector()
+{
+  invoked_vector = update->ntimestep;
+  count();
+}
