@@ -216,6 +216,7 @@ def figure_compression(levels, path):
     plt = _plt()
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     capped_label = "level at the step cap (not in equilibrium)"
+    reached_label = "the same level at the contact stress it reached"
     for (curve, seed), rows in _curves(levels):
         lp = np.log10([r["Pstar"] for r in rows])
         e = np.array([r["e"] for r in rows])
@@ -231,6 +232,15 @@ def figure_compression(levels, path):
         if capped.any():
             ax.plot(lp[capped], e[capped], "kx", ms=6, label=capped_label)
             capped_label = None
+            # where a capped level really was: its contact stress, short of the target
+            reached = np.array([r.get("stress", float("nan")) for r in rows])[capped]
+            ok = np.isfinite(reached) & (reached > 0)
+            if ok.any():
+                lr = lp[capped][ok] + np.log10(reached[ok])
+                ax.plot(lr, e[capped][ok], "k+", ms=5, label=reached_label)
+                for a, b, y in zip(lp[capped][ok], lr, e[capped][ok]):
+                    ax.plot([a, b], [y, y], "-", color="0.5", lw=0.6)
+                reached_label = None
     for ax, title in zip(axes, ["primary cycles (wet, each seed) and the dry curve",
                                 "unload/reload sub-cycles and drying (seed 1)"]):
         ax.set_xlabel(r"$\log_{10} P^*$")
@@ -625,7 +635,9 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         n_capped = sum(r["status"] != "ok" for r in levels)
         t += [f"{n_capped} of {len(levels)} levels ended at the step cap without meeting the equilibrium and",
               "stress tolerances (marked × in the figure; status CAP_HIT in the table): their Φ is not a",
-              "quasi-static value at that P*.", "",
+              "quasi-static value at that P*. The figure also places each of them, with +, at the contact",
+              "stress it reached (σ/P × P*, joined to its target by a thin line): a packing that yields",
+              "while the servo compresses it slowly holds less than the target, and this is where it was.", "",
               "The levels are in `results/reproduction/compression_levels.csv` (Φ, e, z_c, z_d, bridged",
               "fraction, stress decomposition, steps, status per level).", ""]
         for (curve, seed), rows in _curves(levels):

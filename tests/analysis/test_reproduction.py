@@ -225,3 +225,18 @@ def test_lambda_also_on_the_steepest_levels():
     assert 0.1 * 0.99 <= steep["pmin"] and steep["pmax"] <= 1.01 and steep["n_levels"] == 4
     assert steep["capped_levels"] == sum(1 for r in levels if 0.099 <= r["Pstar"] <= steep["pmax"] * 1.001
                                          and r["Pstar"] >= steep["pmin"] * 0.999 and r["status"] != "ok")
+
+
+def test_compression_figure_marks_the_stress_a_capped_level_reached(tmp_path, monkeypatch):
+    from granular_wet import figures
+
+    levels = [{"curve": "primary", "seed": 1, "phase": "load", "liquid": "wet", "Pstar": 10**lp,
+               "e": 2.0 - 0.1 * lp, "status": "CAP_HIT" if lp < 0 else "ok", "stress": 0.5 if lp < 0 else 1.0,
+               "order": k} for k, lp in enumerate((-2.0, -1.0, 0.0, 1.0))]
+    saved = {}
+    monkeypatch.setattr(figures, "_save", lambda fig, path: saved.setdefault("fig", fig) and path)
+    reproduction.figure_compression(levels, tmp_path / "c")
+    line = next(l for l in saved["fig"].axes[0].lines
+                if l.get_label() == "the same level at the contact stress it reached")
+    assert np.allclose(line.get_xdata(), np.array([-2.0, -1.0]) + np.log10(0.5))
+    assert np.allclose(line.get_ydata(), [2.2, 2.1])
