@@ -14,28 +14,16 @@
 #include "update.h"
 
 #include <algorithm>
-#include <cstring>
 
 using namespace LAMMPS_NS;
 using namespace granular_wet;
 
 ComputeGranularWetAges::ComputeGranularWetAges(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), scale(1.0), pair(nullptr), counted_at(-1), table(nullptr)
+    Compute(lmp, narg, arg), pair(nullptr), counted_at(-1), table(nullptr)
 {
-  if (narg != 5 && narg != 7)
-    error->all(FLERR, "Compute granular/wet/ages: expected 'compute ID all granular/wet/ages "
-                      "NBINS MAX [strain RATE]'");
+  bins = granular_wet_ages::parse_age_bins(lmp, narg, arg);
   if (igroup != 0) error->all(FLERR, "Compute granular/wet/ages must use group all");
-  nbins = utils::inumeric(FLERR, arg[3], false, lmp);
-  max_age = utils::numeric(FLERR, arg[4], false, lmp);
-  if (nbins < 1) error->all(FLERR, "Compute granular/wet/ages: NBINS must be >= 1, got {}", nbins);
-  if (!(max_age > 0.0)) error->all(FLERR, "Compute granular/wet/ages: MAX must be > 0, got {}", arg[4]);
-  if (narg == 7) {
-    if (strcmp(arg[5], "strain") != 0)
-      error->all(FLERR, "Compute granular/wet/ages: unknown keyword '{}' (known: strain)", arg[5]);
-    scale = utils::numeric(FLERR, arg[6], false, lmp);
-    if (!(scale > 0.0)) error->all(FLERR, "Compute granular/wet/ages: strain RATE must be > 0, got {}", arg[6]);
-  }
+  nbins = bins.nbins;
   array_flag = 1;
   size_array_rows = nbins;
   size_array_cols = 3;
@@ -49,7 +37,7 @@ ComputeGranularWetAges::ComputeGranularWetAges(LAMMPS *lmp, int narg, char **arg
   global.assign(2 * nbins + 2, 0.0);
   memory->create(table, nbins, 3, "granular/wet/ages:array");
   array = table;
-  defined_at = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  defined_at = granular_wet_ages::current_time(update);
 }
 
 ComputeGranularWetAges::~ComputeGranularWetAges()
@@ -80,17 +68,13 @@ void ComputeGranularWetAges::count()
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
   const double time = pair->current_time();
-  const double before = defined_at + 0.5 * update->dt;
   std::fill(local.begin(), local.end(), 0.0);
 
   auto tally = [&](double birth, int column) {
-    if (birth < before) {
+    if (granular_wet_ages::born_before(birth, defined_at, update->dt))
       local[2 * nbins + column] += 1.0;
-      return;
-    }
-    int bin = static_cast<int>((time - birth) * scale / max_age * nbins);
-    bin = std::min(std::max(bin, 0), nbins - 1);
-    local[2 * bin + column] += 1.0;
+    else
+      local[2 * bins.bin(time - birth) + column] += 1.0;
   };
   for (int ii = 0; ii < list->inum; ii++) {
     const int i = list->ilist[ii];
@@ -106,7 +90,7 @@ void ComputeGranularWetAges::count()
   }
   MPI_Allreduce(local.data(), global.data(), 2 * nbins + 2, MPI_DOUBLE, MPI_SUM, world);
   for (int b = 0; b < nbins; b++) {
-    table[b][0] = (b + 0.5) * max_age / nbins;
+    table[b][0] = bins.centre(b);
     table[b][1] = global[2 * b];
     table[b][2] = global[2 * b + 1];
   }

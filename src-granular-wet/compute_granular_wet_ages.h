@@ -25,6 +25,7 @@ ComputeStyle(granular/wet/ages,ComputeGranularWetAges);
 #ifndef LMP_COMPUTE_GRANULAR_WET_AGES_H
 #define LMP_COMPUTE_GRANULAR_WET_AGES_H
 
+#include "age_bins.h"
 #include "compute.h"
 
 #include <vector>
@@ -40,8 +41,8 @@ class ComputeGranularWetAges : public Compute {
   void compute_vector() override;
 
  private:
+  granular_wet_ages::AgeBins bins;
   int nbins;
-  double max_age, scale;
   double defined_at;    // time at which the compute was defined
   class PairGranularWet *pair;
   std::vector<double> local;    // nbins x 2 (bridges, contacts), then the 2 born before

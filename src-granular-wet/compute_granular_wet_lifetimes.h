@@ -22,6 +22,7 @@ ComputeStyle(granular/wet/lifetimes,ComputeGranularWetLifetimes);
 #ifndef LMP_COMPUTE_GRANULAR_WET_LIFETIMES_H
 #define LMP_COMPUTE_GRANULAR_WET_LIFETIMES_H
 
+#include "age_bins.h"
 #include "compute.h"
 #include "pair_granular_wet.h"
 
@@ -39,8 +40,8 @@ class ComputeGranularWetLifetimes : public Compute, public PairGranularWet::Life
   void pair_ended(bool bridge, double birth, double end, double weight) override;
 
  private:
+  granular_wet_ages::AgeBins bins;
   int nbins;
-  double max_lifetime, scale;
   double defined_at;            // time at which the compute was defined
   double born_before[2];        // bridges, contacts born before defined_at (this rank)
   double born_before_all[2];

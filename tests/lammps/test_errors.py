@@ -359,3 +359,35 @@ def test_grains_growing_during_a_run_is_an_error():
         lmp.command("run 20")
     assert "grains must not grow during a run" in str(e.value)
     lmp.close()
+
+
+@pytest.mark.parametrize("style", ["granular/wet/lifetimes", "granular/wet/ages"])
+@pytest.mark.parametrize("args,message", [
+    ("10", "expected 'compute ID all {style} NBINS MAX [strain RATE]'"),
+    ("0 1.0", "NBINS must be >= 1, got 0"),
+    ("10 -1", "MAX must be > 0, got -1"),
+    ("10 1.0 rate 2", "unknown keyword 'rate' (known: strain)"),
+    ("10 1.0 strain 0", "strain RATE must be > 0, got 0"),
+])
+def test_age_histogram_arguments_are_checked(style, args, message):
+    lmp = new_lammps()
+    _box(lmp)
+    lmp.command("pair_style granular/wet")
+    lmp.command(f"pair_coeff * * {GOOD}")
+    with pytest.raises(Exception) as e:
+        lmp.command(f"compute h all {style} {args}")
+    assert message.format(style=style) in str(e.value)
+    lmp.close()
+
+
+def test_ages_of_a_stateless_pair_style_is_an_error():
+    lmp = new_lammps()
+    _box(lmp)
+    lmp.command("pair_style granular/wet")
+    lmp.command("pair_coeff * * young 1e4 poisson 0.3 friction 0")    # dry, frictionless: no pair state
+    lmp.command("compute h all granular/wet/ages 10 1.0")
+    lmp.command("thermo_style custom step c_h[1]")
+    with pytest.raises(Exception) as e:
+        lmp.command("run 1")
+    assert "keeps no pair state" in str(e.value)
+    lmp.close()
