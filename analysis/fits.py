@@ -737,7 +737,8 @@ def fit_exponential_decay(ages, counts=None, *, tmin=None, tmax=None, censored=N
     * ``ages`` = bin centres (length len(counts)): ``mu_k = A e^{-(t_k-t0)/tau}`` (exact for
       equal-width bins; A = counts per bin at t0),
 
-    with t0 the first bin kept, each times ``exposure[k]`` if given (default 1): the relative
+    with t0 the first bin kept, each times ``exposure[k]`` if given (default 1; A is then per
+    unit of exposure): the relative
     chance that an object of that age is seen at all.  Lifetimes observed over a window of
     length S, of objects born at a steady rate inside it, have exposure ``S - t`` (an object
     can only end inside the window if it was born at least t before its end).  Bins whose lower
@@ -774,6 +775,8 @@ def fit_exponential_decay(ages, counts=None, *, tmin=None, tmax=None, censored=N
         ``n_censored``, ``tmin``, ``tmax``, ``log_likelihood``.
     """
     if counts is None:
+        if exposure is not None:
+            raise ValueError("exposure applies to a histogram (counts), not to raw samples")
         return _decay_samples(ages, tmin, tmax, censored)
     if tmax is not None or censored is not None:
         raise ValueError("tmax / censored apply to raw samples, not to a histogram")

@@ -196,10 +196,13 @@ def lambda_fits(levels, pmin=LAMBDA_RANGE[0], pmax=LAMBDA_RANGE[1]):
                 if kind not in best or f["lambda"] > best[kind][0]["lambda"]:
                     best[kind] = (f, win)
         for kind, (f, win) in best.items():
+            # e at P* = 1 only where the window covers it: an extrapolated line means nothing
+            covers = win[0]["Pstar"] <= 1.0 + 1e-9 and win[-1]["Pstar"] >= 1.0 - 1e-9
             out.append({"curve": f"{curve} ({kind}; {STEEPEST_WINDOW} levels)", "seed": seed,
                         "liquid": win[0]["liquid"], "pmin": win[0]["Pstar"], "pmax": win[-1]["Pstar"],
-                        "n_levels": f["n"], "lambda": f["lambda"], "lambda_err": f["lambda_err"], "e1": f["e1"],
-                        "e1_err": f["e1_err"], "capped_levels": int(sum(r["status"] != "ok" for r in win))})
+                        "n_levels": f["n"], "lambda": f["lambda"], "lambda_err": f["lambda_err"],
+                        "e1": f["e1"] if covers else float("nan"), "e1_err": f["e1_err"] if covers else float("nan"),
+                        "capped_levels": int(sum(r["status"] != "ok" for r in win))})
     wet = [f for f in out if f["curve"] == "primary"]
     if len(wet) > 1:    # the scatter between samples
         lam = np.array([f["lambda"] for f in wet])
@@ -369,19 +372,32 @@ def read_ages(path):
     return np.loadtxt(path, comments="#", ndmin=2), before
 
 
-def _decay_fit(centres, counts, exposure=None, stop_at_minimum=False):
-    """Poisson fit of exp(-t/tau) to a histogram without its overflow bin, from the peak (and at
-    least the second bin) on; with stop_at_minimum, only up to the minimum of the 3-bin running
-    mean after the peak (the older files, where the pairs born before the shear make a second
-    hump at long lifetimes).  Returns (tau, tau_err, fitted from, fitted to), NaN if too few."""
+def _peak(counts):
+    """The bin a decay fit starts from: the histogram's peak, and at least the second bin."""
+    return max(int(np.argmax(counts)), 1)
+
+
+def _hump_start(counts, start):
+    """For the older files, whose histograms also hold the pairs born before the shear: the
+    first significant rise of the 3-bin running mean after `start` (above its lowest value so
+    far by a tenth of it plus 4 Poisson standard deviations). Returns the bin after that lowest
+    point, where the fit must end; counts.size if there is no such rise."""
+    smooth = np.convolve(counts, np.ones(3) / 3, mode="same")
+    low, at = np.inf, counts.size - 1
+    for j in range(start + 1, counts.size - 1):
+        if smooth[j] < low:
+            low, at = smooth[j], j
+        elif smooth[j] > 1.1 * low + 4 * np.sqrt(max(low, 1.0) / 3):
+            return at + 1
+    return counts.size
+
+
+def _decay_fit(centres, counts, start, stop, exposure=None):
+    """Poisson fit of exp(-t/tau) to the bins [start, stop) of a histogram (without its overflow
+    bin). Returns (tau, tau_err, fitted from, fitted to), NaN if fewer than 4 non-empty bins."""
     nan = (float("nan"),) * 4
-    start = max(int(np.argmax(counts)), 1)
-    stop = counts.size
-    if stop_at_minimum and stop - start > 3:
-        smooth = np.convolve(counts[start:], np.ones(3) / 3, mode="same")
-        stop = start + int(np.argmin(smooth[1:-1])) + 2
     c = counts[start:stop]
-    if c.sum() < 20 or (c > 0).sum() < 4:
+    if stop - start < 4 or (c > 0).sum() < 4:
         return nan
     from .fits import fit_exponential_decay
     try:
@@ -389,7 +405,11 @@ def _decay_fit(centres, counts, exposure=None, stop_at_minimum=False):
                                   exposure=None if exposure is None else exposure[start:stop])
     except (ValueError, RuntimeError, OverflowError, FloatingPointError):
         return nan
-    return f["tau"], f["tau_err"], float(centres[start]), float(centres[stop - 1])
+    lo, hi = float(centres[start]), float(centres[stop - 1])
+    # no decay inside the window (flat or rising counts): a tau far beyond it means nothing
+    if not (math.isfinite(f["tau_err"]) and f["tau"] < 10 * (hi - lo)):
+        return nan
+    return f["tau"], f["tau_err"], lo, hi
 
 
 def lifetimes(done, stages=SHEAR_STAGES):
@@ -405,7 +425,8 @@ def lifetimes(done, stages=SHEAR_STAGES):
 
     The last bin holds every lifetime or age beyond the range and is left out. Files of the
     older decks count the pairs born before the shear in the histograms, where they make a
-    second hump at long lifetimes: those fits stop at the minimum before it (``pre_shear``)."""
+    second hump at long lifetimes: there both fits stop at the lowest point before the contacts'
+    hump (the same preparation puts the pre-shear bridges there too; ``pre_shear``)."""
     out = []
     for r, folder in done:
         if r.deck != "shear.in" or r.stage not in stages or not (folder / "state.ages").exists():
@@ -413,23 +434,32 @@ def lifetimes(done, stages=SHEAR_STAGES):
         d, before = read_ages(folder / "state.ages")
         strain = float(r.params.get("strain", 2.0))    # 2: shear.in's default
         centres = d[:-1, 0]
+        width = centres[1] - centres[0] if centres.size > 1 else 0.0
         row = {"stage": r.stage, "Pstar": _pstar_key(r.params["Pstar"]), "I": float(r.params["I"]),
                "strain": strain, "pre_shear": "in the histograms" if before is None else "apart"}
+        # a lifetime t is only seen if t < S: the exposure S - t must stay positive
+        seen = int(np.searchsorted(centres + width / 2, strain * (1 - 1e-9), side="right"))
+        stop = min(centres.size, seen)
+        if before is None:    # the pre-shear pairs' hump, in the contacts where it shows best
+            contacts = d[:-1, 2]
+            stop = min(stop, _hump_start(contacts, _peak(contacts)))
+        starts = {}
         for k, what in ((1, "bridge"), (2, "contact")):
             counts = d[:-1, k]
             row[f"n_{what}"] = int(d[:, k].sum())
             row[f"beyond_{what}"] = int(d[-1, k])
-            tau, err, lo, hi = _decay_fit(centres, counts, exposure=strain - centres,
-                                          stop_at_minimum=before is None)
+            starts[what] = _peak(counts)
+            tau, err, lo, hi = _decay_fit(centres, counts, starts[what], stop, exposure=strain - centres)
             row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": _window(lo, hi)})
             if before is not None:
                 row[f"born_before_{what}"] = int(before["bridges_broken" if k == 1 else "contacts_ended"])
         if before is not None and d.shape[1] >= 5:
-            width = centres[1] - centres[0] if centres.size > 1 else 0.0
-            # ages above S/2 cannot be reached at the first snapshots: under-counted
-            young = centres + width / 2 <= strain / 2 * (1 + 1e-9)
-            for k, what in ((3, "bridge_age"), (4, "contact_age")):
-                tau, err, lo, hi = _decay_fit(centres[young], d[:-1, k][young])
+            # ages above S/2 cannot be reached at the first snapshots (taken from S/2 on):
+            # under-counted. The ages start where the lifetimes' fit does: below it the lifetimes
+            # are not exponential, and neither is their survival curve.
+            young = int(np.searchsorted(centres + width / 2, strain / 2 * (1 + 1e-9), side="right"))
+            for k, what, life in ((3, "bridge_age", "bridge"), (4, "contact_age", "contact")):
+                tau, err, lo, hi = _decay_fit(centres, d[:-1, k], starts[life], min(young, centres.size))
                 row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": _window(lo, hi)})
         out.append(row)
     return out
@@ -695,12 +725,16 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                   "bin (lifetimes ≥ 1.96) holds every longer lifetime: its count is `last bin`, and the fits",
                   "leave it out. `pre-shear` says where the pairs born before the shear are: the runs made",
                   "before compute granular/wet/ages existed (every run so far but those marked `apart`) count them",
-                  "in the histograms, where they make a second hump at lifetimes of 1–2 at I ≤ 0.0316; their",
-                  "fits stop at the minimum before it. The runs marked `apart` also give the ages of the",
-                  "bridges and contacts that exist (mean histogram of snapshots in the last half, ages below",
-                  "S/2): for a steady population with exponential lifetimes the age distribution decays with",
-                  "the same τ (`lifetimes` in `granular_wet.reproduction`). –: nothing to fit (no bridges",
-                  "without liquid, fewer than 4 non-empty bins in the window, or no ages in the older files).", "",
+                  "in the histograms, where they make a second hump at lifetimes of 0.5–2; there both fits stop",
+                  "at the lowest point before the contacts' hump. The runs marked `apart` also give the ages of",
+                  "the bridges and contacts that exist (mean histogram of snapshots in the last half, ages",
+                  "below S/2, fitted from where the lifetimes' fit starts): for a steady population with",
+                  "exponential lifetimes the age distribution decays with the same τ. Their error bars treat",
+                  "the mean snapshot as one independent sample and ignore the correlation between snapshots.",
+                  "Both models assume pairs born at a steady rate from the start of the shear, which the",
+                  "start-up transient breaks (`lifetimes` in `granular_wet.reproduction`). –: nothing to fit",
+                  "(no bridges without liquid, fewer than 4 non-empty bins in the window, counts that do not",
+                  "decay within it, or no ages in the older files).", "",
                   _table(ages, [("Pstar", "P*"), ("I", "I"), (("tau_bridge", "tau_bridge_err"), "τ bridges"),
                                 ("fit_bridge", "fit"), ("n_bridge", "bridges broken"), ("beyond_bridge", "last bin"),
                                 (("tau_contact", "tau_contact_err"), "τ contacts"), ("fit_contact", "fit"),

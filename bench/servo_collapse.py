@@ -1,6 +1,6 @@
 """Compression servos on a loose cohesive packing that yields (the collapse regime of protocol B).
 
-Assembles N grains (inputs/assemble.in, Phi0 = 0.3), then runs the same loading levels of
+Assembles N grains at glass stiffness (inputs/assemble.in, Phi0 = 0.3), then runs the same loading levels of
 inputs/compress.in at glass stiffness with each servo (stiffness, the default, and adaptive) for
 the same number of steps per level, and prints per level: the solid fraction reached, the contact
 stress reached over its target (sigma/P = sNc + sT + sd), the status and, for the adaptive servo,
@@ -48,7 +48,7 @@ def main(argv=None):
     p.add_argument("--kappa", type=float, default=1.14e5, help="stiffness number at P* = 1")
     a = p.parse_args(argv)
     with tempfile.TemporaryDirectory() as tmp:
-        _lmp("assemble.in", tmp, N=a.natoms, seed=a.seed, out="asm")
+        _lmp("assemble.in", tmp, N=a.natoms, seed=a.seed, kappa=a.kappa, out="asm")
         rows, walls = {}, {}
         for servo in ("stiffness", "adaptive"):
             out, walls[servo] = _lmp("compress.in", tmp, **{"in": "asm.restart"}, out=servo, servo=servo,

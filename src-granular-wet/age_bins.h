@@ -14,7 +14,6 @@
 #include "update.h"
 #include "utils.h"
 
-#include <algorithm>
 #include <cstring>
 #include <string>
 
@@ -28,8 +27,10 @@ struct AgeBins {
 
   int bin(double age) const
   {
-    const int b = static_cast<int>(age * scale / max_age * nbins);
-    return std::min(std::max(b, 0), nbins - 1);
+    // clamp in floating point: the cast of a huge (or NaN) value to int is undefined
+    const double x = age * scale / max_age * nbins;
+    if (!(x > 0.0)) return 0;
+    return x >= nbins - 1 ? nbins - 1 : static_cast<int>(x);
   }
   double centre(int b) const { return (b + 0.5) * max_age / nbins; }
 };

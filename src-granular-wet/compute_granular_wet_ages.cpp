@@ -61,8 +61,11 @@ void ComputeGranularWetAges::count()
   if (!store)
     error->all(FLERR, "Compute granular/wet/ages: the pair style keeps no pair state (dry and "
                       "frictionless), so there are no ages to count");
-  if (!store->slots_valid())
-    error->all(FLERR, "Compute granular/wet/ages can only be invoked during a run");
+  // the slots are valid per rank (atoms that moved between ranks invalidate them): agree first,
+  // so that every rank stops or none does
+  int valid_here = store->slots_valid() ? 1 : 0, valid_all = 0;
+  MPI_Allreduce(&valid_here, &valid_all, 1, MPI_INT, MPI_MIN, world);
+  if (!valid_all) error->all(FLERR, "Compute granular/wet/ages can only be invoked during a run");
   NeighList *list = pair->neighbor_list();
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal;

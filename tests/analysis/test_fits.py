@@ -253,6 +253,8 @@ def test_decay_histogram_of_lifetimes_seen_in_a_window():
     assert naive["tau"] < 0.8 * tau and abs(naive["tau"] - tau) > 5 * naive["tau_err"]
     with pytest.raises(ValueError, match="exposure"):
         F.fit_exponential_decay(centres, seen(np.random.default_rng(3)), exposure=S - centres[:-1])
+    with pytest.raises(ValueError, match="exposure"):
+        F.fit_exponential_decay(centres, exposure=S - centres)
 
 
 def test_decay_samples_ml():

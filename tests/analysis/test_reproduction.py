@@ -2,6 +2,7 @@
 mu*(I) laws must come back out of the tables, and missing runs must be listed as not run."""
 
 import json
+import math
 import re
 import shutil
 import subprocess
@@ -109,15 +110,19 @@ def archive(tmp_path):
             counts[-1] = 5000
             if r.params["I"] > 0.05:
                 # the older decks: the pairs born before the shear in the histograms, a hump at
-                # lifetimes 1.3-1.8 that the fit must stop before
-                hump = counts + np.where((centres > 1.3) & (centres < 1.8), 300.0, 0.0)
+                # lifetimes 1.3-1.8 on a slower decay (tau 0.4) whose counts after the hump fall
+                # below the dip before it: the fit must stop at the dip
+                slow = np.round(2e4 * np.exp(-centres / 0.4) * (1 - np.exp(-0.04 / 0.4)) * (S - centres))
+                hump = slow + np.where((centres > 1.3) & (centres < 1.8), 300.0, 0.0)
+                hump[-1] = 5000
                 (r.archive / "state.ages").write_text("# lifetime bridges contacts\n" + "\n".join(
                     f"{c} {n} {n}" for c, n in zip(centres, hump)) + "\n")
             else:
                 # compute granular/wet/ages: those pairs apart, and the ages of the existing ones
                 # (bridges tau 0.3, contacts 0.1; mean counts per snapshot, not integers)
-                bridge_age = 50.0 * np.exp(-centres / 0.3)
-                contact_age = 80.0 * np.exp(-centres / 0.1)
+                # above S/2 the first snapshots cannot see them: the fit must stop at S/2
+                bridge_age = 50.0 * np.exp(-centres / 0.3) * np.where(centres > S / 2, 0.3, 1.0)
+                contact_age = 80.0 * np.exp(-centres / 0.1) * np.where(centres > S / 2, 0.3, 1.0)
                 (r.archive / "state.ages").write_text(
                     "# lifetime_or_age_bin_centre(strain) bridges_broken contacts_ended bridges_existing contacts_existing\n"
                     "# born before the shear (not in the histograms): bridges_broken 7 contacts_ended 9 "
@@ -147,11 +152,12 @@ def test_known_laws_come_back_out(archive):
     assert re.search(r"- I = 0\.001: about 0\.0 h per run", doc) and "- I = 0.0001:" in doc
     assert "- I = 0.01:" not in doc and "- I = 0.0316:" not in doc
     ages = np.genfromtxt(res["tables"]["lifetimes"], delimiter=",", names=True, dtype=None, encoding=None)
-    assert np.allclose(ages["tau_contact"].astype(float), 0.1, rtol=0.02)
-    assert np.allclose(ages["tau_bridge"].astype(float), 0.1, rtol=0.02)
     assert np.all(ages["beyond_contact"] == 5000)
     new = ages["pre_shear"] == "apart"
     assert 0 < new.sum() < new.size
+    for what in ("contact", "bridge"):
+        assert np.allclose(ages[f"tau_{what}"][new].astype(float), 0.1, rtol=0.02)
+        assert np.allclose(ages[f"tau_{what}"][~new].astype(float), 0.4, rtol=0.05)
     assert np.allclose(ages["tau_bridge_age"][new].astype(float), 0.3, rtol=0.02)
     assert np.allclose(ages["tau_contact_age"][new].astype(float), 0.1, rtol=0.02)
     assert np.all(ages["born_before_contact"][new].astype(float) == 9)
@@ -240,3 +246,14 @@ def test_compression_figure_marks_the_stress_a_capped_level_reached(tmp_path, mo
                 if l.get_label() == "the same level at the contact stress it reached")
     assert np.allclose(line.get_xdata(), np.array([-2.0, -1.0]) + np.log10(0.5))
     assert np.allclose(line.get_ydata(), [2.2, 2.1])
+
+
+def test_steepest_window_away_from_pstar_1_reports_no_e_at_1():
+    # the collapse between P* 0.01 and 0.1: a line through it extrapolated to P* = 1 would give
+    # a negative void ratio
+    levels = [{"curve": "dry", "seed": 1, "phase": "load", "liquid": "dry", "Pstar": 10 ** (k / 4),
+               "e": 2.0 - 1.5 * (min(max(k / 4, -2), -1) + 2), "status": "ok", "order": k}
+              for k in range(-12, 5)]
+    steep = next(f for f in reproduction.lambda_fits(levels) if f["curve"] == "dry (steepest; 4 levels)")
+    assert steep["lambda"] == pytest.approx(1.5) and steep["pmax"] < 0.2
+    assert math.isnan(steep["e1"]) and math.isnan(steep["e1_err"])

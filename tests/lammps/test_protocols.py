@@ -102,7 +102,8 @@ def test_servo_holds_stiff_grains_at_small_pstar(compressed, tmp_path):
 
 
 def test_adaptive_servo_compacts_a_yielding_packing_faster(assembled, tmp_path):
-    """The loose assembly at glass stiffness and P* = 0.01 yields while it is compressed: the
+    """The loose assembly (made at kappa 8400) compressed at glass stiffness and P* = 0.01
+    yields while it is compressed: the
     stiffness servo holds a steady deficit and crawls; the adaptive one raises its gain until the
     box moves at the rate cap, so the packing compacts more and carries more of P in the same
     number of steps."""
