@@ -6,6 +6,7 @@
 
 #include "pair_granular_wet.h"
 
+#include "age_bins.h"
 #include "atom.h"
 #include "comm.h"
 #include "compute.h"
@@ -543,7 +544,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
   const int newton_pair = force->newton_pair;
   const bool advance = !update->setupflag;
   const double dt = advance ? update->dt : 0.0;
-  const double time = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  const double time = current_time();
   const double overlap_factor = 2.0 * max_overlap;    // times the smaller radius
   const bool track_lifetimes = advance && !lifetime_sinks.empty();
   // the energy ledger books dissipation during dynamics only (not in setup, nor in minimizer
@@ -806,7 +807,7 @@ double PairGranularWet::single(int i, int j, int itype, int jtype, double rsq, d
 
 double PairGranularWet::current_time() const
 {
-  return update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  return granular_wet_ages::current_time(update);
 }
 
 PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairState &s) const
