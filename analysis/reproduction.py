@@ -392,17 +392,27 @@ def _hump_start(counts, start):
     return counts.size
 
 
-def _decay_fit(centres, counts, start, stop, exposure=None):
+def _decay_fit(centres, counts, start, stop, exposure=None, snapshot_mean=False):
     """Poisson fit of exp(-t/tau) to the bins [start, stop) of a histogram (without its overflow
-    bin). Returns (tau, tau_err, fitted from, fitted to), NaN if fewer than 4 non-empty bins."""
+    bin). Returns (tau, tau_err, fitted from, fitted to), NaN if fewer than 4 non-empty bins.
+
+    ``snapshot_mean``: the counts are a mean over snapshots of the pairs that exist (the ages).
+    Snapshots closer than the pairs' lifetimes count the same pairs again, so the mean's scatter
+    between bins (the residual scale of the fit) understates tau's error by up to the square
+    root of the number of snapshots. The error is then not allowed below the pure Poisson error
+    of one snapshot: exact when the snapshots are fully correlated, an upper bound otherwise."""
     nan = (float("nan"),) * 4
     c = counts[start:stop]
     if stop - start < 4 or (c > 0).sum() < 4:
         return nan
     from .fits import fit_exponential_decay
+    fit = lambda absolute: fit_exponential_decay(  # noqa: E731
+        centres[start:stop], c, exposure=None if exposure is None else exposure[start:stop],
+        absolute_sigma=absolute)
     try:
-        f = fit_exponential_decay(centres[start:stop], c,
-                                  exposure=None if exposure is None else exposure[start:stop])
+        f = fit(False)
+        if snapshot_mean:
+            f["tau_err"] = max(f["tau_err"], fit(True)["tau_err"])
     except (ValueError, RuntimeError, OverflowError, FloatingPointError):
         return nan
     lo, hi = float(centres[start]), float(centres[stop - 1])
@@ -459,7 +469,8 @@ def lifetimes(done, stages=SHEAR_STAGES):
             # are not exponential, and neither is their survival curve.
             young = int(np.searchsorted(centres + width / 2, strain / 2 * (1 + 1e-9), side="right"))
             for k, what, life in ((3, "bridge_age", "bridge"), (4, "contact_age", "contact")):
-                tau, err, lo, hi = _decay_fit(centres, d[:-1, k], starts[life], min(young, centres.size))
+                tau, err, lo, hi = _decay_fit(centres, d[:-1, k], starts[life], min(young, centres.size),
+                                              snapshot_mean=True)
                 row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": _window(lo, hi)})
         out.append(row)
     return out
@@ -729,8 +740,9 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                   "at the lowest point before the contacts' hump. The runs marked `apart` also give the ages of",
                   "the bridges and contacts that exist (mean histogram of snapshots in the last half, ages",
                   "below S/2, fitted from where the lifetimes' fit starts): for a steady population with",
-                  "exponential lifetimes the age distribution decays with the same τ. Their error bars treat",
-                  "the mean snapshot as one independent sample and ignore the correlation between snapshots.",
+                  "exponential lifetimes the age distribution decays with the same τ. Successive snapshots count",
+                  "the same pairs again, so their error bars are at least the Poisson error of one snapshot: an",
+                  "upper bound, about twice the scatter of τ in a simulated steady population.",
                   "Both models assume pairs born at a steady rate from the start of the shear, which the",
                   "start-up transient breaks (`lifetimes` in `granular_wet.reproduction`). –: nothing to fit",
                   "(no bridges without liquid, fewer than 4 non-empty bins in the window, counts that do not",

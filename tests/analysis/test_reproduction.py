@@ -257,3 +257,31 @@ def test_steepest_window_away_from_pstar_1_reports_no_e_at_1():
     steep = next(f for f in reproduction.lambda_fits(levels) if f["curve"] == "dry (steepest; 4 levels)")
     assert steep["lambda"] == pytest.approx(1.5) and steep["pmax"] < 0.2
     assert math.isnan(steep["e1"]) and math.isnan(steep["e1_err"])
+
+
+def test_ages_decay_error_covers_correlated_snapshots():
+    # ages of the pairs that exist, averaged over snapshots 0.02 strain apart in the second half
+    # of a shear of strain 4 (as shear.in writes them): the snapshots count the same pairs again,
+    # so the residual scale of the fit alone understates the error of tau several times
+    S, tau, alive = 4.0, 1.0, 1500
+    edges = np.linspace(0, S, 51)
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    young = int(np.searchsorted(edges[1:], S / 2 * (1 + 1e-9), side="right"))
+
+    def mean_ages(rng):
+        birth = rng.uniform(0, S, rng.poisson(alive / tau * S))
+        death = birth + rng.exponential(tau, birth.size)
+        snaps = np.arange(S / 2, S + 1e-9, 0.02)
+        return sum(np.histogram(s - birth[(birth <= s) & (death > s)], bins=edges)[0]
+                   for s in snaps) / snaps.size
+
+    fits = {flag: [] for flag in (False, True)}
+    for k in range(30):
+        h = mean_ages(np.random.default_rng(k))
+        for flag in fits:
+            fits[flag].append(reproduction._decay_fit(centres, h, 0, young, snapshot_mean=flag)[:2])
+    old, new = (np.array(fits[f]) for f in (False, True))
+    scatter = new[:, 0].std()
+    assert abs(new[:, 0].mean() - tau) < 3 * scatter / np.sqrt(len(new))
+    assert old[:, 1].mean() < 0.5 * scatter
+    assert 1.0 < new[:, 1].mean() / scatter < 4.0
