@@ -90,6 +90,22 @@ def finished_runs(settings, runs):
     return done, incomplete
 
 
+def provenance(done):
+    """One row per archived run: its parameters, wall time, software versions and the git commit
+    the runner recorded at its start (``git_dirty``: the work tree then had uncommitted
+    changes, so the commit alone does not identify the code that ran)."""
+    rows = []
+    for r, folder in done:
+        d = json.loads((folder / "done.json").read_text())
+        v = d.get("versions", {})
+        rows.append({"stage": r.stage, "run": folder.name, "deck": d.get("deck", r.deck),
+                     "params": " ".join(f"{k}={val}" for k, val in d.get("params", {}).items()),
+                     "wall_seconds": d.get("wall_seconds", float("nan")),
+                     **{k: v.get(k, "") for k in ("lammps", "python", "numpy", "scipy")},
+                     "git_commit": v.get("git_commit", ""), "git_dirty": bool(v.get("git_dirty", False))})
+    return rows
+
+
 # ---------------------------------------------------------------- assembly
 def assembly_table(done):
     rows = []
@@ -286,12 +302,30 @@ def shear_rows(done, stages=SHEAR_STAGES):
         if r.deck == "shear.in" and r.stage in stages:
             row = {"stage": r.stage, **summarize_shear(folder)}
             row["Pstar"] = _pstar_key(row["Pstar"])
+            if not math.isfinite(row["Pstar"]):
+                # no liquid, no bridge: the plugins of the archived runs wrote a bridged fraction
+                # of 1 for dry contacts (fixed since); it has no meaning here
+                row["bridged"] = row["bridged_err"] = float("nan")
             rows.append(row)
     return sorted(rows, key=lambda r: (-r["Pstar"], -r["I"]))
 
 
+def _fit_with_error_floor(fit, I, y, yerr):
+    """``fit`` (fit_mu_of_I or fit_phi_of_I) whose errors are never below those the points' own
+    error bars give: with four points and three parameters the residual scale rests on one
+    degree of freedom and can shrink the errors below the error of every point."""
+    f = fit(I, y, yerr)
+    if yerr is not None:
+        floor = fit(I, y, yerr, absolute_sigma=True)
+        for k in [k for k in f if k.endswith("_err")]:
+            f[k] = max(f[k], floor[k])
+    return f
+
+
 def mu_fits(shear):
-    """mu*(I) = mu0 + C I^alpha and Phi(I) per P* with at least three inertial numbers."""
+    """mu*(I) = mu0 + C I^alpha and Phi(I) per P* with at least four inertial numbers. Where the
+    exponent ends at its bound the fit has not found a power law: its amplitude and exponent
+    are left out (NaN) and ``note`` says so."""
     from .fits import fit_mu_of_I, fit_phi_of_I
 
     out = []
@@ -305,10 +339,17 @@ def mu_fits(shear):
                 e = np.array([r[key + "_err"] for r in rows], dtype=float)
                 return e if np.all(np.isfinite(e) & (e > 0)) else None
 
-            fm = fit_mu_of_I(I, np.array([r["mu"] for r in rows]), err("mu"))
-            fp = fit_phi_of_I(I, np.array([r["phi"] for r in rows]), err("phi"))
+            fm = _fit_with_error_floor(fit_mu_of_I, I, np.array([r["mu"] for r in rows]), err("mu"))
+            fp = _fit_with_error_floor(fit_phi_of_I, I, np.array([r["phi"] for r in rows]), err("phi"))
             row.update({k: fm[k] for k in ("mu0", "mu0_err", "C", "C_err", "alpha", "alpha_err")})
             row.update({"phi0": fp["phi0"], "phi0_err": fp["phi0_err"]})
+            notes = []
+            if fm["at_bound"]:
+                notes.append(f"μ*: α at its bound ({fm['alpha']:.3g}), no power law; C and α left out")
+                row.update({k: float("nan") for k in ("C", "C_err", "alpha", "alpha_err")})
+            if fp["at_bound"]:
+                notes.append(f"Φ: α' at its bound ({fp['alpha']:.3g}), no power law")
+            row["note"] = "; ".join(notes)
             row["e0"] = 1 / fp["phi0"] - 1
             row["e0_err"] = fp["phi0_err"] / fp["phi0"] ** 2
         out.append(row)
@@ -554,7 +595,8 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         r["case"] = ("N = 1000" if r["stage"] == "shear_n1000" else
                      ", ".join(f"{k} {r[k]}" for k in ("law", "hysteresis", "kappa") if k in r and r[k] != ""))
     ages = lifetimes(done)
-    for name, rows in (("assembly", asm), ("compression_levels", levels), ("lambda", lam), ("shear", shear),
+    runs_table = provenance(done)
+    for name, rows in (("runs", runs_table), ("assembly", asm), ("compression_levels", levels), ("lambda", lam), ("shear", shear),
                        ("mu_of_I_fits", fits), ("sensitivity", ref + sens), ("lifetimes", ages)):
         if rows:
             tables[name] = write_table(out / f"{name}.csv", rows)
@@ -605,8 +647,14 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     for p in sorted({r["Pstar"] for r in shear if math.isfinite(r["Pstar"])}, reverse=True):
         slow = min((r for r in shear if r["Pstar"] == p), key=lambda r: r["I"])
         lo, hi = b_bracket(slow["z_c"], slow["z_c"] + slow["z_d"], slow["phi"])
+        # b = -sigma22^cap a^2 / F0 = (-sigma22^cap / P) P*: from the capillary stress itself,
+        # so that a servo that held sigma22 away from P does not move it
+        rel_phi = slow["phi_err"] / slow["phi"]
         row = {"Pstar": p, "I": slow["I"], "beta": slow["beta"], "beta_err": slow["beta_err"],
-               "beta_Pstar": slow["beta"] * p, "b_low": lo, "b_high": hi}
+               "b": -slow["syycap"] * p, "b_err": slow["syycap_err"] * p,
+               "b_low": lo, "b_low_err": lo * math.hypot(slow["z_c_err"] / slow["z_c"], rel_phi),
+               "b_high": hi, "b_high_err": hi * math.hypot(math.hypot(slow["z_c_err"], slow["z_d_err"])
+                                                           / (slow["z_c"] + slow["z_d"]), rel_phi)}
         if mu0_inf is not None:
             pred, err = effective_pressure_prediction(mu0_inf["mu0"], slow["beta"], mu0_inf["mu0_err"], slow["beta_err"])
             row.update({"mu0_predicted": pred, "mu0_predicted_err": err})
@@ -618,7 +666,7 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         tables["beta"] = write_table(out / "beta.csv", beta_rows)
 
     text = _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
-                     mu0_inf, mohr, figs, docs, Path(out) / "notes.md")
+                     mu0_inf, mohr, figs, docs, Path(out) / "notes.md", runs_table)
     Path(docs).write_text(text)
     return {"tables": tables, "figures": figs, "docs": Path(docs)}
 
@@ -631,10 +679,16 @@ def _rel(path, docs):
 
 
 def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
-              mu0_inf, mohr, figs, docs, notes):
+              mu0_inf, mohr, figs, docs, notes, runs_table=()):
     n_done = len(done)
-    commits = sorted({json.loads((f / "done.json").read_text())["versions"].get("git_commit", "")[:10]
-                      for _, f in done})
+    by_commit = {}
+    for row in runs_table:
+        c = by_commit.setdefault(row["git_commit"][:10] or "–", {"runs": 0, "dirty": 0})
+        c["runs"] += 1
+        c["dirty"] += row["git_dirty"]
+    commits = [f"{c} ({n['runs']} runs" + (f", {n['dirty']} from a work tree with uncommitted changes)"
+                                            if n["dirty"] else ")") for c, n in sorted(by_commit.items())]
+    versions = sorted({f"LAMMPS {row['lammps']}, Python {row['python']}" for row in runs_table})
     t = ["# Reproduction campaign: protocols A–C at the reference size (issue 7)", "",
          "Generated by `make reproduction` (`.venv/bin/python -m granular_wet reproduction`) from the",
          "archived run outputs in `results/reproduction/runs/` (tables in `results/reproduction/*.csv`).",
@@ -644,7 +698,8 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
          "(`granular_wet.stats.steady_mean`) for the shear points, linearised fit errors for the fits,",
          "the scatter over seeds where there are several (so far the assembly).", "",
          f"**Status:** {n_done} of {len(runs)} runs of the campaign file have results "
-         f"(git commits of the runs: {', '.join(commits) or '–'}).", ""]
+         f"(git commits of the runs: {', '.join(commits) or '–'}; {'; '.join(versions) or '–'}).",
+         "Per run: parameters, wall time, versions and commit in `results/reproduction/runs.csv`.", ""]
     if notes.exists():    # hand-written, next to the tables
         t += ["## Observations", "", notes.read_text().strip(), ""]
 
@@ -695,11 +750,14 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
     if shear:
         t += [f"![shear]({_rel(figs['shear'], docs)})", "",
               _table(shear, [("Pstar", "P*"), ("I", "I"), ("strain", "strain"), (("mu", "mu_err"), "μ*"),
+                             (("syy", "syy_err"), "σ22/P"),
                              (("phi", "phi_err"), "Φ"), (("z_c", "z_c_err"), "z_c"), (("z_d", "z_d_err"), "z_d"),
                              (("beta", "beta_err"), "β"), ("band_index", "band index"),
                              ("transient_strain", "transient"), ("unsteady", "still drifting")]),
               f"![parts of sigma_22]({_rel(figs['stress_parts'], docs)})" if "stress_parts" in figs else "",
               "",
+              "σ22/P: the normal stress the servo on L_y held, over its target; μ* = −σ12/σ22 and",
+              "β = −σ22^cap/σ22 divide by the stress it held, while the row is labelled with the target P*.",
               "Band index: 0.2 for a linear velocity profile, near 1 for a shear band (`shear_band_index`,",
               "20 % window, last half of the run). Transient: the strain cut before averaging. Still drifting:",
               "the quantities whose steady-state test (`detect_steady_state`) failed; their means are",
@@ -709,7 +767,9 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         t += ["### Fits μ*(I) = μ0* + C I^α and Φ(I) per P* (four inertial numbers or more)", "",
               _table(fits, [("Pstar", "P*"), ("n_I", "I values"), ("I_min", "smallest I"),
                             (("mu0", "mu0_err"), "μ0*"), (("C", "C_err"), "C"), (("alpha", "alpha_err"), "α"),
-                            (("phi0", "phi0_err"), "Φ0"), (("e0", "e0_err"), "e0")])]
+                            (("phi0", "phi0_err"), "Φ0"), (("e0", "e0_err"), "e0"), ("note", "note")]),
+              "Weighted by the points' error bars; each error is the larger of the one from the scatter",
+              "about the curve (one degree of freedom with four points) and the one from the error bars.", ""]
         if mu0_inf is not None:
             t.append(f"μ0^∞ = {_fmt(mu0_inf['mu0'], mu0_inf['mu0_err'])}.\n")
         if mohr is not None:
@@ -719,9 +779,10 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
             t += [f"![mu0]({_rel(figs['mu0'], docs)})", ""]
         if beta_rows:
             t += ["### β = −σ22^cap/σ22 at the smallest I of each P*, the effective-pressure prediction",
-                  "(1 + β) μ0^∞ and the bracket z_c Φ/π ≤ b ≤ z Φ/π for β P*", "",
+                  "(1 + β) μ0^∞ and the bracket z_c Φ/π ≤ b ≤ z Φ/π for b = −σ22^cap a²/F0 (β ≈ b/P*)", "",
                   _table(beta_rows, [("Pstar", "P*"), ("I", "I"), (("beta", "beta_err"), "β"),
-                                     ("beta_Pstar", "β P*"), ("b_low", "z_c Φ/π"), ("b_high", "z Φ/π"),
+                                     (("b", "b_err"), "b"), (("b_low", "b_low_err"), "z_c Φ/π"),
+                                     (("b_high", "b_high_err"), "z Φ/π"),
                                      (("mu0", "mu0_err"), "μ0* (fit)"),
                                      (("mu0_predicted", "mu0_predicted_err"), "(1 + β) μ0^∞")])]
         if "e0_eiso" in figs:

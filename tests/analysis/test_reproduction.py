@@ -173,6 +173,12 @@ def test_known_laws_come_back_out(archive):
     assert [c.strip() for c in row.strip("|").split("|")][7] == "1"
     for name in ("compression", "coordination", "shear", "mu0", "stress_parts", "e0_eiso", "lifetimes"):
         assert res["figures"][name].exists()
+    # b from the capillary stress (sigma22^cap / P = -0.2 in the synthetic series), not beta P*
+    beta = np.genfromtxt(res["tables"]["beta"], delimiter=",", names=True, dtype=None, encoding=None)
+    assert np.allclose(beta["b"], 0.2 * beta["Pstar"])
+    runs = np.genfromtxt(res["tables"]["runs"], delimiter=",", names=True, dtype=None, encoding=None)
+    assert runs.size == sum(1 for _ in campaign.load(spec)[1]) - 1 and np.all(runs["git_commit"] == "abc")
+    assert "abc (" in doc and "runs.csv" in doc
 
 
 def test_cli_reports_a_bad_campaign_file(tmp_path, capsys):
@@ -285,3 +291,28 @@ def test_ages_decay_error_covers_correlated_snapshots():
     assert abs(new[:, 0].mean() - tau) < 3 * scatter / np.sqrt(len(new))
     assert old[:, 1].mean() < 0.5 * scatter
     assert 1.0 < new[:, 1].mean() / scatter < 4.0
+
+
+def test_mu_fits_errors_not_below_the_points_error_bars():
+    # four points exactly on mu0 + C I^alpha: the scatter about the curve is nil, yet each point
+    # is only known to 0.01, so mu0 cannot be known much better than that
+    I = np.array([0.316, 0.1, 0.0316, 0.01])
+    rows = [{"Pstar": 1.0, "I": i, "mu": 0.5 + 0.6 * i**0.9, "mu_err": 0.01,
+             "phi": 0.56 - 0.2 * i, "phi_err": 0.001} for i in I]
+    (fit,) = reproduction.mu_fits(rows)
+    assert fit["mu0"] == pytest.approx(0.5, abs=1e-6) and fit["note"] == ""
+    assert 0.005 < fit["mu0_err"] < 0.05
+    assert fit["phi0_err"] > 0.0005
+    # a friction that only rises at the fastest point: the exponent runs to its bound
+    flat = [dict(r, mu=0.9 + (0.3 if r["I"] > 0.3 else 0.0) + 0.001 * k) for k, r in enumerate(rows)]
+    (fit,) = reproduction.mu_fits(flat)
+    assert "bound" in fit["note"] and math.isnan(fit["C"]) and math.isnan(fit["alpha"])
+    assert math.isfinite(fit["mu0"])
+
+
+def test_dry_shear_rows_have_no_bridged_fraction(tmp_path, monkeypatch):
+    monkeypatch.setattr(reproduction, "summarize_shear",
+                        lambda folder: {"Pstar": folder.name, "I": 0.1, "bridged": 1.0, "bridged_err": 0.0})
+    run = type("R", (), {"deck": "shear.in", "stage": "shear_fast"})
+    rows = reproduction.shear_rows([(run, tmp_path / "inf"), (run, tmp_path / "1")])
+    assert math.isnan(rows[0]["bridged"]) and rows[1]["bridged"] == 1.0
