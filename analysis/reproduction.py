@@ -379,22 +379,71 @@ def figure_shear(shear, path):
 
 
 def figure_stress_parts(shear, path):
-    """The parts of sigma_22 (SPEC 3, both decompositions) at the smallest I of each wet P*."""
+    """The parts of sigma_22 and of the shear stress (SPEC 3, both decompositions) at the
+    smallest I of each wet P*."""
     from .figures import _plt, _save
 
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     wet = sorted({r["Pstar"] for r in shear if math.isfinite(r["Pstar"])})
     rows = [min((r for r in shear if r["Pstar"] == p), key=lambda r: r["I"]) for p in wet]
     x = np.log10(wet)
-    for key, label in (("syyNc", r"$\sigma^{N,c}$"), ("syyT", r"$\sigma^T$"), ("syyd", r"$\sigma^d$"),
-                       ("syyNe", r"$\sigma^{Ne}$"), ("syycap", r"$\sigma^{cap}$")):
-        ax.errorbar(x, [r[key] for r in rows], yerr=[r[key + "_err"] for r in rows], fmt="o-", ms=4,
-                    capsize=2, label=label)
-    ax.axhline(0, color="gray", lw=0.5)
-    ax.set_xlabel(r"$\log_{10} P^*$ (smallest I of each)")
-    ax.set_ylabel(r"$\sigma_{22}$ part / P")
-    ax.legend(fontsize=7)
+    parts = (("Nc", r"$\sigma^{N,c}$"), ("T", r"$\sigma^T$"), ("d", r"$\sigma^d$"),
+             ("Ne", r"$\sigma^{Ne}$"), ("cap", r"$\sigma^{cap}$"))
+    for ax, comp, ylabel in ((axes[0], "syy", r"$\sigma_{22}$ part / P"),
+                             (axes[1], "sxy", r"$-\sigma_{12}$ part / P")):
+        for key, label in parts:
+            ax.errorbar(x, [r[comp + key] for r in rows], yerr=[r[comp + key + "_err"] for r in rows],
+                        fmt="o-", ms=4, capsize=2, label=label)
+        ax.axhline(0, color="gray", lw=0.5)
+        ax.set_xlabel(r"$\log_{10} P^*$ (smallest I of each)")
+        ax.set_ylabel(ylabel)
+        ax.legend(fontsize=7)
+    return _save(fig, path)
+
+
+def _mean_profile(folder):
+    """(y / L_y, (v_x - mean) / jump) of a shear run's velocity profile, averaged over the last half."""
+    from .readers import read_ave_chunk
+
+    prof = read_ave_chunk(folder / "state.profile")
+    late = prof.data[len(prof.data) // 2:].mean(axis=0)
+    sheared = [l.split() for l in (folder / "stdout.txt").read_text().splitlines() if l.startswith("SHEARED")][-1]
+    info = dict(zip(sheared[1::2], sheared[2::2]))
+    jump = float(info["gdot"]) * float(info["ly"])
+    y, vx = late[:, prof.columns.index("Coord1")], late[:, prof.columns.index("vx")]
+    return y, (vx - vx.mean()) / jump
+
+
+def figure_velocity_profiles(done, path, stages=SHEAR_STAGES):
+    """Mean velocity profiles: the smallest I of each P* (left) and every I at the smallest P*
+    (right), against the linear profile of homogeneous shear."""
+    from .figures import _plt, _save
+
+    runs = {}
+    for r, folder in done:
+        has_profile = any((folder / f).exists() for f in ("state.profile", "state.profile.gz"))
+        if r.deck == "shear.in" and r.stage in stages and has_profile:
+            runs[(_pstar_key(r.params["Pstar"]), float(r.params["I"]))] = folder
+    if not runs:
+        return None
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    pstars = sorted({p for p, _ in runs}, reverse=True)
+    lowest = min(pstars)
+    for p in pstars:
+        I = min(i for q, i in runs if q == p)
+        y, v = _mean_profile(runs[(p, I)])
+        axes[0].plot(y, v, "o-", ms=3, label=f"P* = {_pstar_label(p)}, I = {I:g}")
+    for I in sorted((i for q, i in runs if q == lowest), reverse=True):
+        y, v = _mean_profile(runs[(lowest, I)])
+        axes[1].plot(y, v, "o-", ms=3, label=f"I = {I:g}")
+    for ax, title in ((axes[0], "smallest I of each P*"), (axes[1], f"P* = {_pstar_label(lowest)}")):
+        ax.plot([0, 1], [-0.5, 0.5], "k--", lw=0.8, label="homogeneous shear")
+        ax.set_xlabel(r"$y / L_y$")
+        ax.set_title(title, fontsize=9)
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel(r"$(v_x - \langle v_x \rangle) / (\dot\gamma L_y)$")
     return _save(fig, path)
 
 
@@ -622,6 +671,9 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
             mu0_inf=mu0_inf["mu0"] if mu0_inf else None, beta=beta_slow, mohr_coulomb=mohr)
     if any(math.isfinite(r["Pstar"]) for r in shear):
         figs["stress_parts"] = figure_stress_parts(shear, figures / "repro_stress_parts")
+    profiles = figure_velocity_profiles(done, figures / "repro_velocity_profiles")
+    if profiles is not None:
+        figs["profiles"] = profiles
     primary = [r for r in levels if r["curve"] == "primary" and r["seed"] == 1]
     e0 = {f["Pstar"]: (f["e0"], f["e0_err"]) for f in fitted if "e0" in f and math.isfinite(f["Pstar"])}
     if primary and e0:
@@ -752,15 +804,21 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
               _table(shear, [("Pstar", "P*"), ("I", "I"), ("strain", "strain"), (("mu", "mu_err"), "μ*"),
                              (("syy", "syy_err"), "σ22/P"),
                              (("phi", "phi_err"), "Φ"), (("z_c", "z_c_err"), "z_c"), (("z_d", "z_d_err"), "z_d"),
-                             (("beta", "beta_err"), "β"), ("band_index", "band index"),
+                             (("beta", "beta_err"), "β"), (("band_index", "band_index_err"), "band index"),
                              ("transient_strain", "transient"), ("unsteady", "still drifting")]),
-              f"![parts of sigma_22]({_rel(figs['stress_parts'], docs)})" if "stress_parts" in figs else "",
+              f"![parts of the stresses]({_rel(figs['stress_parts'], docs)})" if "stress_parts" in figs else "",
               "",
+              f"![velocity profiles]({_rel(figs['profiles'], docs)})" if "profiles" in figs else "",
+              "",
+              "Velocity profiles (last half of each run), shifted to zero mean and scaled by the velocity",
+              "jump γ̇ L_y of the Lees–Edwards cell. A profile flatter than the dashed line carries the rest",
+              "of the jump across the periodic boundary y = 0 ≡ L_y: a band there.", "",
               "σ22/P: the normal stress the servo on L_y held, over its target; μ* = −σ12/σ22 and",
               "β = −σ22^cap/σ22 divide by the stress it held, while the row is labelled with the target P*.",
               "Band index: 0.2 for a linear velocity profile, near 1 for a shear band (`shear_band_index`,",
-              "20 % window, last half of the run). Transient: the strain cut before averaging. Still drifting:",
-              "the quantities whose steady-state test (`detect_steady_state`) failed; their means are",
+              "20 % window, last half of the run; error from its scatter over the four quarters of that",
+              "half; the profiles are in the figure above). Transient: the strain cut before averaging.",
+              "Still drifting: the quantities whose steady-state test (`detect_steady_state`) failed; their means are",
               "averages over a slow drift and the error bars understate it. Stress decompositions",
               "(σ^{Nc}, σ^T, σ^d, σ^{Ne}, σ^cap, xy and yy) are the `sxy*`/`syy*` columns of",
               "`results/reproduction/shear.csv`.", ""]

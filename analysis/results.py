@@ -63,6 +63,10 @@ def summarize_shear(folder):
         info = dict(zip(sheared[1::2], sheared[2::2]))
         jump = float(info["gdot"]) * float(info["ly"])    # Lees-Edwards velocity jump
         row["band_index"] = float(shear_band_index(y, vx, period=1.0, jump=jump))
+        # error: the scatter of the index over four consecutive quarters of the averaged half
+        parts = [shear_band_index(y, q.mean(axis=0)[:, cols.index("vx")], period=1.0, jump=jump)
+                 for q in np.array_split(late, 4) if len(q)]
+        row["band_index_err"] = float(np.std(parts, ddof=1) / np.sqrt(len(parts))) if len(parts) > 1 else float("nan")
     except Exception as e:  # profile missing or unreadable: say so in the table
         row["band_index"] = float("nan")
         row["band_note"] = f"profile: {e}"

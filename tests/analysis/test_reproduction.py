@@ -73,6 +73,13 @@ def _series(folder, mu, rng):
         vals["sxy"] = mu * (1 + 0.01 * rng.standard_normal())
         rows.append(" ".join(str(vals[c]) for c in SERIES_COLUMNS))
     (folder / "state.series").write_text("# " + " ".join(SERIES_COLUMNS) + "\n" + "\n".join(rows) + "\n")
+    # homogeneous shear at gdot 0.1 in a cell of L_y 10 (stdout below): v_x = 0.1 L_y (y - 1/2)
+    blocks = [f"{k} 10 4000\n" + "".join(f"  {c + 1} {(c + 0.5) / 10} 400 "
+                                          f"{(c + 0.5 - 5) / 10 + 0.01 * rng.standard_normal()}\n"
+                                          for c in range(10)) for k in range(40)]
+    (folder / "state.profile").write_text("# Chunk-averaged data for fix profile and group all\n"
+                                          "# Timestep Number-of-chunks Total-count\n"
+                                          "# Chunk Coord1 Ncount vx\n" + "".join(blocks))
 
 
 @pytest.fixture
@@ -171,8 +178,10 @@ def test_known_laws_come_back_out(archive):
     assert "Levels of the primary curve, seed 1" in doc
     row = next(l for l in doc.splitlines() if l.startswith("| 1 | load"))
     assert [c.strip() for c in row.strip("|").split("|")][7] == "1"
-    for name in ("compression", "coordination", "shear", "mu0", "stress_parts", "e0_eiso", "lifetimes"):
+    for name in ("compression", "coordination", "shear", "mu0", "stress_parts", "e0_eiso", "lifetimes", "profiles"):
         assert res["figures"][name].exists()
+    shear = np.genfromtxt(res["tables"]["shear"], delimiter=",", names=True, dtype=None, encoding=None)
+    assert np.allclose(shear["band_index"], 0.2, atol=0.02) and np.all(shear["band_index_err"] < 0.02)
     # b from the capillary stress (sigma22^cap / P = -0.2 in the synthetic series), not beta P*
     beta = np.genfromtxt(res["tables"]["beta"], delimiter=",", names=True, dtype=None, encoding=None)
     assert np.allclose(beta["b"], 0.2 * beta["Pstar"])

@@ -194,6 +194,7 @@ def test_campaign_summary_of_a_shear_run(sheared, tmp_path):
     assert "band_note" not in row, row.get("band_note")
     # a homogeneous shear: the band index of the linear profile (0.2 for the 20 % window)
     assert row["band_index"] == pytest.approx(0.2, abs=0.1)
+    assert 0 < row["band_index_err"] < 0.1
     assert row["syy"] == pytest.approx(1.0, abs=0.1) and row["mu"] > 0.1
 
 
