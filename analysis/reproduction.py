@@ -766,7 +766,11 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                 zc = np.array([r["z_c"] for r in big])
                 t.append(f"`{stage}`, over the {len(big)} seeds: z_c = {zc.mean():.3f} ± "
                          f"{zc.std(ddof=1):.3f} (sd), e = {big[0]['e']:.3f} (fixed cell).\n")
-    t += ["## B. Isotropic compression", ""]
+    t += ["## B. Isotropic compression", "",
+          "Each level sets the stiffness of glass grains at its pressure: κ = (Ẽ/P)^(2/3) with Ẽ = 77 GPa and",
+          "the reference grains, i.e. κ = 1.14e5 P*^(−2/3) (the κ of the campaign file is its value at",
+          "P* = 1; the `assemble_glass` assemblies are made at that κ). The shear runs use κ = 8400 at",
+          "every P*, so their coordinations are not those of the compression levels at the same P*.", ""]
     if levels:
         t += [f"![compression]({_rel(figs['compression'], docs)})", "",
               f"![coordination along the cycle]({_rel(figs['coordination'], docs)})", ""]
@@ -787,7 +791,8 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
               "stress it reached (σ/P × P*, joined to its target by a thin line): a packing that yields",
               "while the servo compresses it slowly holds less than the target, and this is where it was.", "",
               "The levels are in `results/reproduction/compression_levels.csv` (Φ, e, z_c, z_d, bridged",
-              "fraction, stress decomposition, steps, status per level).", ""]
+              "fraction, stress decomposition, steps, status per level). Their `sT` is 0 to rounding: a",
+              "tangential force is normal to the branch vector of two spheres and adds nothing to the trace.", ""]
         for (curve, seed), rows in _curves(levels):
             if seed != 1 or curve not in ("primary", "dry"):
                 continue
@@ -906,6 +911,13 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         t.append("")
     else:
         t += ["Every run of the campaign file has results.", ""]
+    without_ages = [a for a in ages if "tau_bridge_age" not in a]
+    if without_ages:
+        t += [f"Age distributions of the existing bridges and contacts (SPEC 3): {len(without_ages)} of the "
+              f"{len(ages)} shear runs with lifetimes were made before compute granular/wet/ages existed, so "
+              "they have the lifetimes of the pairs that ended but not the ages of those that exist; rerunning "
+              "them with the current `shear.in` would add them (its cost is each run's wall time in "
+              "`runs.csv`).", ""]
     t += shear_rates_not_run(runs, done)
     pending = []
     if not lam:
