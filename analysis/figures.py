@@ -162,17 +162,27 @@ def figure_e0_vs_eiso(e0, levels, path):
     """Critical-state void ratio e0(P*) (from the shear fits, e0 = 1/Phi0 - 1) against the
     isotropic loading curve e_iso(P*) of a compression cycle.
 
-    e0: dict P* -> (e0, err); levels: read_levels() of a compression run."""
+    e0: dict P* -> (e0, err), P* = inf (dry) drawn as a horizontal line; levels: read_levels()
+    of a compression run (with a ``status`` column, the levels that did not reach equilibrium
+    are marked)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5, 4))
     load = levels["phase"] == "load"
     ax.plot(np.log10(levels["Pstar"][load]), levels["e"][load], "o-", label=r"$e_{iso}$ (loading)")
+    if "status" in levels:
+        capped = load & (levels["status"] != "ok")
+        if capped.any():
+            ax.plot(np.log10(levels["Pstar"][capped]), levels["e"][capped], "kx", ms=7,
+                    label="level at the step cap (not in equilibrium)")
     p = np.array(sorted(k for k in e0 if np.isfinite(k)))
     ax.errorbar(np.log10(p), [e0[k][0] for k in p], yerr=[e0[k][1] for k in p], fmt="s",
                 capsize=3, label=r"$e_0$ (critical state, shear)")
+    dry = [v for k, v in e0.items() if not np.isfinite(k)]
+    if dry:
+        ax.axhline(dry[0][0], color="gray", ls="--", lw=1, label=r"$e_0$ dry ($P^* = \infty$)")
     ax.set_xlabel(r"$\log_{10} P^*$")
     ax.set_ylabel("void ratio")
-    ax.legend()
+    ax.legend(fontsize=7, loc="upper right")
     return _save(fig, path)
 
 

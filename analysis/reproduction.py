@@ -675,12 +675,13 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     if profiles is not None:
         figs["profiles"] = profiles
     primary = [r for r in levels if r["curve"] == "primary" and r["seed"] == 1]
-    e0 = {f["Pstar"]: (f["e0"], f["e0_err"]) for f in fitted if "e0" in f and math.isfinite(f["Pstar"])}
-    if primary and e0:
+    e0 = {f["Pstar"]: (f["e0"], f["e0_err"]) for f in fitted if "e0" in f}
+    if primary and any(math.isfinite(p) for p in e0):
         from .figures import figure_e0_vs_eiso
 
         iso = {c: np.array([r[c] for r in primary]) for c in ("Pstar", "e")}
         iso["phase"] = np.array([r["phase"] for r in primary])
+        iso["status"] = np.array([r["status"] for r in primary])
         figs["e0_eiso"] = figure_e0_vs_eiso(e0, iso, figures / "repro_e0_eiso")
     slowest_p1 = [r for r in shear if r["Pstar"] == 1]
     if slowest_p1 and any(a["Pstar"] == 1 for a in ages):
@@ -794,9 +795,9 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
               "fraction, stress decomposition, steps, status per level). Their `sT` is 0 to rounding: a",
               "tangential force is normal to the branch vector of two spheres and adds nothing to the trace.", ""]
         for (curve, seed), rows in _curves(levels):
-            if seed != 1 or curve not in ("primary", "dry"):
+            if seed != 1:
                 continue
-            t += [f"Levels of the {curve} curve, seed 1 (σ/P: the contact stress at the level's end over its "
+            t += [f"Levels of `{curve}`, seed 1 (σ/P: the contact stress at the level's end over its "
                   "target; one state per level, so no error bar):", "",
                   _table(rows, [("Pstar", "P*"), ("phase", "phase"), ("phi", "Φ"), ("e", "e"), ("z_c", "z_c"),
                                 ("z_d", "z_d"), ("bridged", "bridged fraction"), ("stress", "σ/P"),
@@ -849,7 +850,8 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                                      (("mu0", "mu0_err"), "μ0* (fit)"),
                                      (("mu0_predicted", "mu0_predicted_err"), "(1 + β) μ0^∞")])]
         if "e0_eiso" in figs:
-            t += [f"![e0 against e_iso]({_rel(figs['e0_eiso'], docs)})", ""]
+            t += [f"![e0 against e_iso]({_rel(figs['e0_eiso'], docs)})", "",
+                  "e_iso: seed 1's primary loading at glass κ; e0 = 1/Φ0 − 1 from the shear fits at κ 8400.", ""]
         if ages:
             if "lifetimes" in figs:
                 t += [f"![lifetimes]({_rel(figs['lifetimes'], docs)})", ""]

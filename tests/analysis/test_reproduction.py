@@ -175,7 +175,7 @@ def test_known_laws_come_back_out(archive):
     assert np.all(levels["bridged"][levels["stage"] == "load_1"] == 0.9)
     # the table of seed 1's levels, with the contact stress reached: Nc + T + d (1 + 0 + 0 in
     # the synthetic levels, = Ne + T + cap = 1.1 + 0 - 0.1)
-    assert "Levels of the primary curve, seed 1" in doc
+    assert "Levels of `primary`, seed 1" in doc
     row = next(l for l in doc.splitlines() if l.startswith("| 1 | load"))
     assert [c.strip() for c in row.strip("|").split("|")][7] == "1"
     for name in ("compression", "coordination", "shear", "mu0", "stress_parts", "e0_eiso", "lifetimes", "profiles"):
