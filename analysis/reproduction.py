@@ -484,7 +484,8 @@ def _hump_start(counts, start):
 
 def _decay_fit(centres, counts, start, stop, exposure=None, snapshot_mean=False):
     """Poisson fit of exp(-t/tau) to the bins [start, stop) of a histogram (without its overflow
-    bin). Returns (tau, tau_err, fitted from, fitted to), NaN if fewer than 4 non-empty bins.
+    bin). Returns (tau, tau_err, fitted from, fitted to, why): NaN and the reason in ``why`` if
+    there is nothing to fit, otherwise ``why`` is empty.
 
     ``snapshot_mean``: the counts are a mean over snapshots of the pairs that exist (the ages).
     Snapshots closer than the pairs' lifetimes count the same pairs again, so the mean's scatter
@@ -493,8 +494,10 @@ def _decay_fit(centres, counts, start, stop, exposure=None, snapshot_mean=False)
     of one snapshot: exact when the snapshots are fully correlated, an upper bound otherwise."""
     nan = (float("nan"),) * 4
     c = counts[start:stop]
+    if not c.any():
+        return (*nan, "none in the window")
     if stop - start < 4 or (c > 0).sum() < 4:
-        return nan
+        return (*nan, "under 4 non-empty bins")
     from .fits import fit_exponential_decay
     fit = lambda absolute: fit_exponential_decay(  # noqa: E731
         centres[start:stop], c, exposure=None if exposure is None else exposure[start:stop],
@@ -503,13 +506,13 @@ def _decay_fit(centres, counts, start, stop, exposure=None, snapshot_mean=False)
         f = fit(False)
         if snapshot_mean:
             f["tau_err"] = max(f["tau_err"], fit(True)["tau_err"])
-    except (ValueError, RuntimeError, OverflowError, FloatingPointError):
-        return nan
+    except (ValueError, RuntimeError, OverflowError, FloatingPointError) as e:
+        return (*nan, f"fit failed ({type(e).__name__})")
     lo, hi = float(centres[start]), float(centres[stop - 1])
     # no decay inside the window (flat or rising counts): a tau far beyond it means nothing
     if not (math.isfinite(f["tau_err"]) and f["tau"] < 10 * (hi - lo)):
-        return nan
-    return f["tau"], f["tau_err"], lo, hi
+        return (*nan, f"no decay over {lo:.2g}–{hi:.2g}")
+    return f["tau"], f["tau_err"], lo, hi, ""
 
 
 def lifetimes(done, stages=SHEAR_STAGES):
@@ -549,8 +552,8 @@ def lifetimes(done, stages=SHEAR_STAGES):
             row[f"n_{what}"] = int(d[:, k].sum())
             row[f"beyond_{what}"] = int(d[-1, k])
             starts[what] = _peak(counts)
-            tau, err, lo, hi = _decay_fit(centres, counts, starts[what], stop, exposure=strain - centres)
-            row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": _window(lo, hi)})
+            tau, err, lo, hi, why = _decay_fit(centres, counts, starts[what], stop, exposure=strain - centres)
+            row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": why or _window(lo, hi)})
             if before is not None:
                 row[f"born_before_{what}"] = int(before["bridges_broken" if k == 1 else "contacts_ended"])
         if before is not None and d.shape[1] >= 5:
@@ -559,9 +562,9 @@ def lifetimes(done, stages=SHEAR_STAGES):
             # are not exponential, and neither is their survival curve.
             young = int(np.searchsorted(centres + width / 2, strain / 2 * (1 + 1e-9), side="right"))
             for k, what, life in ((3, "bridge_age", "bridge"), (4, "contact_age", "contact")):
-                tau, err, lo, hi = _decay_fit(centres, d[:-1, k], starts[life], min(young, centres.size),
+                tau, err, lo, hi, why = _decay_fit(centres, d[:-1, k], starts[life], min(young, centres.size),
                                               snapshot_mean=True)
-                row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": _window(lo, hi)})
+                row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": why or _window(lo, hi)})
         out.append(row)
     return out
 
@@ -870,9 +873,9 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                   "the same pairs again, so their error bars are at least the Poisson error of one snapshot: an",
                   "upper bound, about twice the scatter of τ in a simulated steady population.",
                   "Both models assume pairs born at a steady rate from the start of the shear, which the",
-                  "start-up transient breaks (`lifetimes` in `granular_wet.reproduction`). –: nothing to fit",
-                  "(no bridges without liquid, fewer than 4 non-empty bins in the window, counts that do not",
-                  "decay within it, or no ages in the older files).", "",
+                  "start-up transient breaks (`lifetimes` in `granular_wet.reproduction`). –: nothing to fit, with",
+                  "the reason in the `fit` column (no ages at all in the older files). An error larger than",
+                  "its τ means the window does not determine the decay.", "",
                   _table(ages, [("Pstar", "P*"), ("I", "I"), (("tau_bridge", "tau_bridge_err"), "τ bridges"),
                                 ("fit_bridge", "fit"), ("n_bridge", "bridges broken"), ("beyond_bridge", "last bin"),
                                 (("tau_contact", "tau_contact_err"), "τ contacts"), ("fit_contact", "fit"),
