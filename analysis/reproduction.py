@@ -404,14 +404,10 @@ def figure_stress_parts(shear, path):
 
 def _mean_profile(folder):
     """(y / L_y, (v_x - mean) / jump) of a shear run's velocity profile, averaged over the last half."""
-    from .readers import read_ave_chunk
+    from .results import late_velocity_profiles
 
-    prof = read_ave_chunk(folder / "state.profile")
-    late = prof.data[len(prof.data) // 2:].mean(axis=0)
-    sheared = [l.split() for l in (folder / "stdout.txt").read_text().splitlines() if l.startswith("SHEARED")][-1]
-    info = dict(zip(sheared[1::2], sheared[2::2]))
-    jump = float(info["gdot"]) * float(info["ly"])
-    y, vx = late[:, prof.columns.index("Coord1")], late[:, prof.columns.index("vx")]
+    y, late, jump = late_velocity_profiles(folder)
+    vx = late.mean(axis=0)
     return y, (vx - vx.mean()) / jump
 
 

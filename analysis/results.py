@@ -17,6 +17,21 @@ QUANTITIES = ["sxy", "syy", "phi", "z_c", "z_d", "bridged", "sxyNc", "sxyT", "sx
               "syyNc", "syyT", "syyd", "syyNe", "syycap"]
 
 
+def late_velocity_profiles(folder):
+    """The velocity profiles of a shear.in run over the last half of its snapshots: (y / L_y of
+    the bins, v_x per snapshot and bin, the Lees-Edwards velocity jump gamma_dot L_y)."""
+    from .readers import read_ave_chunk
+
+    prof = read_ave_chunk(folder / "state.profile")
+    blocks, cols = prof.data, prof.columns
+    late = blocks[len(blocks) // 2:]
+    y = late[0][:, cols.index("Coord1")]    # reduced units: the period is 1
+    sheared = [l.split() for l in (folder / "stdout.txt").read_text().splitlines()
+               if l.startswith("SHEARED")][-1]
+    info = dict(zip(sheared[1::2], sheared[2::2]))
+    return y, late[:, :, cols.index("vx")], float(info["gdot"]) * float(info["ly"])
+
+
 def summarize_shear(folder):
     """Steady-state summary of one shear run folder (files written by inputs/shear.in)."""
     from .stats import steady_mean
@@ -50,21 +65,11 @@ def summarize_shear(folder):
     row["git_commit"] = done["versions"].get("git_commit", "")
     try:
         from .fits import shear_band_index
-        from .readers import read_ave_chunk
 
-        prof = read_ave_chunk(folder / "state.profile")
-        blocks, cols = prof.data, prof.columns
-        late = blocks[len(blocks) // 2:]
-        mean = late.mean(axis=0)
-        y = mean[:, cols.index("Coord1")]    # reduced units: the period is 1
-        vx = mean[:, cols.index("vx")]
-        sheared = [l.split() for l in (folder / "stdout.txt").read_text().splitlines()
-                   if l.startswith("SHEARED")][-1]
-        info = dict(zip(sheared[1::2], sheared[2::2]))
-        jump = float(info["gdot"]) * float(info["ly"])    # Lees-Edwards velocity jump
-        row["band_index"] = float(shear_band_index(y, vx, period=1.0, jump=jump))
+        y, late, jump = late_velocity_profiles(folder)
+        row["band_index"] = float(shear_band_index(y, late.mean(axis=0), period=1.0, jump=jump))
         # error: the scatter of the index over four consecutive quarters of the averaged half
-        parts = [shear_band_index(y, q.mean(axis=0)[:, cols.index("vx")], period=1.0, jump=jump)
+        parts = [shear_band_index(y, q.mean(axis=0), period=1.0, jump=jump)
                  for q in np.array_split(late, 4) if len(q)]
         row["band_index_err"] = float(np.std(parts, ddof=1) / np.sqrt(len(parts))) if len(parts) > 1 else float("nan")
     except Exception as e:  # profile missing or unreadable: say so in the table
