@@ -549,7 +549,7 @@ def lifetimes(done, stages=SHEAR_STAGES):
             row[f"beyond_{what}"] = int(d[-1, k])
             starts[what] = _peak(counts)
             tau, err, lo, hi, why = _decay_fit(centres, counts, starts[what], stop, exposure=strain - centres)
-            row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": why or _window(lo, hi)})
+            row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": why or _window(lo, hi, tau)})
             if before is not None:
                 row[f"born_before_{what}"] = int(before["bridges_broken" if k == 1 else "contacts_ended"])
         if before is not None and d.shape[1] >= 5:
@@ -560,13 +560,16 @@ def lifetimes(done, stages=SHEAR_STAGES):
             for k, what, life in ((3, "bridge_age", "bridge"), (4, "contact_age", "contact")):
                 tau, err, lo, hi, why = _decay_fit(centres, d[:-1, k], starts[life], min(young, centres.size),
                                               snapshot_mean=True)
-                row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": why or _window(lo, hi)})
+                row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": why or _window(lo, hi, tau)})
         out.append(row)
     return out
 
 
-def _window(lo, hi):
-    return "" if not math.isfinite(lo) else f"{lo:.2g}–{hi:.2g}"
+def _window(lo, hi, tau=float("nan")):
+    if not math.isfinite(lo):
+        return ""
+    # a decay time longer than the window reaches is an extrapolation of a gentle slope
+    return f"{lo:.2g}–{hi:.2g}" + (" (τ beyond it)" if tau > hi - lo else "")
 
 
 # ---------------------------------------------------------------- the document
@@ -883,7 +886,8 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                   "Both models assume pairs born at a steady rate from the start of the shear, which the",
                   "start-up transient breaks (`lifetimes` in `granular_wet.reproduction`). –: nothing to fit, with",
                   "the reason in the `fit` column (no ages at all in the older files). An error larger than",
-                  "its τ means the window does not determine the decay.", "",
+                  "its τ means the window does not determine the decay; \"τ beyond it\": τ is longer than",
+                  "the fitted window, an extrapolation of its slope.", "",
                   _table(ages, [("Pstar", "P*"), ("I", "I"), (("tau_bridge", "tau_bridge_err"), "τ bridges"),
                                 ("fit_bridge", "fit"), ("n_bridge", "bridges broken"), ("beyond_bridge", "last bin"),
                                 (("tau_contact", "tau_contact_err"), "τ contacts"), ("fit_contact", "fit"),

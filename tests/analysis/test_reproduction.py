@@ -325,3 +325,9 @@ def test_dry_shear_rows_have_no_bridged_fraction(tmp_path, monkeypatch):
     run = type("R", (), {"deck": "shear.in", "stage": "shear_fast"})
     rows = reproduction.shear_rows([(run, tmp_path / "inf"), (run, tmp_path / "1")])
     assert math.isnan(rows[0]["bridged"]) and rows[1]["bridged"] == 1.0
+
+
+def test_a_decay_time_beyond_its_window_is_flagged():
+    assert reproduction._window(0.5, 1.9, 1.2) == "0.5–1.9"
+    assert reproduction._window(0.5, 1.9, 1.5).endswith("(τ beyond it)")
+    assert reproduction._window(float("nan"), float("nan")) == ""
