@@ -751,7 +751,8 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
          "which resumes where it stopped and skips every run already archived. Comparison with the published values",
          "is not made here. Error bars: steady-state standard errors with correlated samples",
          "(`granular_wet.stats.steady_mean`) for the shear points, linearised fit errors for the fits,",
-         "the scatter over seeds where there are several (so far the assembly).", "",
+         "the scatter over seeds where there are several (the assembly: standard deviation; λ of the",
+         "primary curves, `mean of seeds`: standard error of the mean).", "",
          f"**Status:** {n_done} of {len(runs)} runs of the campaign file have results "
          f"(git commits of the runs: {', '.join(commits) or '–'}; {'; '.join(versions) or '–'}).",
          "Per run: parameters, wall time, versions and commit in `results/reproduction/runs.csv`.", ""]
