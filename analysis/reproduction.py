@@ -356,6 +356,35 @@ def mu_fits(shear):
     return out
 
 
+def shared_alpha_fit(shear, fits):
+    """mu*(I) = mu0_k + C_k I^alpha with one alpha for every P* whose own fit found a power law:
+    a cross-check of the per-P* fits, whose residual scale rests on one or two degrees of freedom.
+    Writes ``mu0_shared``, ``C_shared`` (and errors) into those rows of ``fits``; returns alpha,
+    its error, chi2, dof and the P* left out, or None with fewer than two usable P*."""
+    from .fits import fit_mu_of_I_shared_alpha
+
+    used = [f for f in fits if "mu0" in f and math.isfinite(f.get("alpha", float("nan")))]
+    left_out = [f["Pstar"] for f in fits if "mu0" in f and f not in used]
+    if len(used) < 2:
+        return None
+    sets = {}
+    for f in used:
+        rows = [r for r in shear if r["Pstar"] == f["Pstar"]]
+        e = np.array([r["mu_err"] for r in rows], dtype=float)
+        sets[f["Pstar"]] = (np.array([r["I"] for r in rows]), np.array([r["mu"] for r in rows]), e)
+    if not all(np.all(np.isfinite(s[2]) & (s[2] > 0)) for s in sets.values()):
+        sets = {k: s[:2] for k, s in sets.items()}
+    fit = fit_mu_of_I_shared_alpha(sets)
+    floor = fit_mu_of_I_shared_alpha(sets, absolute_sigma=True) if len(next(iter(sets.values()))) == 3 else fit
+    for k, f in enumerate(used):
+        f["mu0_shared"], f["C_shared"] = float(fit["mu0"][k]), float(fit["C"][k])
+        f["mu0_shared_err"] = float(max(fit["mu0_err"][k], floor["mu0_err"][k]))
+        f["C_shared_err"] = float(max(fit["C_err"][k], floor["C_err"][k]))
+    return {"alpha": fit["alpha"], "alpha_err": max(fit["alpha_err"], floor["alpha_err"]),
+            "chi2": fit["chi2"], "dof": fit["dof"], "n_sets": len(used), "left_out": left_out,
+            "at_bound": fit["at_bound"]}
+
+
 def figure_shear(shear, path):
     from .figures import _plt, _save
 
@@ -639,6 +668,7 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     lam = lambda_fits(levels)
     shear = shear_rows(done)
     fits = mu_fits(shear)
+    shared = shared_alpha_fit(shear, fits)
     sens = shear_rows(done, stages=("sensitivity", "shear_n1000"))
     ref = [dict(r, case="reference: paper law, hysteresis, κ 8400, N 4000") for r in shear
            if r["Pstar"] == 1 and abs(r["I"] - 0.0316) < 1e-9]
@@ -662,6 +692,12 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     if sum(1 for f in fitted if f["Pstar"] >= 1) >= 3:
         mohr = fit_mohr_coulomb(np.array([f["Pstar"] for f in fitted]), np.array([f["mu0"] for f in fitted]),
                                 pmin=1.0, mu0_err=np.array([f["mu0_err"] for f in fitted]))
+    mohr_shared = None
+    if shared is not None and sum(1 for f in fitted if "mu0_shared" in f and f["Pstar"] >= 1) >= 3:
+        with_shared = [f for f in fitted if "mu0_shared" in f]
+        mohr_shared = fit_mohr_coulomb(np.array([f["Pstar"] for f in with_shared]),
+                                       np.array([f["mu0_shared"] for f in with_shared]), pmin=1.0,
+                                       mu0_err=np.array([f["mu0_shared_err"] for f in with_shared]))
     if fitted:
         from .figures import figure_mu0_vs_inverse_pstar
 
@@ -721,7 +757,7 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         tables["beta"] = write_table(out / "beta.csv", beta_rows)
 
     text = _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
-                     mu0_inf, mohr, figs, docs, Path(out) / "notes.md", runs_table)
+                     mu0_inf, mohr, figs, docs, Path(out) / "notes.md", runs_table, shared, mohr_shared)
     Path(docs).write_text(text)
     return {"tables": tables, "figures": figs, "docs": Path(docs)}
 
@@ -734,7 +770,7 @@ def _rel(path, docs):
 
 
 def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
-              mu0_inf, mohr, figs, docs, notes, runs_table=()):
+              mu0_inf, mohr, figs, docs, notes, runs_table=(), shared=None, mohr_shared=None):
     n_done = len(done)
     by_commit = {}
     for row in runs_table:
@@ -854,6 +890,23 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         if mohr is not None:
             t.append(f"Mohr–Coulomb over P* ≥ 1 and the dry point (1/P* = 0): μ0* = {_fmt(mohr['mu1'], mohr['mu1_err'])} + "
                      f"({_fmt(mohr['c_reduced'], mohr['c_reduced_err'])}) / P*.\n")
+        if shared is not None:
+            out_ = (f"; left out: P* {', '.join(_pstar_label(p) for p in shared['left_out'])} (own α at its bound)"
+                    if shared["left_out"] else "")
+            t += [f"#### One exponent for every P*: α = {_fmt(shared['alpha'], shared['alpha_err'])}, "
+                  f"χ²/dof = {shared['chi2']:.1f}/{shared['dof']} over {shared['n_sets']} P*{out_}", "",
+                  _table([f for f in fits if "mu0_shared" in f],
+                         [("Pstar", "P*"), (("mu0", "mu0_err"), "μ0* (own α)"),
+                          (("mu0_shared", "mu0_shared_err"), "μ0* (shared α)"),
+                          (("C_shared", "C_shared_err"), "C (shared α)")]),
+                  "A cross-check: with one α the fits have many degrees of freedom, and μ0* no longer",
+                  "trades off against a per-P* exponent. χ²/dof well above 1 means the exponents differ",
+                  "between P* beyond the points' error bars. Errors: the larger of the scatter's and the",
+                  "error bars' (as above).", ""]
+            if mohr_shared is not None:
+                t.append(f"Mohr–Coulomb on the shared-α μ0* (P* ≥ 1 and the dry point): μ0* = "
+                         f"{_fmt(mohr_shared['mu1'], mohr_shared['mu1_err'])} + "
+                         f"({_fmt(mohr_shared['c_reduced'], mohr_shared['c_reduced_err'])}) / P*.\n")
         if "mu0" in figs:
             t += [f"![mu0]({_rel(figs['mu0'], docs)})", ""]
         if beta_rows:

@@ -150,7 +150,11 @@ def test_known_laws_come_back_out(archive):
                                                        dtype=None, encoding=None)}
     assert float(fits["inf"]["mu0"]) == pytest.approx(MU0["inf"], abs=0.01)
     assert float(fits["1.0"]["mu0"]) == pytest.approx(MU0[1], abs=0.01)
+    # one exponent for every P* (the synthetic laws share ALPHA): it and each mu0 come back
+    assert float(fits["1.0"]["mu0_shared"]) == pytest.approx(MU0[1], abs=0.01)
+    assert float(fits["inf"]["C_shared"]) == pytest.approx(C, rel=0.1)
     doc = (tmp / "doc.md").read_text()
+    assert float(re.search(r"One exponent for every P\*: α = ([0-9.]+)", doc).group(1)) == pytest.approx(ALPHA, rel=0.05)
     assert float(re.search(r"μ0\^∞ = ([0-9.]+)", doc).group(1)) == pytest.approx(MU0["inf"], abs=0.01)
     assert "## Not run, and why" in doc and "`seed2`" in doc
     # the rates of SPEC 5C outside the file, with a cost from the I = 0.01 runs (1 s, strain 2 in
