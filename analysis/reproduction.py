@@ -385,6 +385,21 @@ def shared_alpha_fit(shear, fits):
             "at_bound": fit["at_bound"]}
 
 
+def _contact_friction(row):
+    """The friction of the non-capillary stress, (sigma12 - sigma12^cap) / (sigma22 - sigma22^cap):
+    what the effective-pressure picture takes to be the dry friction. With it,
+    mu* = (1 + beta) mu_contact + sigma12^cap / sigma22 holds exactly, and the prediction
+    (1 + beta) mu0^inf errs by the capillary shear stress and by mu_contact - mu_dry. Errors
+    propagated as if the four means were independent."""
+    num = row["sxy"] - row["sxycap"]
+    den = row["syy"] - row["syycap"]
+    val = num / den
+    err = abs(val) * math.hypot(math.hypot(row["sxy_err"], row["sxycap_err"]) / abs(num),
+                                math.hypot(row["syy_err"], row["syycap_err"]) / abs(den))
+    return {"mu_contact": val, "mu_contact_err": err,
+            "mu_cap": row["sxycap"] / row["syy"], "mu_cap_err": row["sxycap_err"] / abs(row["syy"])}
+
+
 def figure_shear(shear, path):
     from .figures import _plt, _save
 
@@ -752,6 +767,11 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         fit = next((f for f in fitted if f["Pstar"] == p), None)
         if fit:
             row.update({"mu0": fit["mu0"], "mu0_err": fit["mu0_err"]})
+        row.update(_contact_friction(slow))
+        dry = next((r for r in shear if not math.isfinite(r["Pstar"]) and abs(r["I"] - slow["I"]) < 1e-9 * slow["I"]),
+                   None)
+        if dry is not None:
+            row.update({"mu_dry": dry["mu"], "mu_dry_err": dry["mu_err"]})
         beta_rows.append(row)
     if beta_rows:
         tables["beta"] = write_table(out / "beta.csv", beta_rows)
@@ -916,7 +936,13 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                                      (("b", "b_err"), "b"), (("b_low", "b_low_err"), "z_c Φ/π"),
                                      (("b_high", "b_high_err"), "z Φ/π"),
                                      (("mu0", "mu0_err"), "μ0* (fit)"),
-                                     (("mu0_predicted", "mu0_predicted_err"), "(1 + β) μ0^∞")])]
+                                     (("mu0_predicted", "mu0_predicted_err"), "(1 + β) μ0^∞")]),
+                  "Where the prediction errs: the friction of the non-capillary stress, μ_c = (σ12 − σ12^cap) /",
+                  "(σ22 − σ22^cap), against the dry μ* at the same I, and the capillary shear stress σ12^cap/σ22;",
+                  "μ* = (1 + β) μ_c + σ12^cap/σ22 holds term by term (errors propagated as independent).", "",
+                  _table(beta_rows, [("Pstar", "P*"), ("I", "I"), (("mu_contact", "mu_contact_err"), "μ_c"),
+                                     (("mu_dry", "mu_dry_err"), "dry μ* (same I)"),
+                                     (("mu_cap", "mu_cap_err"), "σ12^cap/σ22")])]
         if "e0_eiso" in figs:
             t += [f"![e0 against e_iso]({_rel(figs['e0_eiso'], docs)})", "",
                   "e_iso: seed 1's primary loading at glass κ; e0 = 1/Φ0 − 1 from the shear fits at κ 8400.", ""]

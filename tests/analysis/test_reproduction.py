@@ -335,3 +335,16 @@ def test_a_decay_time_beyond_its_window_is_flagged():
     assert reproduction._window(0.5, 1.9, 1.2) == "0.5–1.9"
     assert reproduction._window(0.5, 1.9, 1.5).endswith("(τ beyond it)")
     assert reproduction._window(float("nan"), float("nan")) == ""
+
+
+def test_contact_friction_splits_mu_into_effective_pressure_and_capillary_shear():
+    # P* = 1, I = 0.01 of the archive, rounded: the non-capillary stress is 0.675 / 1.975
+    row = {"sxy": 0.5925, "sxycap": -0.0825, "syy": 1.0, "syycap": -0.975,
+           "sxy_err": 0.003, "sxycap_err": 0.001, "syy_err": 0.001, "syycap_err": 0.002}
+    out = reproduction._contact_friction(row)
+    assert out["mu_contact"] == pytest.approx(0.675 / 1.975)
+    beta = -row["syycap"] / row["syy"]
+    assert (1 + beta) * out["mu_contact"] + out["mu_cap"] == pytest.approx(row["sxy"] / row["syy"])
+    # relative errors of numerator (0.00316 / 0.675) and denominator (0.00224 / 1.975) in quadrature
+    rel = math.hypot(math.hypot(0.003, 0.001) / 0.675, math.hypot(0.001, 0.002) / 1.975)
+    assert out["mu_contact_err"] == pytest.approx(0.675 / 1.975 * rel, rel=1e-6)
