@@ -84,30 +84,51 @@ def figure_capillary_share(rows, path):
     return _against_I(wet, path, "beta", r"$\beta = -\sigma_{22}^{cap}/\sigma_{22}$", "o")
 
 
-def figure_mu0_vs_inverse_pstar(mu0, path, mu0_inf=None, beta=None, mohr_coulomb=None):
+def figure_mu0_vs_inverse_pstar(mu0, path, mu0_inf=None, beta=None, mohr_coulomb=None,
+                                capillary_shear=None):
     """Quasistatic friction mu0* against 1/P*, with the effective-pressure prediction
     (1 + beta) mu0^inf and the Mohr-Coulomb line mu1* + (a^2 c/F0)/P* when given.
 
-    mu0: dict P* -> (mu0, err); beta: dict P* -> beta; mohr_coulomb: dict with mu1, c_reduced.
+    mu0: dict P* -> (mu0, err); beta: dict P* -> beta; mohr_coulomb: dict with mu1, c_reduced;
+    capillary_shear: dict P* -> sigma12^cap / sigma22, added to the prediction as a second line
+    (the shear part of the capillary stress that an isotropic effective pressure leaves out).
     """
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(5, 4))
     p = np.array(sorted(k for k in mu0 if np.isfinite(k)))
-    ax.errorbar(1 / p, [mu0[k][0] for k in p], yerr=[mu0[k][1] for k in p], fmt="o", capsize=3,
-                label=r"$\mu_0^*$ (fits of $\mu^*(I)$)")
-    if mu0_inf is not None:
-        ax.axhline(mu0_inf, color="gray", lw=0.8, label=r"dry $\mu_0^\infty$")
-        if beta:
-            q = np.array(sorted(k for k in beta if np.isfinite(k)))
-            ax.plot(1 / q, [(1 + beta[k]) * mu0_inf for k in q], "s--",
-                    label=r"$(1+\beta)\mu_0^\infty$")
-    if mohr_coulomb:
-        x = np.linspace(0, 1 / p.min() if len(p) else 1, 50)
-        ax.plot(x, mohr_coulomb["mu1"] + mohr_coulomb["c_reduced"] * x, ":",
-                label="Mohr-Coulomb fit")
-    ax.set_xlabel(r"$1/P^*$")
-    ax.set_ylabel(r"$\mu_0^*$")
-    ax.legend(fontsize=8)
+    xmax = 1 / p.min() if len(p) else 1.0
+    # the weakest cohesion is crowded near 1/P* = 0 on a full axis: a second panel zooms there
+    zoom = 2.5 if xmax > 5 else None
+    fig, axes = plt.subplots(1, 2 if zoom else 1, figsize=(9 if zoom else 5, 4), squeeze=False)
+    for n, ax in enumerate(axes[0]):
+        ax.errorbar(1 / p, [mu0[k][0] for k in p], yerr=[mu0[k][1] for k in p], fmt="o", capsize=3,
+                    label=r"$\mu_0^*$ (fits of $\mu^*(I)$)")
+        if mu0_inf is not None:
+            ax.axhline(mu0_inf, color="gray", lw=0.8, label=r"dry $\mu_0^\infty$")
+            if beta:
+                q = np.array(sorted(k for k in beta if np.isfinite(k)))
+                ax.plot(1 / q, [(1 + beta[k]) * mu0_inf for k in q], "s--",
+                        label=r"$(1+\beta)\mu_0^\infty$")
+                if capillary_shear:
+                    q = np.array(sorted(k for k in q if k in capillary_shear))
+                    ax.plot(1 / q, [(1 + beta[k]) * mu0_inf + capillary_shear[k] for k in q], "^-.",
+                            label=r"$(1+\beta)\mu_0^\infty + \sigma_{12}^{cap}/\sigma_{22}$")
+        if mohr_coulomb:
+            x = np.linspace(0, xmax, 50)
+            ax.plot(x, mohr_coulomb["mu1"] + mohr_coulomb["c_reduced"] * x, ":",
+                    label="Mohr-Coulomb fit")
+        ax.set_xlabel(r"$1/P^*$")
+        ax.set_ylabel(r"$\mu_0^*$")
+        if n == 1:
+            ax.set_xlim(-0.05 * zoom, zoom)
+            inside = [mu0[k][0] for k in p if 1 / k <= zoom] + ([mu0_inf] if mu0_inf is not None else [])
+            top = [(1 + beta[k]) * mu0_inf for k in beta if np.isfinite(k) and 1 / k <= zoom] \
+                if (beta and mu0_inf is not None) else []
+            lo, hi = min(inside), max(inside + top)
+            ax.set_ylim(lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
+            ax.set_title(f"$1/P^* \\leq {zoom:g}$", fontsize=9)
+        else:
+            ax.legend(fontsize=8)
+    fig.tight_layout()
     return _save(fig, path)
 
 

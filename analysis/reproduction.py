@@ -716,12 +716,15 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     if fitted:
         from .figures import figure_mu0_vs_inverse_pstar
 
-        beta_slow = {}
+        beta_slow, cap_slow = {}, {}
         for p in {r["Pstar"] for r in shear if math.isfinite(r["Pstar"])}:
-            beta_slow[p] = min((r for r in shear if r["Pstar"] == p), key=lambda r: r["I"])["beta"]
+            slow = min((r for r in shear if r["Pstar"] == p), key=lambda r: r["I"])
+            beta_slow[p] = slow["beta"]
+            cap_slow[p] = _contact_friction(slow)["mu_cap"]
         figs["mu0"] = figure_mu0_vs_inverse_pstar(
             {f["Pstar"]: (f["mu0"], f["mu0_err"]) for f in fitted}, figures / "repro_mu0",
-            mu0_inf=mu0_inf["mu0"] if mu0_inf else None, beta=beta_slow, mohr_coulomb=mohr)
+            mu0_inf=mu0_inf["mu0"] if mu0_inf else None, beta=beta_slow, mohr_coulomb=mohr,
+            capillary_shear=cap_slow)
     if any(math.isfinite(r["Pstar"]) for r in shear):
         figs["stress_parts"] = figure_stress_parts(shear, figures / "repro_stress_parts")
     profiles = figure_velocity_profiles(done, figures / "repro_velocity_profiles")
@@ -764,6 +767,9 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         if mu0_inf is not None:
             pred, err = effective_pressure_prediction(mu0_inf["mu0"], slow["beta"], mu0_inf["mu0_err"], slow["beta_err"])
             row.update({"mu0_predicted": pred, "mu0_predicted_err": err})
+            cap = _contact_friction(slow)
+            row.update({"mu0_predicted_cap": pred + cap["mu_cap"],
+                        "mu0_predicted_cap_err": math.hypot(err, cap["mu_cap_err"])})
         fit = next((f for f in fitted if f["Pstar"] == p), None)
         if fit:
             row.update({"mu0": fit["mu0"], "mu0_err": fit["mu0_err"]})
@@ -817,7 +823,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                  "shear": "μ*(I) and Φ(I) per P*",
                  "stress_parts": "the parts of σ22 and σ12 at the slowest I of each P*",
                  "profiles": "mean velocity profiles (shear localisation)",
-                 "mu0": "μ0* against 1/P*, the effective-pressure prediction and the Mohr–Coulomb line",
+                 "mu0": "μ0* against 1/P*, the effective-pressure prediction (also with the capillary shear stress) and the Mohr–Coulomb line",
                  "e0_eiso": "the critical-state e0(P*) against the isotropic loading curve",
                  "lifetimes": "lifetime histograms of bridges and contacts at P* = 1"}
     shown = [f"[{described[k]}]({_rel(v, docs)})" for k, v in figs.items() if k in described]
@@ -931,12 +937,14 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
             t += [f"![mu0]({_rel(figs['mu0'], docs)})", ""]
         if beta_rows:
             t += ["### β = −σ22^cap/σ22 at the smallest I of each P*, the effective-pressure prediction",
-                  "(1 + β) μ0^∞ and the bracket z_c Φ/π ≤ b ≤ z Φ/π for b = −σ22^cap a²/F0 (β ≈ b/P*)", "",
+                  "(1 + β) μ0^∞ (and with the capillary shear stress added, + σ12^cap/σ22) and the bracket",
+                  "z_c Φ/π ≤ b ≤ z Φ/π for b = −σ22^cap a²/F0 (β ≈ b/P*)", "",
                   _table(beta_rows, [("Pstar", "P*"), ("I", "I"), (("beta", "beta_err"), "β"),
                                      (("b", "b_err"), "b"), (("b_low", "b_low_err"), "z_c Φ/π"),
                                      (("b_high", "b_high_err"), "z Φ/π"),
                                      (("mu0", "mu0_err"), "μ0* (fit)"),
-                                     (("mu0_predicted", "mu0_predicted_err"), "(1 + β) μ0^∞")]),
+                                     (("mu0_predicted", "mu0_predicted_err"), "(1 + β) μ0^∞"),
+                                     (("mu0_predicted_cap", "mu0_predicted_cap_err"), "+ σ12^cap/σ22")]),
                   "Where the prediction errs: the friction of the non-capillary stress, μ_c = (σ12 − σ12^cap) /",
                   "(σ22 − σ22^cap), against the dry μ* at the same I, and the capillary shear stress σ12^cap/σ22;",
                   "μ* = (1 + β) μ_c + σ12^cap/σ22 holds term by term (errors propagated as independent).", "",

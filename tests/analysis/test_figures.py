@@ -50,6 +50,11 @@ def test_other_figures(tmp_path):
                                             tmp_path / "mu0", mu0_inf=0.3, beta={1.0: 0.9, 2.0: 0.5},
                                             mohr_coulomb={"mu1": 0.32, "c_reduced": 0.18})
     assert p.exists()
+    # strong cohesion (1/P* = 10) adds a zoomed panel; the capillary shear stress a second line
+    p = figures.figure_mu0_vs_inverse_pstar({0.1: (1.6, 0.02), 1.0: (0.58, 0.01)}, tmp_path / "mu0z",
+                                            mu0_inf=0.34, beta={0.1: 7.2, 1.0: 0.98},
+                                            capillary_shear={0.1: 0.006, 1.0: -0.08})
+    assert p.exists()
     t = np.linspace(0.02, 1.98, 50)
     ages = np.column_stack([t, 1000 * np.exp(-t / 0.3), 5000 * np.exp(-t / 0.1)])
     assert figures.figure_lifetimes(ages, tmp_path / "ages", tau={"bridges": 0.3}).exists()
