@@ -50,7 +50,7 @@ from scipy import optimize
 
 __all__ = ["fit_compression_index", "fit_mu_of_I", "fit_mu_of_I_shared_alpha", "fit_phi_of_I",
            "effective_pressure_prediction", "beta_from_stress", "b_bracket", "fit_mohr_coulomb",
-           "fit_exponential_decay", "shear_band_index", "is_shear_banded",
+           "fit_exponential_decay", "shear_band_index", "uniform_shear_band_index", "is_shear_banded",
            "SHEAR_BAND_THRESHOLDS"]
 
 
@@ -904,6 +904,26 @@ def shear_band_index(y, vx, *, method="window", fraction=0.2, period=None, jump=
     else:
         raise ValueError(f"unknown method {method!r}")
     return (idx, info) if return_info else idx
+
+
+def uniform_shear_band_index(y, v_err, jump, *, fraction=0.2, draws=200, seed=0):
+    """The window band index that uniform shear would show with the given bin noise: the
+    reference a measured index must exceed before it means localisation.
+
+    Draws ``draws`` periodic linear profiles v = jump (y - 1/2) on the bins ``y`` (fractions
+    of the period 1) with Gaussian noise of standard deviation ``v_err`` per bin (scalar or
+    one per bin), and returns the mean and standard deviation of their index.  Noise raises
+    the index above ``fraction`` by about 2 v_err / jump.  Deterministic for a given ``seed``.
+    """
+    y = _arr(y, "y")
+    err = np.broadcast_to(np.asarray(v_err, float), y.shape)
+    if np.any(~np.isfinite(err)) or np.any(err < 0):
+        raise ValueError("v_err must be finite and non-negative")
+    rng = np.random.default_rng(seed)
+    line = jump * (y - 0.5)
+    idx = np.array([_window_index(y, line + err * rng.standard_normal(y.size), fraction, 1.0, jump)[0]
+                    for _ in range(int(draws))])
+    return float(idx.mean()), float(idx.std(ddof=1)) if idx.size > 1 else 0.0
 
 
 def is_shear_banded(y, vx, *, threshold=None, method="window", **kwargs):

@@ -64,7 +64,7 @@ def summarize_shear(folder):
     row["wall_seconds"] = done["wall_seconds"]
     row["git_commit"] = done["versions"].get("git_commit", "")
     try:
-        from .fits import shear_band_index
+        from .fits import shear_band_index, uniform_shear_band_index
 
         y, late, jump = late_velocity_profiles(folder)
         row["band_index"] = float(shear_band_index(y, late.mean(axis=0), period=1.0, jump=jump))
@@ -72,6 +72,11 @@ def summarize_shear(folder):
         parts = [shear_band_index(y, q.mean(axis=0), period=1.0, jump=jump)
                  for q in np.array_split(late, 4) if len(q)]
         row["band_index_err"] = float(np.std(parts, ddof=1) / np.sqrt(len(parts))) if len(parts) > 1 else float("nan")
+        # what uniform shear would give with this profile's noise (each bin's error from the
+        # scatter of its four quarter means)
+        if len(parts) > 1:
+            v_err = np.std([q.mean(axis=0) for q in np.array_split(late, 4)], axis=0, ddof=1) / 2
+            row["band_index_uniform"], row["band_index_uniform_sd"] = uniform_shear_band_index(y, v_err, jump)
     except Exception as e:  # profile missing or unreadable: say so in the table
         row["band_index"] = float("nan")
         row["band_note"] = f"profile: {e}"

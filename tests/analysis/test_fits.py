@@ -341,3 +341,17 @@ def test_shear_band_threshold_argument():
     idx = F.shear_band_index(Y, v, period=L2, jump=JUMP)
     assert F.is_shear_banded(Y, v, threshold=idx - 0.01, period=L2, jump=JUMP)
     assert not F.is_shear_banded(Y, v, threshold=idx + 0.01, period=L2, jump=JUMP)
+
+
+def test_uniform_shear_band_index_is_the_window_share_plus_the_noise():
+    y = (np.arange(10) + 0.5) / 10
+    mean, sd = F.uniform_shear_band_index(y, 0.0, 0.4)
+    assert mean == pytest.approx(0.2) and sd == pytest.approx(0.0, abs=1e-12)
+    # noise of 1 % of the jump per bin raises it by about 2 sigma / jump (0.02), never lowers it
+    mean, sd = F.uniform_shear_band_index(y, 0.004, 0.4, draws=400)
+    assert 0.2 + 0.01 < mean < 0.2 + 0.03 and 0 < sd < 0.02
+    # a real band (half the jump in one bin) stands far above that reference
+    v = 0.4 * (y - 0.5) * 0.5 + np.where(y > 0.5, 0.1, -0.1)
+    assert F.shear_band_index(y, v, period=1.0, jump=0.4) > mean + 10 * sd
+    with pytest.raises(ValueError, match="v_err"):
+        F.uniform_shear_band_index(y, -1.0, 0.4)

@@ -186,6 +186,10 @@ def test_known_laws_come_back_out(archive):
         assert res["figures"][name].exists()
     shear = np.genfromtxt(res["tables"]["shear"], delimiter=",", names=True, dtype=None, encoding=None)
     assert np.allclose(shear["band_index"], 0.2, atol=0.02) and np.all(shear["band_index_err"] < 0.02)
+    # the synthetic profiles are linear: their index is within noise of the uniform-shear reference
+    assert np.all(shear["band_index_uniform"] >= 0.2 - 1e-9)
+    assert np.all(np.abs(shear["band_index"] - shear["band_index_uniform"])
+                  < 4 * np.hypot(shear["band_index_uniform_sd"], shear["band_index_err"]) + 1e-3)
     # b from the capillary stress (sigma22^cap / P = -0.2 in the synthetic series), not beta P*
     beta = np.genfromtxt(res["tables"]["beta"], delimiter=",", names=True, dtype=None, encoding=None)
     assert np.allclose(beta["b"], 0.2 * beta["Pstar"])
