@@ -400,25 +400,42 @@ def _contact_friction(row):
             "mu_cap": row["sxycap"] / row["syy"], "mu_cap_err": row["sxycap_err"] / abs(row["syy"])}
 
 
-def figure_shear(shear, path):
+def figure_shear(shear, path, fits=()):
+    """mu*, Phi, z_c and z_d, beta against I per P*; the fitted mu*(I) = mu0* + C I^alpha as
+    lines (where the fit found a power law); beta on a log axis (it spans two decades)."""
     from .figures import _plt, _save
 
     plt = _plt()
     fig, axes = plt.subplots(2, 2, figsize=(10, 8))
     keys = [("mu", r"$\mu^*$"), ("phi", r"$\Phi$"), ("z_c", r"$z_c$ (filled), $z_d$ (open)"), ("beta", r"$\beta$")]
+    pstars = sorted({r["Pstar"] for r in shear}, reverse=True)
+    colours = {p: f"C{k % 10}" for k, p in enumerate(pstars)}    # one colour per P* in every panel
     for ax, (key, label) in zip(axes.flat, keys):
-        for p in sorted({r["Pstar"] for r in shear}, reverse=True):
+        for p in pstars:
+            if key == "beta" and not math.isfinite(p):
+                continue    # no liquid: beta = 0 has no place on a log axis
             rows = sorted((r for r in shear if r["Pstar"] == p), key=lambda r: r["I"])
             I = [r["I"] for r in rows]
-            line = ax.errorbar(I, [r[key] for r in rows], yerr=[r[key + "_err"] for r in rows], fmt="o-",
-                               ms=4, capsize=2, label=f"$P^*$ = {_pstar_label(p)}")
+            ax.errorbar(I, [r[key] for r in rows], yerr=[r[key + "_err"] for r in rows],
+                        fmt="o" if key == "mu" else "o-", ms=4, capsize=2, color=colours[p],
+                        label=f"$P^*$ = {_pstar_label(p)}")
+            colour = colours[p]
             if key == "z_c":
                 ax.errorbar(I, [r["z_d"] for r in rows], yerr=[r["z_d_err"] for r in rows], fmt="o--",
-                            mfc="none", color=line[0].get_color(), ms=4, capsize=2)
+                            mfc="none", color=colour, ms=4, capsize=2)
+            if key == "mu":
+                fit = next((f for f in fits if f["Pstar"] == p and math.isfinite(f.get("alpha", float("nan")))), None)
+                if fit is not None:
+                    x = np.geomspace(min(I), max(I), 60)
+                    ax.plot(x, fit["mu0"] + fit["C"] * x ** fit["alpha"], "-", lw=1, color=colour)
+                else:
+                    ax.plot(I, [r[key] for r in rows], ":", lw=1, color=colour)
         ax.set_xscale("log")
         ax.set_xlabel("inertial number $I$")
         ax.set_ylabel(label)
+    axes[1, 1].set_yscale("log")
     axes[0, 0].legend(fontsize=7)
+    axes[0, 0].set_title(r"lines: fits $\mu_0^* + C I^\alpha$ (dotted: no power law)", fontsize=9)
     return _save(fig, path)
 
 
@@ -700,7 +717,7 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         figs["compression"] = figure_compression(levels, figures / "repro_compression")
         figs["coordination"] = figure_compression_coordination(levels, figures / "repro_compression_coordination")
     if shear:
-        figs["shear"] = figure_shear(shear, figures / "repro_shear")
+        figs["shear"] = figure_shear(shear, figures / "repro_shear", fits)
     mu0_inf = next((f for f in fits if not math.isfinite(f["Pstar"]) and "mu0" in f), None)
     mohr = None
     fitted = [f for f in fits if "mu0" in f]
