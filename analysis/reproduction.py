@@ -37,6 +37,10 @@ LAMBDA_RANGE = (1.0, 1e3)
 # and the number of consecutive loading levels over which its steepest part is looked for
 STEEPEST_WINDOW = 4
 SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow", "shear_vslow")
+# reruns of archived shear points with the current shear.in (stage -> the stage it repeats):
+# their ages and lifetimes replace the older runs' in the lifetimes table, and each pair of
+# runs, independent trajectories of one steady state, checks the error bars
+RERUN_STAGES = {"shear_ages_fast": "shear_fast", "shear_ages_mid": "shear_mid", "shear_ages_slow": "shear_slow"}
 # SPEC 5C: I from 1e-4 in factors of sqrt(10), and 0.562 at the top
 SPEC_SHEAR_I = (0.562,) + tuple(10.0 ** (k / 2) for k in range(-1, -9, -1))
 NOT_RUN_REASON = ("not reached within the compute budget of the sessions so far (one or two runs "
@@ -572,7 +576,7 @@ def _decay_fit(centres, counts, start, stop, exposure=None, snapshot_mean=False)
     return f["tau"], f["tau_err"], lo, hi, ""
 
 
-def lifetimes(done, stages=SHEAR_STAGES):
+def lifetimes(done, stages=SHEAR_STAGES + tuple(RERUN_STAGES)):
     """Exponential decay times (strain units) per shear run, from its ``.ages`` file
     (compute granular/wet/lifetimes and granular/wet/ages of shear.in):
 
@@ -623,6 +627,54 @@ def lifetimes(done, stages=SHEAR_STAGES):
                                               snapshot_mean=True)
                 row.update({f"tau_{what}": tau, f"tau_{what}_err": err, f"fit_{what}": why or _window(lo, hi, tau)})
         out.append(row)
+    # one row per point: a rerun's (with the ages, pre-shear pairs apart) over the older run's
+    best = {}
+    for row in out:
+        key = (row["Pstar"], row["I"])
+        if key not in best or row["stage"] in RERUN_STAGES:
+            best[key] = row
+    return sorted(best.values(), key=lambda r: (-r["Pstar"], -r["I"]))
+
+
+RERUN_QUANTITIES = ("mu", "phi", "z_c", "z_d", "beta")
+
+
+def rerun_check(done, shear):
+    """Each rerun (RERUN_STAGES) against the archived run of its point: the difference of the
+    steady means in units of their combined error, z = (rerun - archived) / hypot(err, err).
+    The runs start from the same state but part at round-off and sample the steady state
+    independently, so z should scatter as a unit normal if the error bars are right."""
+    out = []
+    for r, folder in done:
+        if r.deck != "shear.in" or r.stage not in RERUN_STAGES:
+            continue
+        again = summarize_shear(folder)
+        p, I = _pstar_key(r.params["Pstar"]), float(r.params["I"])
+        old = next((s for s in shear if s["stage"] == RERUN_STAGES[r.stage] and s["Pstar"] == p
+                    and abs(s["I"] - I) <= 1e-9 * I), None)
+        if old is None:
+            continue
+        row = {"stage": r.stage, "Pstar": p, "I": I}
+        for q in RERUN_QUANTITIES:
+            if not math.isfinite(p) and q in ("z_d", "beta"):
+                continue    # nil in the dry material
+            row[q] = old[q]
+            row[q + "_rerun"] = again[q]
+            comb = math.hypot(old[q + "_err"], again[q + "_err"])
+            row["z_" + q] = (again[q] - old[q]) / comb if comb > 0 else float("nan")
+        out.append(row)
+    return sorted(out, key=lambda r: (-r["Pstar"], -r["I"]))
+
+
+def rerun_summary(rows):
+    """Per quantity: the number of pairs, mean z^2 (1 for right error bars; its own error is
+    about sqrt(2/n)) and the largest |z|."""
+    out = []
+    for q in RERUN_QUANTITIES:
+        z = np.array([r["z_" + q] for r in rows if math.isfinite(r.get("z_" + q, float("nan")))])
+        if z.size:
+            out.append({"quantity": q, "n": int(z.size), "mean_z2": float(np.mean(z ** 2)),
+                        "mean_z2_err": float(math.sqrt(2.0 / z.size)), "max_abs_z": float(np.max(np.abs(z)))})
     return out
 
 
@@ -708,9 +760,11 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         r["case"] = ("N = 1000" if r["stage"] == "shear_n1000" else
                      ", ".join(f"{k} {r[k]}" for k in ("law", "hysteresis", "kappa") if k in r and r[k] != ""))
     ages = lifetimes(done)
+    reruns = rerun_check(done, shear)
     runs_table = provenance(done)
     for name, rows in (("runs", runs_table), ("assembly", asm), ("compression_levels", levels), ("lambda", lam), ("shear", shear),
-                       ("mu_of_I_fits", fits), ("sensitivity", ref + sens), ("lifetimes", ages)):
+                       ("mu_of_I_fits", fits), ("sensitivity", ref + sens), ("lifetimes", ages),
+                       ("reruns", reruns)):
         if rows:
             tables[name] = write_table(out / f"{name}.csv", rows)
     if levels:
@@ -800,7 +854,8 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         tables["beta"] = write_table(out / "beta.csv", beta_rows)
 
     text = _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
-                     mu0_inf, mohr, figs, docs, Path(out) / "notes.md", runs_table, shared, mohr_shared)
+                     mu0_inf, mohr, figs, docs, Path(out) / "notes.md", runs_table, shared, mohr_shared,
+                     reruns)
     Path(docs).write_text(text)
     return {"tables": tables, "figures": figs, "docs": Path(docs)}
 
@@ -813,7 +868,7 @@ def _rel(path, docs):
 
 
 def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
-              mu0_inf, mohr, figs, docs, notes, runs_table=(), shared=None, mohr_shared=None):
+              mu0_inf, mohr, figs, docs, notes, runs_table=(), shared=None, mohr_shared=None, reruns=()):
     n_done = len(done)
     by_commit = {}
     for row in runs_table:
@@ -1003,7 +1058,28 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                                 ("n_contact", "contacts ended"), ("beyond_contact", "last bin"),
                                 ("pre_shear", "pre-shear"),
                                 (("tau_bridge_age", "tau_bridge_age_err"), "τ bridge ages"),
-                                (("tau_contact_age", "tau_contact_age_err"), "τ contact ages")])]
+                                (("tau_contact_age", "tau_contact_age_err"), "τ contact ages"),
+                                ("stage", "run")])]
+            if any(a["stage"] in RERUN_STAGES for a in ages):
+                t += ["`run`: the stage whose run gave the row; the reruns (`shear_ages_*`, below) replace the",
+                      "older runs of their points here.", ""]
+        if reruns:
+            t += ["### Reruns: a second trajectory of the same points", "",
+                  "The `shear_ages_*` stages repeat archived points with the current `shear.in` (for the ages",
+                  "of the existing pairs). A rerun starts from the same prepared state, but the plugin and deck",
+                  "have changed since the archived run (`runs.csv` gives both commits), and the trajectories",
+                  "part at round-off within a fraction of a strain unit: two independent samples of one steady",
+                  "state. z = (rerun − archived) / (combined error bar) then scatters as a unit normal if",
+                  "the error bars (`steady_mean`) are right: mean z² near 1 (within about √(2/n)); well above",
+                  "1, the error bars are too small.", "",
+                  _table(rerun_summary(reruns), [("quantity", "quantity"), ("n", "pairs"),
+                                                 (("mean_z2", "mean_z2_err"), "mean z²"), ("max_abs_z", "largest |z|")]),
+                  "Each cell: archived / rerun (z).", "",
+                  _table([{"Pstar": r["Pstar"], "I": r["I"],
+                           **{q: f"{_fmt(r[q])} / {_fmt(r[q + '_rerun'])} ({r['z_' + q]:+.1f})"
+                              for q in RERUN_QUANTITIES if q in r}} for r in reruns],
+                         [("Pstar", "P*"), ("I", "I"), ("mu", "μ*"), ("phi", "Φ"), ("z_c", "z_c"),
+                          ("z_d", "z_d"), ("beta", "β")])]
     else:
         t += ["No shear run has finished yet.", ""]
     t += ["## Sensitivity (P* = 1, I = 0.0316)", ""]
@@ -1031,8 +1107,11 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         for r, f in done:
             walls.setdefault(r.stage, []).append(json.loads((f / "done.json").read_text())["wall_seconds"])
         for stage, names in by_stage.items():
+            like = RERUN_STAGES.get(stage)
             cost = (f"about {np.mean(walls[stage]) / 60:.0f} min each on one core (the finished runs of "
-                    "this stage)" if stage in walls else "no run of this stage has finished yet")
+                    "this stage)" if stage in walls else
+                    f"about {np.mean(walls[like]) / 60:.0f} min each on one core (the runs of `{like}`, "
+                    "which it repeats)" if like in walls else "no run of this stage has finished yet")
             t.append(f"- `{stage}`: {len(names)} run(s), {cost}: " + ", ".join(f"`{n}`" for n in names))
         t.append("")
     else:
@@ -1040,10 +1119,9 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
     without_ages = [a for a in ages if "tau_bridge_age" not in a]
     if without_ages:
         t += [f"Age distributions of the existing bridges and contacts (SPEC 3): {len(without_ages)} of the "
-              f"{len(ages)} shear runs with lifetimes were made before compute granular/wet/ages existed, so "
-              "they have the lifetimes of the pairs that ended but not the ages of those that exist; rerunning "
-              "them with the current `shear.in` would add them (its cost is each run's wall time in "
-              "`runs.csv`).", ""]
+              f"{len(ages)} shear points with lifetimes have only runs made before compute granular/wet/ages existed, so "
+              "they have the lifetimes of the pairs that ended but not the ages of those that exist. The "
+              "stages `shear_ages_*` rerun them with the current `shear.in` (above, if not run yet).", ""]
     t += shear_rates_not_run(runs, done)
     pending = []
     if not lam:

@@ -51,6 +51,11 @@ CAMPAIGN = textwrap.dedent('''\
     after = "prepare"
     inherit = ["Pstar"]
     grid = { I = [0.316, 0.1, 0.0316, 0.01] }
+    [stages.shear_ages_fast]
+    deck = "shear.in"
+    after = "prepare"
+    inherit = ["Pstar"]
+    grid = { I = [0.316] }
     ''')
 LAMBDA, E1 = 0.12, 0.9
 MU0 = {"inf": 0.30, 1: 0.45}
@@ -115,7 +120,7 @@ def archive(tmp_path):
             centres = (np.arange(50) + 0.5) * 0.04
             counts = np.round(1e5 * np.exp(-centres / 0.1) * (1 - np.exp(-0.04 / 0.1)) * (S - centres))
             counts[-1] = 5000
-            if r.params["I"] > 0.05:
+            if r.params["I"] > 0.05 and r.stage == "shear_fast":
                 # the older decks: the pairs born before the shear in the histograms, a hump at
                 # lifetimes 1.3-1.8 on a slower decay (tau 0.4) whose counts after the hump fall
                 # below the dip before it: the fit must stop at the dip
@@ -164,6 +169,15 @@ def test_known_laws_come_back_out(archive):
     assert "- I = 0.01:" not in doc and "- I = 0.0316:" not in doc
     ages = np.genfromtxt(res["tables"]["lifetimes"], delimiter=",", names=True, dtype=None, encoding=None)
     assert np.all(ages["beyond_contact"] == 5000)
+    # one row per point; at I = 0.316 the rerun's (with ages) replaces the older run's
+    assert ages.size == 8 and len({(str(p), float(i)) for p, i in zip(ages["Pstar"], ages["I"])}) == 8
+    fast = ages["I"].astype(float) == 0.316
+    assert np.all(ages["stage"][fast] == "shear_ages_fast") and np.all(ages["pre_shear"][fast] == "apart")
+    # the reruns are independent samples of the same law: z small, and mean z^2 reported
+    reruns = np.genfromtxt(res["tables"]["reruns"], delimiter=",", names=True, dtype=None, encoding=None)
+    assert reruns.size == 2 and np.all(np.abs(reruns["z_mu"].astype(float)) < 5)
+    assert np.allclose(reruns["mu_rerun"].astype(float), reruns["mu"].astype(float), rtol=0.02)
+    assert "### Reruns: a second trajectory" in doc and re.search(r"\| mu \| 2 \| [0-9.]+ ± 1 \|", doc)
     new = ages["pre_shear"] == "apart"
     assert 0 < new.sum() < new.size
     for what in ("contact", "bridge"):
@@ -210,6 +224,19 @@ def test_an_incomplete_run_is_listed_not_fatal(archive):
     res = reproduction.build(out=tmp / "tables", docs=tmp / "doc.md", figures=tmp / "fig", campaign_file=spec)
     doc = res["docs"].read_text()
     assert f"`shear_fast/{broken.name}`: results incomplete" in doc
+
+
+def test_a_rerun_not_run_yet_is_costed_from_the_stage_it_repeats(archive):
+    spec, tmp = archive
+    for folder in (tmp / "archive" / "shear_ages_fast").iterdir():
+        shutil.rmtree(folder)
+    res = reproduction.build(out=tmp / "tables", docs=tmp / "doc.md", figures=tmp / "fig", campaign_file=spec)
+    doc = res["docs"].read_text()
+    assert "- `shear_ages_fast`: 2 run(s), about 0 min each on one core (the runs of `shear_fast`" in doc
+    assert "reruns" not in res["tables"] and "### Reruns" not in doc
+    # without the rerun, the I = 0.316 rows of the lifetimes table are the older runs'
+    ages = np.genfromtxt(res["tables"]["lifetimes"], delimiter=",", names=True, dtype=None, encoding=None)
+    assert np.all(ages["stage"][ages["I"].astype(float) == 0.316] == "shear_fast")
 
 
 def test_the_committed_campaign_archive_is_not_ignored_by_git():
