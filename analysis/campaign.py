@@ -350,8 +350,9 @@ def unpacked(folder):
         return folder
     import hashlib
 
+    # the copy keeps the folder's own name: readers label a run by its folder's name
     key = hashlib.sha1(str(folder.resolve()).encode()).hexdigest()[:16]
-    cache = Path(tempfile.gettempdir()) / "granular_wet_unpacked" / key
+    cache = Path(tempfile.gettempdir()) / "granular_wet_unpacked" / key / folder.name
     stamp = max(f.stat().st_mtime_ns for f in folder.iterdir())
     marker = cache / ".stamp"
     if not (marker.exists() and marker.read_text() == str(stamp)):

@@ -283,4 +283,5 @@ def test_large_archived_files_are_gzipped_and_read_back_unpacked(tmp_path):
     assert gzip.decompress(first).decode() == big
     view = campaign.unpacked(arch)
     assert (view / "state.series").read_text() == big and (view / "state.ages").read_text() == "0 1 2\n"
+    assert view.name == "r"    # tables label a run by its folder's name, unpacked or not
     assert campaign.unpacked(run_dir) == run_dir
