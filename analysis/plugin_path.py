@@ -6,14 +6,17 @@ build`` does it, editable) ``lmp`` therefore loads ``granularwetplugin.so`` with
 ``plugin load`` line and no environment variable.
 """
 
+import os
 from pathlib import Path
 
 _REPO = Path(__file__).resolve().parent.parent
 
 
 def plugin_dir() -> str:
-    """Directory holding ``granularwetplugin.so`` (the repository's ``build/``)."""
-    return str(_REPO / "build")
+    """Directory holding ``granularwetplugin.so``: the repository's ``build/``, or the folder
+    named by ``GRANULAR_WET_PLUGIN_DIR`` (another build of the same sources, e.g. to test it
+    while a long campaign runs on ``build/``'s)."""
+    return os.environ.get("GRANULAR_WET_PLUGIN_DIR") or str(_REPO / "build")
 
 
 def plugin_file() -> Path:

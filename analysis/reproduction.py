@@ -24,7 +24,8 @@ import numpy as np
 
 from . import campaign
 from .protocols import read_levels
-from .results import summarize_shear, write_table
+from .results import continues, summarize_shear, write_table
+from .results import shear_points as _shear_points
 
 REPO = Path(__file__).resolve().parent.parent
 CAMPAIGN = REPO / "campaigns" / "reproduction.toml"
@@ -36,7 +37,7 @@ FIGURES = REPO / "docs" / "figures"
 LAMBDA_RANGE = (1.0, 1e3)
 # and the number of consecutive loading levels over which its steepest part is looked for
 STEEPEST_WINDOW = 4
-SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow", "shear_vslow")
+SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow", "shear_vslow", "shear_xslow")
 # reruns of archived shear points with the current shear.in (stage -> the stage it repeats):
 # their ages and lifetimes replace the older runs' in the lifetimes table, and each pair of
 # runs, independent trajectories of one steady state, checks the error bars
@@ -77,6 +78,15 @@ def _check(run, folder):
             raise ValueError("no SHEARED line in stdout.txt")
         summarize_shear(folder)
     json.loads((folder / "done.json").read_text())["wall_seconds"]
+
+
+def shear_points(done, stages=SHEAR_STAGES):
+    """``results.shear_points`` of the report's shear stages."""
+    return _shear_points(done, stages)
+
+
+def _strain(run):
+    return float(run.params.get("strain", 2.0))    # 2: shear.in's default
 
 
 def finished_runs(settings, runs):
@@ -302,15 +312,14 @@ def figure_compression_coordination(levels, path):
 # ---------------------------------------------------------------- shear
 def shear_rows(done, stages=SHEAR_STAGES):
     rows = []
-    for r, folder in done:
-        if r.deck == "shear.in" and r.stage in stages:
-            row = {"stage": r.stage, **summarize_shear(folder)}
-            row["Pstar"] = _pstar_key(row["Pstar"])
-            if not math.isfinite(row["Pstar"]):
-                # no liquid, no bridge: the plugins of the archived runs wrote a bridged fraction
-                # of 1 for dry contacts (fixed since); it has no meaning here
-                row["bridged"] = row["bridged_err"] = float("nan")
-            rows.append(row)
+    for r, chain in shear_points(done, stages):
+        row = {"stage": r.stage, **summarize_shear([f for _, f in chain])}
+        row["Pstar"] = _pstar_key(row["Pstar"])
+        if not math.isfinite(row["Pstar"]):
+            # no liquid, no bridge: the plugins of the archived runs wrote a bridged fraction
+            # of 1 for dry contacts (fixed since); it has no meaning here
+            row["bridged"] = row["bridged_err"] = float("nan")
+        rows.append(row)
     return sorted(rows, key=lambda r: (-r["Pstar"], -r["I"]))
 
 
@@ -467,11 +476,12 @@ def figure_stress_parts(shear, path):
     return _save(fig, path)
 
 
-def _mean_profile(folder):
-    """(y / L_y, (v_x - mean) / jump) of a shear run's velocity profile, averaged over the last half."""
+def _mean_profile(folders):
+    """(y / L_y, (v_x - mean) / jump) of a shear run's velocity profile (its folder, or its
+    pieces' folders), averaged over the last half."""
     from .results import late_velocity_profiles
 
-    y, late, jump = late_velocity_profiles(folder)
+    y, late, jump = late_velocity_profiles(folders)
     vx = late.mean(axis=0)
     return y, (vx - vx.mean()) / jump
 
@@ -482,10 +492,10 @@ def figure_velocity_profiles(done, path, stages=SHEAR_STAGES):
     from .figures import _plt, _save
 
     runs = {}
-    for r, folder in done:
-        has_profile = any((folder / f).exists() for f in ("state.profile", "state.profile.gz"))
-        if r.deck == "shear.in" and r.stage in stages and has_profile:
-            runs[(_pstar_key(r.params["Pstar"]), float(r.params["I"]))] = folder
+    for r, chain in shear_points(done, stages):
+        folders = [f for _, f in chain]
+        if all(any((f / n).exists() for n in ("state.profile", "state.profile.gz")) for f in folders):
+            runs[(_pstar_key(r.params["Pstar"]), float(r.params["I"]))] = folders
     if not runs:
         return None
     plt = _plt()
@@ -521,6 +531,28 @@ def read_ages(path):
         words = m.group(1).split()
         before = {k: float(v) for k, v in zip(words[::2], words[1::2])}
     return np.loadtxt(path, comments="#", ndmin=2), before
+
+
+def chain_ages(chain):
+    """The ``.ages`` of a shear point ([(run, folder)] of its pieces, see ``shear_points``) as one:
+    (table, born_before, its strain S, the strain of its first age snapshot). The pieces'
+    lifetimes add up (each piece bins the pairs that ended during it, by their age since the
+    shear began); the ages of the existing pairs are the last piece's, from the last half of it.
+    None if a piece has no ``.ages`` file."""
+    files = [f / "state.ages" for _, f in chain]
+    if not all(f.exists() for f in files):
+        return None
+    parts = [read_ages(f) for f in files]
+    strain = sum(_strain(r) for r, _ in chain)
+    d, before = parts[-1][0].copy(), parts[-1][1]
+    if len(parts) > 1:
+        if any(b is None for _, b in parts):
+            raise ValueError(f"{files[0].parent}: a piece of a restart chain without the pre-shear counts")
+        d[:, 1:3] = sum(t[:, 1:3] for t, _ in parts)
+        before = dict(before)
+        for key in ("bridges_broken", "contacts_ended"):
+            before[key] = sum(b[key] for _, b in parts)
+    return d, before, strain, strain - _strain(chain[-1][0]) / 2
 
 
 def _peak(counts):
@@ -586,17 +618,19 @@ def lifetimes(done, stages=SHEAR_STAGES + tuple(RERUN_STAGES)):
     * ages of the bridges and contacts that exist (snapshots in the last half, S/2 <= s <= S,
       of pairs born during the shear, all younger than S/2 within the histogram's range): the
       survival function of the lifetimes, exp(-t/tau) for exponential ones, without exposure.
+      In a restart chain (``chain_ages``) S is the whole chain's strain and the snapshots are
+      those of the last piece.
 
     The last bin holds every lifetime or age beyond the range and is left out. Files of the
     older decks count the pairs born before the shear in the histograms, where they make a
     second hump at long lifetimes: there both fits stop at the lowest point before the contacts'
     hump (the same preparation puts the pre-shear bridges there too; ``pre_shear``)."""
     out = []
-    for r, folder in done:
-        if r.deck != "shear.in" or r.stage not in stages or not (folder / "state.ages").exists():
+    for r, chain in shear_points(done, stages):
+        joined = chain_ages(chain)
+        if joined is None:
             continue
-        d, before = read_ages(folder / "state.ages")
-        strain = float(r.params.get("strain", 2.0))    # 2: shear.in's default
+        d, before, strain, first_snapshot = joined
         centres = d[:-1, 0]
         width = centres[1] - centres[0] if centres.size > 1 else 0.0
         row = {"stage": r.stage, "Pstar": _pstar_key(r.params["Pstar"]), "I": float(r.params["I"]),
@@ -621,7 +655,7 @@ def lifetimes(done, stages=SHEAR_STAGES + tuple(RERUN_STAGES)):
             # ages above S/2 cannot be reached at the first snapshots (taken from S/2 on):
             # under-counted. The ages start where the lifetimes' fit does: below it the lifetimes
             # are not exponential, and neither is their survival curve.
-            young = int(np.searchsorted(centres + width / 2, strain / 2 * (1 + 1e-9), side="right"))
+            young = int(np.searchsorted(centres + width / 2, first_snapshot * (1 + 1e-9), side="right"))
             for k, what, life in ((3, "bridge_age", "bridge"), (4, "contact_age", "contact")):
                 tau, err, lo, hi, why = _decay_fit(centres, d[:-1, k], starts[life], min(young, centres.size),
                                               snapshot_mean=True)
@@ -686,23 +720,33 @@ def _window(lo, hi, tau=float("nan")):
 
 
 # ---------------------------------------------------------------- the document
+def _shear_minutes_per_strain(done):
+    """(I, wall minutes per unit strain on one core) of the slowest shear rate that has finished
+    runs, or None: the cost of a slower rate scales as 1/I."""
+    runs = [(r, json.loads((f / "done.json").read_text())) for r, f in done
+            if r.deck == "shear.in" and (r.stage in SHEAR_STAGES or continues(r))]
+    if not runs:
+        return None
+    slowest = min(float(r.params["I"]) for r, _ in runs)
+    return slowest, np.mean([d["wall_seconds"] / 60 / _strain(r) for r, d in runs
+                             if abs(float(r.params["I"]) / slowest - 1) < 0.02])
+
+
 def shear_rates_not_run(campaign_runs, done):
     """Lines for the inertial numbers of SPEC 5C that no shear stage of the campaign file runs,
     with their cost estimated from the slowest rate that did run (wall time per unit strain
     scales as 1/I)."""
     in_file = {float(r.params["I"]) for r in campaign_runs if r.deck == "shear.in" and r.stage in SHEAR_STAGES}
-    runs = [(r, json.loads((f / "done.json").read_text())) for r, f in done
-            if r.deck == "shear.in" and r.stage in SHEAR_STAGES]
-    if not runs:
+    finished = [r for r, _ in done if r.deck == "shear.in" and r.stage in SHEAR_STAGES]
+    rate = _shear_minutes_per_strain(done)
+    if not finished or rate is None:
         return []
-    rates = {float(r.params["I"]) for r, _ in runs}
+    rates = {float(r.params["I"]) for r in finished}
     missing = [I for I in SPEC_SHEAR_I if not any(abs(I / x - 1) < 0.02 for x in in_file | rates)]
     if not missing:
         return []
-    slowest = min(rates)
-    per_strain = np.mean([d["wall_seconds"] / float(r.params.get("strain", 2.0)) for r, d in runs    # 2: shear.in's default
-                          if abs(float(r.params["I"]) / slowest - 1) < 0.02])
-    n_p = len({str(r.params["Pstar"]) for r, _ in runs})
+    slowest, per_strain = rate
+    n_p = len({str(r.params["Pstar"]) for r in finished})
     out = ["Inertial numbers of SPEC 5C (1e-4 to 0.562) that the campaign file does not run:", ""]
     for I in missing:
         if I > max(rates):
@@ -710,12 +754,13 @@ def shear_rates_not_run(campaign_runs, done):
                        "packing up into a granular gas unless the dilation of L_y was capped (`ymax 0.25`, "
                        "see the notes); a faster rate is further into that regime.")
             continue
-        hours = per_strain * slowest / I * 4 / 3600
+        hours = per_strain * slowest / I * 4 / 60
         out.append(f"- I = {I:.3g}: about {hours:.1f} h per run on one core at strain 4 ({n_p} P*: "
-                   f"{n_p * hours:.0f} core-hours), from the {per_strain / 60:.1f} min per unit strain of the "
+                   f"{n_p * hours:.0f} core-hours), from the {per_strain:.1f} min per unit strain of the "
                    f"finished I = {slowest:.3g} runs, × {slowest:.3g}/I; "
-                   + ("longer than one ~2 h piece: it would need restart-chained pieces, whose series the "
-                      "analysis does not join yet." if hours > 2 else "not in the campaign file."))
+                   + ("longer than one ~2 h piece: it needs restart-chained pieces (`shear.in -var continue "
+                      "yes`; the stages `shear_xslow*` run I = 0.001 so), not in the campaign file."
+                      if hours > 2 else "not in the campaign file."))
     return out + [""]
 
 
@@ -815,10 +860,10 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
         from .figures import figure_lifetimes
 
         point = min((a for a in ages if a["Pstar"] == 1), key=lambda a: a["I"])
-        run = next(f for r, f in done if r.deck == "shear.in" and r.stage in SHEAR_STAGES
-                   and _pstar_key(r.params["Pstar"]) == 1 and float(r.params["I"]) == point["I"])
+        chain = next(c for r, c in shear_points(done, (point["stage"],))
+                     if _pstar_key(r.params["Pstar"]) == 1 and float(r.params["I"]) == point["I"])
         # no model line: the decay times (fitted from the peak, without the last bin) are in the table
-        figs["lifetimes"] = figure_lifetimes(read_ages(run / "state.ages")[0],
+        figs["lifetimes"] = figure_lifetimes(chain_ages(chain)[0],
                                              figures / "repro_lifetimes",
                                              title=f"P* = 1, I = {point['I']:g} (last bin: all lifetimes ≥ 1.96)")
 
@@ -1106,12 +1151,18 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         walls = {}
         for r, f in done:
             walls.setdefault(r.stage, []).append(json.loads((f / "done.json").read_text())["wall_seconds"])
+        rate = _shear_minutes_per_strain(done)
         for stage, names in by_stage.items():
             like = RERUN_STAGES.get(stage)
+            first = next(r for r in missing if r.stage == stage)
             cost = (f"about {np.mean(walls[stage]) / 60:.0f} min each on one core (the finished runs of "
                     "this stage)" if stage in walls else
                     f"about {np.mean(walls[like]) / 60:.0f} min each on one core (the runs of `{like}`, "
-                    "which it repeats)" if like in walls else "no run of this stage has finished yet")
+                    "which it repeats)" if like in walls else
+                    f"about {rate[1] * rate[0] / float(first.params['I']) * _strain(first):.0f} min each on one "
+                    f"core (strain {_strain(first):g} at the {rate[1]:.1f} min per unit strain of the finished "
+                    f"I = {rate[0]:.3g} runs, × {rate[0]:.3g}/I)" if rate and first.deck == "shear.in" else
+                    "no run of this stage has finished yet")
             t.append(f"- `{stage}`: {len(names)} run(s), {cost}: " + ", ".join(f"`{n}`" for n in names))
         t.append("")
     else:

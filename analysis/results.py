@@ -2,7 +2,9 @@
 
 One row per shear run: its parameters, then for each quantity the steady-state mean and its
 standard error (``stats.steady_mean``: transient cut, correlated-error bar), whether a steady
-state was reached, and the shear-band index of the mean velocity profile.
+state was reached, and the shear-band index of the mean velocity profile. A shear run in
+restart-chained pieces (``shear.in -var continue yes``) is one run: its folders are given in
+order and their outputs joined.
 """
 
 import csv
@@ -17,29 +19,55 @@ QUANTITIES = ["sxy", "syy", "phi", "z_c", "z_d", "bridged", "sxyNc", "sxyT", "sx
               "syyNc", "syyT", "syyd", "syyNe", "syycap"]
 
 
-def late_velocity_profiles(folder):
-    """The velocity profiles of a shear.in run over the last half of its snapshots: (y / L_y of
-    the bins, v_x per snapshot and bin, the Lees-Edwards velocity jump gamma_dot L_y)."""
+def pieces(folders):
+    """The folders of one shear run, in order: one folder, or the pieces of a restart chain."""
+    return [Path(folders)] if isinstance(folders, (str, Path)) else [Path(f) for f in folders]
+
+
+def late_velocity_profiles(folders):
+    """The velocity profiles of a shear.in run (one folder, or the pieces of a restart chain in
+    order) over the last half of its snapshots: (y / L_y of the bins, v_x per snapshot and bin,
+    the Lees-Edwards velocity jump gamma_dot L_y at the end)."""
     from .readers import read_ave_chunk
 
-    prof = read_ave_chunk(folder / "state.profile")
-    blocks, cols = prof.data, prof.columns
+    folders = pieces(folders)
+    profiles = [read_ave_chunk(f / "state.profile") for f in folders]
+    cols = profiles[0].columns
+    blocks = np.concatenate([p.data for p in profiles])
     late = blocks[len(blocks) // 2:]
     y = late[0][:, cols.index("Coord1")]    # reduced units: the period is 1
-    sheared = [l.split() for l in (folder / "stdout.txt").read_text().splitlines()
+    sheared = [l.split() for l in (folders[-1] / "stdout.txt").read_text().splitlines()
                if l.startswith("SHEARED")][-1]
     info = dict(zip(sheared[1::2], sheared[2::2]))
     return y, late[:, :, cols.index("vx")], float(info["gdot"]) * float(info["ly"])
 
 
-def summarize_shear(folder):
-    """Steady-state summary of one shear run folder (files written by inputs/shear.in)."""
+def joined_series(folders):
+    """The state.series of a shear run's pieces as one series (the strain of a continued piece
+    goes on from its predecessor's); raises ValueError if a piece does not continue the one
+    before it."""
+    folders = pieces(folders)
+    parts = [read_series(f / "state.series") for f in folders]
+    for prev, cur, f in zip(parts, parts[1:], folders[1:]):
+        if not cur["strain"][0] > prev["strain"][-1]:
+            raise ValueError(f"{f}: its strain starts at {cur['strain'][0]:.4g}, not after the "
+                             f"{prev['strain'][-1]:.4g} of the piece before (not run with -var continue yes?)")
+    if len(parts) == 1:
+        return parts[0]
+    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+
+
+def summarize_shear(folders):
+    """Steady-state summary of one shear run (files written by inputs/shear.in): a folder, or
+    the folders of a restart chain's pieces in order (parameters from the first; wall time the
+    sum; ``pieces`` their number)."""
     from .stats import steady_mean
 
-    folder = Path(folder)
-    series = read_series(folder / "state.series")
-    done = json.loads((folder / "done.json").read_text())
-    row = {"run": folder.name, **{k: v for k, v in done["params"].items()}}
+    folders = pieces(folders)
+    series = joined_series(folders)
+    dones = [json.loads((f / "done.json").read_text()) for f in folders]
+    done = dones[0]
+    row = {"run": folders[0].name, **{k: v for k, v in done["params"].items() if k != "continue"}}
     strain = series["strain"]
     unsteady = []
     for q in QUANTITIES:
@@ -61,12 +89,14 @@ def summarize_shear(folder):
     row["beta_err"] = abs(row["beta"]) * np.hypot(row["syycap_err"] / row["syycap"] if row["syycap"] else 0.0,
                                                    row["syy_err"] / row["syy"])
     row["strain"] = float(strain[-1])
-    row["wall_seconds"] = done["wall_seconds"]
-    row["git_commit"] = done["versions"].get("git_commit", "")
+    row["wall_seconds"] = sum(d["wall_seconds"] for d in dones)
+    commits = [d["versions"].get("git_commit", "") for d in dones]
+    row["git_commit"] = " ".join(dict.fromkeys(commits))    # each commit once, in order
+    row["pieces"] = len(folders)
     try:
         from .fits import shear_band_index, uniform_shear_band_index
 
-        y, late, jump = late_velocity_profiles(folder)
+        y, late, jump = late_velocity_profiles(folders)
         row["band_index"] = float(shear_band_index(y, late.mean(axis=0), period=1.0, jump=jump))
         # error: the scatter of the index over four consecutive quarters of the averaged half
         parts = [shear_band_index(y, q.mean(axis=0), period=1.0, jump=jump)
@@ -98,11 +128,35 @@ def write_table(path, rows, fieldnames=None):
     return path
 
 
-def collect(settings, runs, deck="shear.in"):
-    """Summaries of every finished run of `deck` (any stage); writes results.csv and .json."""
-    rows = [{"stage": r.stage, **summarize_shear(r.results)} for r in runs if r.deck == deck and r.complete]
+def continues(run):
+    """A shear.in run that goes on with its parent's shear: a later piece of a restart chain
+    (``-var continue yes``), part of the point its first piece starts."""
+    return run.deck == "shear.in" and str(run.params.get("continue", "no")) == "yes"
+
+
+def shear_points(done, stages=None):
+    """One entry per finished shear point (of `stages`, or of any stage): (its first run,
+    [(run, folder) of that run and of the pieces that continue it, in order]), from `done`, the
+    (run, folder) of the finished campaign runs; a chain has the pieces finished so far."""
+    next_piece = {id(r.after): (r, f) for r, f in done if continues(r) and r.after is not None}
+    out = []
+    for r, f in done:
+        if r.deck != "shear.in" or (stages is not None and r.stage not in stages) or continues(r):
+            continue
+        chain = [(r, f)]
+        while id(chain[-1][0]) in next_piece:
+            chain.append(next_piece[id(chain[-1][0])])
+        out.append((r, chain))
+    return out
+
+
+def collect(settings, runs):
+    """Summaries of every finished shear.in run (any stage; a restart chain as one); writes
+    results.csv and .json."""
+    done = [(r, r.results) for r in runs if r.complete]
+    rows = [{"stage": r.stage, **summarize_shear([f for _, f in chain])} for r, chain in shear_points(done)]
     if not rows:
-        raise ValueError(f"campaign {settings['name']}: no finished {deck} runs to collect")
+        raise ValueError(f"campaign {settings['name']}: no finished shear.in runs to collect")
     out_dir = Path(settings["dir"])
     write_table(out_dir / "results.csv", rows)
     meta = {"campaign": settings["name"], "runs": rows}

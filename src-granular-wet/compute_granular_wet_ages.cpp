@@ -21,7 +21,8 @@ using namespace granular_wet;
 ComputeGranularWetAges::ComputeGranularWetAges(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), pair(nullptr), counted_at(-1), table(nullptr)
 {
-  bins = granular_wet_ages::parse_age_bins(lmp, narg, arg);
+  const granular_wet_ages::AgeOptions options = granular_wet_ages::parse_age_options(lmp, narg, arg);
+  bins = options.bins;
   if (igroup != 0) error->all(FLERR, "Compute granular/wet/ages must use group all");
   nbins = bins.nbins;
   array_flag = 1;
@@ -37,7 +38,7 @@ ComputeGranularWetAges::ComputeGranularWetAges(LAMMPS *lmp, int narg, char **arg
   global.assign(2 * nbins + 2, 0.0);
   memory->create(table, nbins, 3, "granular/wet/ages:array");
   array = table;
-  defined_at = granular_wet_ages::current_time(update);
+  born_from = options.born_from;
 }
 
 ComputeGranularWetAges::~ComputeGranularWetAges()
@@ -74,7 +75,7 @@ void ComputeGranularWetAges::count()
   std::fill(local.begin(), local.end(), 0.0);
 
   auto tally = [&](double birth, int column) {
-    if (granular_wet_ages::born_before(birth, defined_at, update->dt))
+    if (granular_wet_ages::born_before(birth, born_from, update->dt))
       local[2 * nbins + column] += 1.0;
     else
       local[2 * bins.bin(time - birth) + column] += 1.0;

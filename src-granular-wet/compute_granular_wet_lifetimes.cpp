@@ -14,7 +14,8 @@ using namespace LAMMPS_NS;
 ComputeGranularWetLifetimes::ComputeGranularWetLifetimes(LAMMPS *lmp, int narg, char **arg) :
     Compute(lmp, narg, arg), pair(nullptr), table(nullptr)
 {
-  bins = granular_wet_ages::parse_age_bins(lmp, narg, arg);
+  const granular_wet_ages::AgeOptions options = granular_wet_ages::parse_age_options(lmp, narg, arg);
+  bins = options.bins;
   if (igroup != 0) error->all(FLERR, "Compute granular/wet/lifetimes must use group all");
   nbins = bins.nbins;
   array_flag = 1;
@@ -26,7 +27,7 @@ ComputeGranularWetLifetimes::ComputeGranularWetLifetimes(LAMMPS *lmp, int narg, 
   extvector = 0;
   vector = born_before_all;
   born_before[0] = born_before[1] = born_before_all[0] = born_before_all[1] = 0.0;
-  defined_at = granular_wet_ages::current_time(update);
+  born_from = options.born_from;
   local.assign(2 * nbins, 0.0);
   memory->create(table, nbins, 3, "granular/wet/lifetimes:array");
   array = table;
@@ -46,7 +47,7 @@ void ComputeGranularWetLifetimes::init()
 
 void ComputeGranularWetLifetimes::pair_ended(bool bridge, double birth, double end, double weight)
 {
-  if (granular_wet_ages::born_before(birth, defined_at, update->dt))
+  if (granular_wet_ages::born_before(birth, born_from, update->dt))
     born_before[bridge ? 0 : 1] += weight;
   else
     local[2 * bins.bin(end - birth) + (bridge ? 0 : 1)] += weight;

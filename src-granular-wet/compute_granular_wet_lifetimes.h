@@ -8,9 +8,10 @@
      2 bridges broken in the bin   3 contacts ended in the bin
    Bins are uniform on [0, MAX); longer lifetimes are counted in the last bin.
    Global vector of 2: bridges broken and contacts ended that were born before the compute was
-   defined (their lifetimes span the earlier runs, e.g. a preparation before a shear, so they
-   are counted apart).
-     compute ID all granular/wet/lifetimes NBINS MAX [strain RATE]
+   defined, or before TIME with 'since TIME' (their lifetimes span the earlier runs, e.g. a
+   preparation before a shear, so they are counted apart; a restart chain of one shear gives
+   its pieces the time the shear began).
+     compute ID all granular/wet/lifetimes NBINS MAX [strain RATE] [since TIME]
 ------------------------------------------------------------------------- */
 
 #ifdef COMPUTE_CLASS
@@ -42,8 +43,8 @@ class ComputeGranularWetLifetimes : public Compute, public PairGranularWet::Life
  private:
   granular_wet_ages::AgeBins bins;
   int nbins;
-  double defined_at;            // time at which the compute was defined
-  double born_before[2];        // bridges, contacts born before defined_at (this rank)
+  double born_from;             // pairs born before this time are counted apart
+  double born_before[2];        // bridges, contacts born before born_from (this rank)
   double born_before_all[2];
   PairGranularWet *pair;
   std::vector<double> local;    // nbins x 2 (bridges, contacts)

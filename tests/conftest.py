@@ -9,7 +9,9 @@ import pytest
 
 REPO = Path(__file__).resolve().parent.parent
 VENV = Path(sys.prefix)
-PLUGIN = REPO / "build" / "granularwetplugin.so"
+# build/'s, or that of GRANULAR_WET_PLUGIN_DIR (granular_wet.plugin_path: the folder that the lmp
+# launcher and 'import lammps' put on LAMMPS_PLUGIN_PATH)
+PLUGIN = Path(os.environ.get("GRANULAR_WET_PLUGIN_DIR") or REPO / "build") / "granularwetplugin.so"
 # GRANULAR_WET_LMP / GRANULAR_WET_MPIRUN: run the deck-driven tests with another LAMMPS, e.g. the
 # in-tree Open MPI build of 'make cluster-check' (the Python-module tests keep the wheel+plugin)
 LMP = Path(os.environ.get("GRANULAR_WET_LMP") or VENV / "bin" / "lmp")

@@ -68,10 +68,10 @@ def _done(folder, params):
                                                   "versions": {"git_commit": "abc"}}))
 
 
-def _series(folder, mu, rng):
+def _series(folder, mu, rng, strain0=0.0):
     rows = []
     for k in range(400):
-        strain = 0.02 * k
+        strain = strain0 + 0.02 * k
         vals = {c: 1.0 for c in SERIES_COLUMNS}
         vals.update(step=k, strain=strain, phi=0.58 - 0.1 * mu + 0.001 * rng.standard_normal(), z_c=4.0,
                     z_d=0.5, bridged=0.9, syycap=-0.2)
@@ -356,8 +356,8 @@ def test_mu_fits_errors_not_below_the_points_error_bars():
 
 def test_dry_shear_rows_have_no_bridged_fraction(tmp_path, monkeypatch):
     monkeypatch.setattr(reproduction, "summarize_shear",
-                        lambda folder: {"Pstar": folder.name, "I": 0.1, "bridged": 1.0, "bridged_err": 0.0})
-    run = type("R", (), {"deck": "shear.in", "stage": "shear_fast"})
+                        lambda folders: {"Pstar": folders[0].name, "I": 0.1, "bridged": 1.0, "bridged_err": 0.0})
+    run = type("R", (), {"deck": "shear.in", "stage": "shear_fast", "params": {}, "after": None})
     rows = reproduction.shear_rows([(run, tmp_path / "inf"), (run, tmp_path / "1")])
     assert math.isnan(rows[0]["bridged"]) and rows[1]["bridged"] == 1.0
 
@@ -379,3 +379,84 @@ def test_contact_friction_splits_mu_into_effective_pressure_and_capillary_shear(
     # relative errors of numerator (0.00316 / 0.675) and denominator (0.00224 / 1.975) in quadrature
     rel = math.hypot(math.hypot(0.003, 0.001) / 0.675, math.hypot(0.001, 0.002) / 1.975)
     assert out["mu_contact_err"] == pytest.approx(0.675 / 1.975 * rel, rel=1e-6)
+
+
+CHAIN = textwrap.dedent('''\
+    [campaign]
+    name = "c"
+    dir = "runs"
+    archive = "archive"
+    [stages.prepare]
+    deck = "compress.in"
+    vars = { single = "yes" }
+    grid = { Pstar = [1] }
+    [stages.shear_xslow]
+    deck = "shear.in"
+    after = "prepare"
+    inherit = ["Pstar"]
+    vars = { strain = 8 }
+    grid = { I = [0.001] }
+    [stages.shear_xslow_2]
+    deck = "shear.in"
+    after = "shear_xslow"
+    inherit = ["Pstar", "I"]
+    vars = { strain = 8, continue = "yes" }
+    ''')
+
+
+def test_a_restart_chain_is_one_shear_point(tmp_path):
+    """Two pieces (-var continue yes) of one shear: one row, its series, profiles and lifetimes
+    joined; the ages of the existing pairs from the last piece."""
+    spec = tmp_path / "c.toml"
+    spec.write_text(CHAIN)
+    settings, runs = campaign.load(spec)
+    rng = np.random.default_rng(5)
+    S, tau = 16.0, 0.1
+    centres = (np.arange(50) + 0.5) * 0.04
+    lifetimes = 1e5 * np.exp(-centres / tau) * (1 - np.exp(-0.04 / tau)) * (S - centres)
+    for r in runs:
+        _done(r.archive, r.params)
+        if r.stage == "prepare":
+            (r.archive / "state.levels").write_text("1 load 0.55 0.8 4 1 0.9 1 0 0 1 0 1000 ok\n")
+            continue
+        second = r.stage == "shear_xslow_2"
+        _series(r.archive, 0.5, rng, strain0=8.0 if second else 0.0)
+        # each piece counts the pairs that ended during it: 30 % and 70 % of the whole shear's
+        part = np.round(lifetimes * (0.7 if second else 0.3))
+        ages = 50.0 * np.exp(-centres / 0.3) * (1.0 if second else 0.0)    # only the last piece's count
+        (r.archive / "state.ages").write_text(
+            "# lifetime_or_age_bin_centre(strain) bridges_broken contacts_ended bridges_existing contacts_existing\n"
+            "# born before the shear (not in the histograms): bridges_broken 7 contacts_ended 9 "
+            "bridges_existing 3.5 contacts_existing 0\n" + "\n".join(
+                f"{c} {n} {n} {b} {b}" for c, n, b in zip(centres, part, ages)) + "\n")
+        (r.archive / "stdout.txt").write_text("SHEARED I 0.1 gdot 0.1 ly 10\n")
+    done, incomplete = reproduction.finished_runs(settings, runs)
+    assert not incomplete
+    rows = reproduction.shear_rows(done)
+    assert len(rows) == 1
+    row = rows[0]
+    assert row["pieces"] == 2 and row["strain"] == pytest.approx(15.98) and row["wall_seconds"] == 2.0
+    assert row["mu"] == pytest.approx(0.5, rel=0.01) and "continue" not in row
+    ages = reproduction.lifetimes(done)
+    assert len(ages) == 1 and ages[0]["strain"] == S
+    assert ages[0]["tau_contact"] == pytest.approx(tau, rel=0.02)    # the exposure of the whole chain
+    assert ages[0]["tau_bridge_age"] == pytest.approx(0.3, rel=0.02)
+    assert ages[0]["born_before_bridge"] == 14
+    # the profile figure reads the joined pieces
+    assert reproduction.figure_velocity_profiles(done, tmp_path / "prof").exists()
+
+    # a piece that does not go on from its predecessor's strain is refused, by name
+    second = next(r for r in runs if r.stage == "shear_xslow_2")
+    _series(second.archive, 0.5, rng)
+    with pytest.raises(ValueError, match="not run with -var continue yes"):
+        reproduction.shear_rows(done)
+    # before the second piece has run: the point is the first piece, the second costed
+    shutil.rmtree(second.archive)
+    done, _ = reproduction.finished_runs(settings, runs)
+    assert reproduction.shear_rows(done)[0]["pieces"] == 1
+    res = reproduction.build(out=tmp_path / "tables", docs=tmp_path / "doc.md", figures=tmp_path / "fig",
+                             campaign_file=spec)
+    doc = res["docs"].read_text()
+    # 1 s for strain 8 at I = 0.001: 0.125 s per unit strain, x 8
+    assert re.search(r"- `shear_xslow_2`: 1 run\(s\), about 0 min each on one core \(strain 8 at the "
+                     r"0\.0 min per unit strain of the finished I = 0\.001 runs", doc), doc

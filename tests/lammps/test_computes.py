@@ -186,6 +186,31 @@ def test_ages_of_pairs_born_before_the_compute_are_counted_apart():
     assert before.tolist() == [1.0, 1.0] and h[:, 1:].sum() == 0
 
 
+def test_since_counts_the_pairs_born_after_it_in_the_histograms():
+    # a restart chain of one shear: computes defined in a later piece, with 'since' the start of
+    # the shear, bin the pairs born during the earlier pieces and set apart those born before
+    dt = 1e-4
+    lmp = two_grains(WET, 1.0 - 1e-3)
+    lmp.command("run 10")                     # contact and bridge born at step 1 (time 1e-4)
+    lmp.command("compute life all granular/wet/lifetimes 10 0.01 since 0")
+    lmp.command("compute ages all granular/wet/ages 10 0.01 since 0")
+    lmp.command("compute late all granular/wet/ages 10 0.01 since 5e-4")
+    lmp.command("thermo_style custom step c_ages[1] c_late[1] c_life[1]")
+    lmp.command("run 25")                     # the pair is about 35 steps old (mid-bin)
+    ages, ages_before = _array(lmp, "ages"), _vector(lmp, "ages")
+    late_before = _vector(lmp, "late")
+    lmp.command("set atom 2 x 1.05")
+    lmp.command("run 1")                      # the contact ends after about 35 steps
+    life, life_before = _array(lmp, "life"), _vector(lmp, "life")
+    lmp.close()
+    assert ages_before.tolist() == [0.0, 0.0] and ages[:, 1].sum() == 1 and ages[:, 2].sum() == 1
+    width = ages[1, 0] - ages[0, 0]
+    assert abs(ages[np.argmax(ages[:, 2]), 0] - 35 * dt) <= width / 2
+    assert late_before.tolist() == [1.0, 1.0]    # born at 1e-4, before 5e-4
+    assert life_before.tolist() == [0.0, 0.0] and life[:, 2].sum() == 1
+    assert abs(life[np.argmax(life[:, 2]), 0] - 35 * dt) <= width / 2
+
+
 def test_pairs_local_output(tmp_path):
     lmp = two_grains(WET, 1.0 - 1e-3)
     lmp.command("compute pp all granular/wet/pairs")

@@ -363,11 +363,13 @@ def test_grains_growing_during_a_run_is_an_error():
 
 @pytest.mark.parametrize("style", ["granular/wet/lifetimes", "granular/wet/ages"])
 @pytest.mark.parametrize("args,message", [
-    ("10", "expected 'compute ID all {style} NBINS MAX [strain RATE]'"),
+    ("10", "expected 'compute ID all {style} NBINS MAX [strain RATE] [since TIME]'"),
     ("0 1.0", "NBINS must be >= 1, got 0"),
     ("10 -1", "MAX must be > 0, got -1"),
-    ("10 1.0 rate 2", "unknown keyword 'rate' (known: strain)"),
+    ("10 1.0 rate 2", "unknown keyword 'rate' (known: strain, since)"),
     ("10 1.0 strain 0", "strain RATE must be > 0, got 0"),
+    ("10 1.0 strain", "keyword 'strain' needs a value"),
+    ("10 1.0 since 5", "since TIME must not be later than the time now (0), got 5"),
 ])
 def test_age_histogram_arguments_are_checked(style, args, message):
     lmp = new_lammps()

@@ -178,6 +178,57 @@ def test_shear_ages_file_counts_the_existing_pairs(sheared):
     assert float(before["contacts_ended"]) > 0
 
 
+def test_shear_continues_in_restart_chained_pieces(compressed, tmp_path):
+    """Two pieces of strain 0.2 (-var continue yes) against one of 0.4: the second piece goes on
+    with the first one's velocities, strain and pair ages, so it follows the unbroken run until
+    round-off (the restart reorders the sums) makes the chaotic trajectories part."""
+    d, _ = compressed
+    common = {"I": 0.1, "every": 100, "chunkstrain": 0.2, "agemax": 0.4}
+
+    def piece(out, start, strain, **v):
+        r = _deck("shear.in", tmp_path, **{"in": start, "out": out, "strain": strain, **common, **v})
+        assert r.returncode == 0, r.stdout[-3000:]
+        return read_series(tmp_path / f"{out}.series"), r.stdout
+
+    whole, _ = piece("whole", d / "cmp.restart", 0.4)
+    first, out1 = piece("first", d / "cmp.restart", 0.2)
+    second, out2 = piece("second", tmp_path / "first.restart", 0.2, **{"continue": "yes"})
+    # no new streaming profile: the 'run 0' that measures the profile is skipped
+    assert out1.count("Setting up Verlet run") == 2 and out2.count("Setting up Verlet run") == 1
+    # the strain goes on from the first piece's
+    assert second["strain"][0] > first["strain"][-1]
+    assert second["strain"][-1] == pytest.approx(whole["strain"][-1], rel=1e-9)
+    # the first averages after the restart: the unbroken run's, to round-off growth
+    k = int(np.searchsorted(whole["strain"], second["strain"][0] - 1e-9))
+    assert whole["strain"][k] == pytest.approx(second["strain"][0], rel=1e-9)
+    for q in ("syy", "phi", "z_c", "z_d", "sxyNc"):
+        assert second[q][0] == pytest.approx(whole[q][k], rel=1e-4), q
+
+    def born_before(name):
+        text = (tmp_path / f"{name}.ages").read_text()
+        line = re.search(r"# born before the shear \(not in the histograms\): (.*)", text).group(1).split()
+        return {k: float(v) for k, v in zip(line[::2], line[1::2])}
+
+    # 'since' the start of the first piece: the pairs born before the shear are the only ones
+    # counted apart, and their number can only fall (none is born any more)
+    b1, b2 = born_before("first"), born_before("second")
+    assert b2["bridges_existing"] <= b1["bridges_existing"]
+    assert b2["contacts_ended"] < 0.5 * b1["contacts_ended"]
+    ages = np.loadtxt(tmp_path / "second.ages", comments="#")
+    assert ages[ages[:, 0] > 0.2, 3].sum() > 0, "bridges born in the first piece are older than the second"
+    # the chain's record: the start time, rate and point it continues
+    shear = (tmp_path / "second.restart.shear").read_text().splitlines()
+    assert "variable shear_I index 0.1" in shear
+    assert shear[1:] == (tmp_path / "first.restart.shear").read_text().splitlines()[1:]
+
+    r = _deck("shear.in", tmp_path, **{"in": d / "cmp.restart", "continue": "yes", **common})
+    assert r.returncode != 0 and "-var continue yes needs" in r.stdout and "cmp.restart.shear" in r.stdout
+    r = _deck("shear.in", tmp_path, **{"in": tmp_path / "first.restart", **common, "I": 0.05, "continue": "yes"})
+    assert r.returncode != 0 and "was sheared at I 0.1 Pstar 1, this run asks for I 0.05 Pstar 1" in r.stdout
+    r = _deck("shear.in", tmp_path, **{"in": tmp_path / "first.restart", **common, "continue": "maybe"})
+    assert r.returncode != 0 and "-var continue must be yes or no, got maybe" in r.stdout
+
+
 def test_campaign_summary_of_a_shear_run(sheared, tmp_path):
     import json
     import shutil
