@@ -51,7 +51,7 @@ from scipy import optimize
 __all__ = ["fit_compression_index", "fit_mu_of_I", "fit_mu_of_I_shared_alpha", "fit_phi_of_I",
            "effective_pressure_prediction", "beta_from_stress", "b_bracket", "fit_mohr_coulomb",
            "fit_exponential_decay", "shear_band_index", "uniform_shear_band_index", "is_shear_banded",
-           "SHEAR_BAND_THRESHOLDS"]
+           "periodic_boundary_shear_rate", "SHEAR_BAND_THRESHOLDS"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -924,6 +924,27 @@ def uniform_shear_band_index(y, v_err, jump, *, fraction=0.2, draws=200, seed=0)
     idx = np.array([_window_index(y, line + err * rng.standard_normal(y.size), fraction, 1.0, jump)[0]
                     for _ in range(int(draws))])
     return float(idx.mean()), float(idx.std(ddof=1)) if idx.size > 1 else 0.0
+
+
+def periodic_boundary_shear_rate(y, vx, jump, *, period=1.0):
+    """Shear rate across the periodic boundary of a Lees-Edwards profile, over the mean rate.
+
+    Between the outermost bins, which face each other across y = 0 = ``period`` (the top bin's
+    image lies at y - period and moves at v - ``jump``), the rate is
+    (v_first + jump - v_last) / (y_first + period - y_last); divided by jump / period it is 1 for
+    uniform shear, above 1 where the cell shears faster across its boundary than inside.
+    """
+    y = _arr(y, "y")
+    v = _arr(vx, "vx")
+    _check_same(y, v)
+    if jump == 0:
+        raise ValueError("no velocity difference across the cell (jump 0)")
+    order = np.argsort(y)
+    y, v = y[order], v[order]
+    if y[-1] - y[0] >= period:
+        raise ValueError("y values span more than one period")
+    rate = (v[0] + jump - v[-1]) / (y[0] + period - y[-1])
+    return float(rate / (jump / period))
 
 
 def is_shear_banded(y, vx, *, threshold=None, method="window", **kwargs):

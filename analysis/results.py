@@ -94,7 +94,7 @@ def summarize_shear(folders):
     row["git_commit"] = " ".join(dict.fromkeys(commits))    # each commit once, in order
     row["pieces"] = len(folders)
     try:
-        from .fits import shear_band_index, uniform_shear_band_index
+        from .fits import periodic_boundary_shear_rate, shear_band_index, uniform_shear_band_index
 
         y, late, jump = late_velocity_profiles(folders)
         row["band_index"] = float(shear_band_index(y, late.mean(axis=0), period=1.0, jump=jump))
@@ -107,6 +107,10 @@ def summarize_shear(folders):
         if len(parts) > 1:
             v_err = np.std([q.mean(axis=0) for q in np.array_split(late, 4)], axis=0, ddof=1) / 2
             row["band_index_uniform"], row["band_index_uniform_sd"] = uniform_shear_band_index(y, v_err, jump)
+        # where the jump goes: the rate across the periodic boundary over the imposed one
+        row["boundary_rate"] = periodic_boundary_shear_rate(y, late.mean(axis=0), jump)
+        rates = [periodic_boundary_shear_rate(y, q.mean(axis=0), jump) for q in np.array_split(late, 4) if len(q)]
+        row["boundary_rate_err"] = float(np.std(rates, ddof=1) / np.sqrt(len(rates))) if len(rates) > 1 else float("nan")
     except Exception as e:  # profile missing or unreadable: say so in the table
         row["band_index"] = float("nan")
         row["band_note"] = f"profile: {e}"

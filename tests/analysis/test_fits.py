@@ -355,3 +355,20 @@ def test_uniform_shear_band_index_is_the_window_share_plus_the_noise():
     assert F.shear_band_index(y, v, period=1.0, jump=0.4) > mean + 10 * sd
     with pytest.raises(ValueError, match="v_err"):
         F.uniform_shear_band_index(y, -1.0, 0.4)
+
+
+def test_periodic_boundary_shear_rate_finds_where_the_jump_goes():
+    y = (np.arange(10) + 0.5) / 10
+    jump = 0.4
+    assert F.periodic_boundary_shear_rate(y, jump * (y - 0.5) + 3.0, jump) == pytest.approx(1.0)
+    # the interior carries 90 % of the jump: the rest crosses the boundary, between bins 0.1 apart
+    interior = 0.9 * jump * (y - 0.5)
+    rate = F.periodic_boundary_shear_rate(y, interior, jump)
+    assert rate == pytest.approx((0.9 * jump * 0.1 + 0.1 * jump) / 0.1 / jump)    # 1.9
+    # a band in the middle leaves the boundary slower than the mean
+    middle = np.where(y > 0.5, 0.5, -0.5) * 0.5 * jump + 0.5 * jump * (y - 0.5)
+    assert F.periodic_boundary_shear_rate(y, middle, jump) == pytest.approx(0.5)
+    perm = np.random.default_rng(2).permutation(y.size)
+    assert F.periodic_boundary_shear_rate(y[perm], interior[perm], jump) == pytest.approx(rate)
+    with pytest.raises(ValueError, match="jump 0"):
+        F.periodic_boundary_shear_rate(y, interior, 0.0)

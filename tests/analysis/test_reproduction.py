@@ -204,6 +204,8 @@ def test_known_laws_come_back_out(archive):
     assert np.all(shear["band_index_uniform"] >= 0.2 - 1e-9)
     assert np.all(np.abs(shear["band_index"] - shear["band_index_uniform"])
                   < 4 * np.hypot(shear["band_index_uniform_sd"], shear["band_index_err"]) + 1e-3)
+    # ... and shear as fast across the periodic boundary as inside
+    assert np.allclose(shear["boundary_rate"], 1.0, atol=5 * shear["boundary_rate_err"].max() + 1e-3)
     # b from the capillary stress (sigma22^cap / P = -0.2 in the synthetic series), not beta P*
     beta = np.genfromtxt(res["tables"]["beta"], delimiter=",", names=True, dtype=None, encoding=None)
     assert np.allclose(beta["b"], 0.2 * beta["Pstar"])
