@@ -732,6 +732,23 @@ def _shear_minutes_per_strain(done):
                              if abs(float(r.params["I"]) / slowest - 1) < 0.02])
 
 
+def _stage_cost(run, walls, rate):
+    """How long each run of `run`'s stage takes on one core, and from what: the stage's finished
+    runs (`walls`: stage -> wall seconds), those of the stage a rerun repeats, or for a shear
+    stage the per-strain `rate` of ``_shear_minutes_per_strain`` scaled to its I and strain."""
+    like = RERUN_STAGES.get(run.stage)
+    if run.stage in walls:
+        return f"about {np.mean(walls[run.stage]) / 60:.0f} min each on one core (the finished runs of this stage)"
+    if like in walls:
+        return f"about {np.mean(walls[like]) / 60:.0f} min each on one core (the runs of `{like}`, which it repeats)"
+    if rate and run.deck == "shear.in":
+        slowest, per_strain = rate
+        minutes = per_strain * slowest / float(run.params["I"]) * _strain(run)
+        return (f"about {minutes:.0f} min each on one core (strain {_strain(run):g} at the {per_strain:.1f} "
+                f"min per unit strain of the finished I = {slowest:.3g} runs, × {slowest:.3g}/I)")
+    return "no run of this stage has finished yet"
+
+
 def shear_rates_not_run(campaign_runs, done):
     """Lines for the inertial numbers of SPEC 5C that no shear stage of the campaign file runs,
     with their cost estimated from the slowest rate that did run (wall time per unit strain
@@ -1157,16 +1174,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
             walls.setdefault(r.stage, []).append(json.loads((f / "done.json").read_text())["wall_seconds"])
         rate = _shear_minutes_per_strain(done)
         for stage, names in by_stage.items():
-            like = RERUN_STAGES.get(stage)
-            first = next(r for r in missing if r.stage == stage)
-            cost = (f"about {np.mean(walls[stage]) / 60:.0f} min each on one core (the finished runs of "
-                    "this stage)" if stage in walls else
-                    f"about {np.mean(walls[like]) / 60:.0f} min each on one core (the runs of `{like}`, "
-                    "which it repeats)" if like in walls else
-                    f"about {rate[1] * rate[0] / float(first.params['I']) * _strain(first):.0f} min each on one "
-                    f"core (strain {_strain(first):g} at the {rate[1]:.1f} min per unit strain of the finished "
-                    f"I = {rate[0]:.3g} runs, × {rate[0]:.3g}/I)" if rate and first.deck == "shear.in" else
-                    "no run of this stage has finished yet")
+            cost = _stage_cost(next(r for r in missing if r.stage == stage), walls, rate)
             t.append(f"- `{stage}`: {len(names)} run(s), {cost}: " + ", ".join(f"`{n}`" for n in names))
         t.append("")
     else:

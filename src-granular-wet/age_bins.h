@@ -17,7 +17,6 @@
 #include "update.h"
 #include "utils.h"
 
-#include <cstring>
 #include <string>
 
 namespace LAMMPS_NS {

@@ -9,8 +9,9 @@
      2 bridges with an age in the bin   3 contacts with an age in the bin
    Bins are uniform on [0, MAX); older pairs are counted in the last bin.
    Global vector of 2: bridges and contacts that exist now and were born before the compute
-   was defined (or before TIME with 'since TIME', the start of a shear an earlier run began). It counts the pair states as the last time step left them (the setup of a run
-   does not update them: after a change_box remap, the counts of run 0 are those before it).
+   was defined (or before TIME with 'since TIME', the start of a shear an earlier run began).
+   It counts the pair states as the last time step left them (the setup of a run does not
+   update them: after a change_box remap, the counts of run 0 are those before it).
    Each pair is counted once over all ranks. Only during runs, or after one until atoms move
    between ranks.
      compute ID all granular/wet/ages NBINS MAX [strain RATE] [since TIME]
