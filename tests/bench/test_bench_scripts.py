@@ -51,7 +51,7 @@ def test_collision_converges_to_the_exact_contact_law(tmp_path):
 
 
 def test_pareto_scaling_ab_and_profile_scripts_explain_their_use():
-    for script in ("pareto.py", "scaling.py", "ab.py", "profile.py", "servo_collapse.py"):
+    for script in ("pareto.py", "scaling.py", "ab.py", "profile.py", "servo_collapse.py", "boundary_shear.py"):
         r = subprocess.run([PY, str(REPO / "bench" / script), "--help"], capture_output=True, text=True)
         assert r.returncode == 0 and "usage" in r.stdout
 
@@ -65,3 +65,8 @@ def test_ab_refuses_a_missing_plugin(tmp_path):
     r = subprocess.run([PY, str(REPO / "bench" / "ab.py"), str(tmp_path / "old.so"), str(tmp_path / "new.so")],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "no such plugin file" in r.stderr
+
+
+def test_boundary_shear_names_the_missing_state():
+    r = subprocess.run([PY, str(REPO / "bench" / "boundary_shear.py"), "--pstar", "7"], capture_output=True, text=True)
+    assert r.returncode != 0 and "no prepared state for P* 7" in r.stderr and "give --state" in r.stderr
