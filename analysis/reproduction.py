@@ -1132,9 +1132,9 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         if reruns:
             t += ["### Reruns: a second trajectory of the same points", "",
                   "The `shear_ages_*` stages repeat archived points with the current `shear.in` (for the ages",
-                  "of the existing pairs). A rerun starts from the same prepared state, but the plugin and deck",
-                  "have changed since the archived run (`runs.csv` gives both commits), and the trajectories",
-                  "part at round-off within a fraction of a strain unit: two independent samples of one steady",
+                  "of the existing pairs). A rerun starts from the prepared state of its P* as recomputed on",
+                  "2026-12-17 (Φ within 0.004 of the archived run's start; notes, \"Shear preparation\"), with",
+                  "a later plugin and deck (`runs.csv` gives both commits): two independent samples of one steady",
                   "state. z = (rerun − archived) / (combined error bar) then scatters as a unit normal if",
                   "the error bars (`steady_mean`) are right: mean z² near 1 (within about √(2/n)); well above",
                   "1, the error bars are too small.", "",
