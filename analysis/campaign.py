@@ -222,6 +222,22 @@ def command_for(run, settings, lmp=None):
     return cmd
 
 
+def model_of(log):
+    """The model a deck ran, from its last ``MODEL key value ...`` line (the params include
+    prints one): a dict, with ``law`` "none" for a dry run; {} when the log has no such line
+    (runs of older decks)."""
+    try:
+        lines = [l.split()[1:] for l in Path(log).read_text().splitlines() if l.startswith("MODEL ")]
+    except OSError:
+        return {}
+    if not lines:
+        return {}
+    f = lines[-1]
+    if f and f[0] == "dry":    # 'MODEL dry mu ...'
+        f = ["law", "none"] + f[1:]
+    return dict(zip(f[0::2], f[1::2]))
+
+
 def _fmt(seconds):
     return f"{seconds / 60:.1f} min" if seconds >= 60 else f"{seconds:.0f} s"
 
@@ -257,7 +273,8 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
         wall = time.time() - t0
         record = {"stage": run.stage, "deck": run.deck, "params": run.params,
                   "restart_in": run.restart_in, "returncode": proc.returncode,
-                  "wall_seconds": round(wall, 2), "command": run.command, "versions": versions}
+                  "wall_seconds": round(wall, 2), "command": run.command, "versions": versions,
+                  "model": model_of(run.folder / "stdout.txt")}
         if proc.returncode == 0:
             (run.folder / "done.json").write_text(json.dumps(record, indent=1))
             (run.folder / "failed.json").unlink(missing_ok=True)

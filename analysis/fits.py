@@ -26,7 +26,7 @@ Conventions
   Attractive capillary forces give a negative capillary part ``sigma22^cap < 0``, hence
   ``beta = -sigma22^cap / sigma22 > 0``.
 * P* is the reduced pressure a^2 P / F0; ``np.inf`` stands for the dry material.
-* log10 is used for the compression index (soil-mechanics convention), not ln.
+* The compression index uses the natural log, as soil mechanics' lambda: e = e1 - lambda ln P*.
 
 Functions
 ---------
@@ -119,13 +119,14 @@ def _errs(cov):
 # --------------------------------------------------------------------------------------------
 
 def fit_compression_index(pstar, e, pmin=None, pmax=None, e_err=None, *, absolute_sigma=False):
-    """Compression index: slope of the void ratio against log10 P* on a chosen range.
+    """Compression index: slope of the void ratio against ln P* on a chosen range.
 
     Fits, by (weighted) linear least squares over ``pmin <= P* <= pmax``,
 
-        e = e1 - lambda log10(P*),
+        e = e1 - lambda ln(P*),
 
-    so ``lambda = -de/dlog10(P*)`` (positive for a material that compacts under load) and
+    so ``lambda = -de/d ln(P*)`` (soil mechanics' lambda, positive for a material that compacts
+    under load; it is the -de/dlog10 P* slope divided by ln 10) and
     ``e1`` is the void ratio extrapolated to P* = 1.  Choose the range on the linear part of
     the (loading) curve; the fit does not look for it.
 
@@ -162,7 +163,7 @@ def fit_compression_index(pstar, e, pmin=None, pmax=None, e_err=None, *, absolut
         mask &= p <= pmax
     if mask.sum() < 2:
         raise ValueError(f"need at least 2 points in [{pmin}, {pmax}], got {mask.sum()}")
-    lp = np.log10(p)
+    lp = np.log(p)
     X = np.column_stack([np.ones(mask.sum()), lp[mask]])
     b, cov, chi2, dof, scale = _linear_wls(X, e[mask], sig_all[mask], absolute_sigma)
     T = np.diag([1.0, -1.0])  # (e1, slope) -> (e1, lambda)
@@ -173,6 +174,31 @@ def fit_compression_index(pstar, e, pmin=None, pmax=None, e_err=None, *, absolut
             "e1_err": float(err[0]), "cov": cov, "param_names": ("e1", "lambda"),
             "chi2": chi2, "dof": dof, "scale": scale, "n": int(mask.sum()), "mask": mask,
             "model": model, "residuals": e - model}
+
+
+def steep_branch(pstar, e, fraction=0.5):
+    """The linear part of the steep branch of a loading curve (regime II, between the flat
+    loose branch and the slow dense one): the run of consecutive levels around the steepest
+    segment along which every segment's slope -de/d ln P* is at least `fraction` of the
+    steepest one's. Levels in loading order; returns a bool mask (all False with fewer than 3
+    levels, or when the curve never decreases)."""
+    p = _arr(pstar, "pstar")
+    e = _arr(e, "e")
+    _check_same(p, e)
+    mask = np.zeros(p.size, bool)
+    if p.size < 3:
+        return mask
+    slope = -np.diff(e) / np.diff(np.log(p))
+    k = int(np.argmax(slope))
+    if not slope[k] > 0:
+        return mask
+    lo = hi = k
+    while lo > 0 and slope[lo - 1] >= fraction * slope[k]:
+        lo -= 1
+    while hi < slope.size - 1 and slope[hi + 1] >= fraction * slope[k]:
+        hi += 1
+    mask[lo:hi + 2] = True
+    return mask
 
 
 # --------------------------------------------------------------------------------------------

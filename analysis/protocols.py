@@ -10,46 +10,110 @@ from pathlib import Path
 
 import numpy as np
 
-LEVEL_COLUMNS = ["Pstar", "phase", "phi", "e", "z_c", "z_d", "bridged", "sNc", "sT", "sd",
-                 "sNe", "scap", "steps", "status"]
-SERIES_COLUMNS = ["step", "strain", "mu", "syy", "phi", "z_c", "z_d", "bridged", "sxyNc",
-                  "sxyT", "sxyd", "sxyNe", "sxycap", "syyNc", "syyT", "syyd", "syyNe", "syycap",
-                  "sxy"]
+LEVEL_COLUMNS = ["Pstar", "phase", "phi", "e", "z_c", "z_d", "bridged_with_contacts", "sNc", "sT",
+                 "sd", "sNe", "scap", "steps", "status", "bridged_proportion"]
+SERIES_COLUMNS = ["step", "strain", "mu", "syy", "phi", "z_c", "z_d", "bridged_with_contacts",
+                  "sxyNc", "sxyT", "sxyd", "sxyNe", "sxycap", "syyNc", "syyT", "syyd", "syyNe",
+                  "syycap", "sxy", "bridged_proportion"]
+ASSEMBLY_COLUMNS = ["time", "phi", "z_c", "z_d", "clusters", "maxF", "maxT", "ke"]
+_TEXT_COLUMNS = ("phase", "status")
+# the names the decks' header lines use (now or in older files) for our column names
+_ALIASES = {"mu*": "mu", "syy/P": "syy", "sxy/P": "sxy", "bridged": "bridged_with_contacts",
+            "bridged_fraction": "bridged_with_contacts", "sNc/P": "sNc", "sT/P": "sT",
+            "sd/P": "sd", "sNe/P": "sNe", "scap/P": "scap", "maxF/F0": "maxF", "maxT/(aF0)": "maxT"}
+# columns that files of older decks lack: NaN there
+_ADDED_LATER = ("bridged_proportion",)
 
 
-def read_levels(path):
-    """Rows of a compress.in ``.levels`` file as a dict of numpy arrays (strings for phase/status)."""
-    rows = [l.split() for l in Path(path).read_text().splitlines() if l.strip() and not l.startswith("#")]
+def read_model(path):
+    """The ``# model key value ...`` header line a deck wrote at the top of an output (the law,
+    hysteresis, V, mu, zeta, kappa, P*, dtfrac, units) as a dict; {} for files of older decks."""
+    for line in Path(path).read_text().splitlines():
+        if line.startswith("# model "):
+            f = line.split()[2:]
+            if f and f[0] == "dry":
+                f = ["law", "none"] + f[1:]
+            return dict(zip(f[0::2], f[1::2]))
+        if line.strip() and not line.startswith("#"):
+            break
+    return {}
+
+
+def _read_table(path, columns, first):
+    """A deck output whose column names are on its last comment line starting with `first`
+    (e.g. '# Pstar phase ...'), mapped to `columns`: a dict of arrays (strings for the text
+    columns). Errors name the file and the line."""
+    try:
+        lines = Path(path).read_text().splitlines()
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a text file") from None
+    names, rows = None, []
+    for k, line in enumerate(lines, start=1):
+        tokens = line.split()
+        if not tokens:
+            continue
+        if tokens[0] == "#":
+            if len(tokens) > 1 and tokens[1] == first:
+                names = [_ALIASES.get(t, t) for t in tokens[1:]]
+            continue
+        if tokens[0].startswith("#"):
+            continue
+        if names is None:
+            raise ValueError(f"{path}, line {k}: data before the header line '# {first} ...'")
+        if len(tokens) != len(names):
+            raise ValueError(f"{path}, line {k}: expected {len(names)} columns, got {len(tokens)} "
+                             f"(truncated or damaged file?): {line[:80]!r}")
+        rows.append((k, tokens))
+    if names is None:
+        raise ValueError(f"{path}: no header line '# {first} ...'")
     if not rows:
-        raise ValueError(f"{path}: no pressure levels in file")
-    for r in rows:
-        if len(r) != len(LEVEL_COLUMNS):
-            raise ValueError(f"{path}: expected {len(LEVEL_COLUMNS)} columns, got {len(r)}: {r}")
+        raise ValueError(f"{path}: no data rows")
+    missing = [c for c in columns if c not in names and c not in _ADDED_LATER]
+    if missing:
+        raise ValueError(f"{path}: its header has no column {', '.join(missing)}")
     out = {}
-    for k, name in enumerate(LEVEL_COLUMNS):
-        col = [r[k] for r in rows]
-        out[name] = np.array(col) if name in ("phase", "status") else np.array(col, dtype=float)
+    for c in columns:
+        if c not in names:
+            out[c] = np.full(len(rows), np.nan)
+            continue
+        j = names.index(c)
+        if c in _TEXT_COLUMNS:
+            out[c] = np.array([t[j] for _, t in rows])
+            continue
+        values = np.empty(len(rows))
+        for n, (k, t) in enumerate(rows):
+            try:
+                values[n] = float(t[j])
+            except ValueError:
+                raise ValueError(f"{path}, line {k}: column {c} is not a number: {t[j]!r}") from None
+        out[c] = values
     return out
 
 
-def _read_numeric(path, columns):
-    rows = [l.split() for l in Path(path).read_text().splitlines() if l.strip() and not l.startswith("#")]
-    if not rows:
-        raise ValueError(f"{path}: no data rows")
-    data = np.array(rows, dtype=float)
-    if data.shape[1] != len(columns):
-        raise ValueError(f"{path}: expected {len(columns)} columns, got {data.shape[1]}")
-    return {name: data[:, k] for k, name in enumerate(columns)}
+def read_levels(path):
+    """Rows of a compress.in ``.levels`` file as a dict of numpy arrays (strings for phase and
+    status), keys LEVEL_COLUMNS; ``bridged_proportion`` is NaN in files of older decks."""
+    return _read_table(path, LEVEL_COLUMNS, "Pstar")
 
 
 def read_series(path):
-    """A shear.in ``.series`` file as a dict of arrays (see SERIES_COLUMNS)."""
-    return _read_numeric(path, SERIES_COLUMNS)
+    """A shear.in ``.series`` file as a dict of arrays (keys SERIES_COLUMNS), one row per output
+    interval with the means over it. ``mu`` is ``sxy / syy``, the ratio of the row's mean
+    stresses, whatever the file's ``mu*`` column holds (older decks wrote the mean of the
+    instantaneous ratio there, which the noise of sigma_yy biases). ``bridged_proportion`` is
+    NaN in files of older decks."""
+    out = _read_table(path, SERIES_COLUMNS, "step")
+    out["mu"] = out["sxy"] / out["syy"]
+    return out
 
 
 def read_assembly_series(path):
-    """An assemble.in ``.series`` file: time phi z_c z_d clusters maxF maxT ke."""
-    return _read_numeric(path, ["time", "phi", "z_c", "z_d", "clusters", "maxF", "maxT", "ke"])
+    """An assemble.in ``.series`` file: time phi z_c z_d clusters maxF maxT ke (older decks
+    printed each row again at the start of the next chunk: those repeats are dropped)."""
+    out = _read_table(path, ASSEMBLY_COLUMNS, "time")
+    keep = np.ones(len(out["time"]), bool)
+    keep[1:] = np.diff(out["time"]) != 0
+    return {k: v[keep] for k, v in out.items()}
 
 
 def plot_compression(levels, path, title=None, dry=None):
@@ -75,13 +139,15 @@ def plot_compression(levels, path, title=None, dry=None):
 
 
 def plot_shear(series, path, title=None):
-    """Friction coefficient mu* and normal stress against shear strain (PNG and SVG)."""
+    """Friction coefficient mu* = <sigma12>/<sigma22> of each output interval, and the normal
+    stress, against shear strain (PNG and SVG)."""
     from .figures import _plt, _save
 
     fig, ax = _plt().subplots(figsize=(5, 4))
-    ax.plot(series["strain"], series["mu"], label=r"$\mu^* = \sigma_{12}/\sigma_{22}$")
+    ax.plot(series["strain"], series["mu"], label=r"$\mu^* = \langle\sigma_{12}\rangle/\langle\sigma_{22}\rangle$")
     ax.plot(series["strain"], series["syy"], label=r"$\sigma_{22}/P$")
     ax.set_xlabel(r"shear strain $\dot\gamma t$")
+    ax.set_ylabel(r"$\mu^*$, $\sigma_{22}/P$")
     ax.legend()
     if title:
         ax.set_title(title)

@@ -33,8 +33,11 @@ OUT = REPO / "results" / "reproduction"
 DOCS = REPO / "docs" / "reproduction.md"
 FIGURES = REPO / "docs" / "figures"
 
-# the linear part of the loading curve e(log10 P*) used for lambda (SPEC 5D)
+# a fixed range of the loading curve e(ln P*) for lambda, kept beside the steep-branch window
 LAMBDA_RANGE = (1.0, 1e3)
+# the steep branch: the levels around the steepest segment whose slope is at least this
+# fraction of the steepest (fits.steep_branch)
+STEEP_FRACTION = 0.5
 # and the number of consecutive loading levels over which its steepest part is looked for
 STEEPEST_WINDOW = 4
 SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow", "shear_vslow", "shear_xslow")
@@ -114,6 +117,7 @@ def provenance(done):
         v = d.get("versions", {})
         rows.append({"stage": r.stage, "run": folder.name, "deck": d.get("deck", r.deck),
                      "params": " ".join(f"{k}={val}" for k, val in d.get("params", {}).items()),
+                     "law": d.get("model", {}).get("law", ""),
                      "wall_seconds": d.get("wall_seconds", float("nan")),
                      **{k: v.get(k, "") for k in ("lammps", "python", "numpy", "scipy")},
                      "git_commit": v.get("git_commit", ""), "git_dirty": bool(v.get("git_dirty", False))})
@@ -175,7 +179,9 @@ def compression_levels(done):
         # before 2026-12-16 compute granular/wet/coordination counted every contact as bridged,
         # so the packings without liquid archived with that plugin say 1: there it is 0
         dry_run = str(r.params.get("Pstar")) == "inf"
-        lv["bridged"] = np.where(dry_run | np.isin(lv["phase"], ["dry", "unload_dry"]), 0.0, lv["bridged"])
+        no_liquid = dry_run | np.isin(lv["phase"], ["dry", "unload_dry"])
+        for k in ("bridged_with_contacts", "bridged_proportion"):
+            lv[k] = np.where(no_liquid, 0.0, lv[k])
         for k in range(len(lv["Pstar"])):
             rows.append({"curve": curve, "seed": _seed(r), "stage": r.stage, "run": r.label,
                          "liquid": "dry" if dry_run else "wet",
@@ -196,7 +202,7 @@ def _curves(levels):
 
 def lambda_fits(levels, pmin=LAMBDA_RANGE[0], pmax=LAMBDA_RANGE[1]):
     """lambda on the loading branch of each curve and seed, over the levels in [pmin, pmax]."""
-    from .fits import fit_compression_index
+    from .fits import fit_compression_index, steep_branch
 
     out = []
     for (curve, seed), rows in _curves(levels):
@@ -212,6 +218,22 @@ def lambda_fits(levels, pmin=LAMBDA_RANGE[0], pmax=LAMBDA_RANGE[1]):
                     "n_levels": f["n"], "lambda": f["lambda"], "lambda_err": f["lambda_err"], "e1": f["e1"],
                     "e1_err": f["e1_err"],
                     "capped_levels": int(sum(r["status"] != "ok" for r, inside in zip(rows, sel) if inside))})
+    # the linear part of the steep branch, by the criterion of fits.steep_branch
+    for (curve, seed), rows in _curves(levels):
+        rows = [r for r in rows if r["phase"] == "load"]
+        if len(rows) < 3:
+            continue
+        sel = steep_branch([r["Pstar"] for r in rows], [r["e"] for r in rows], STEEP_FRACTION)
+        if sel.sum() < 3:
+            continue
+        win = [r for r, inside in zip(rows, sel) if inside]
+        f = fit_compression_index([r["Pstar"] for r in win], [r["e"] for r in win])
+        covers = win[0]["Pstar"] <= 1.0 + 1e-9 and win[-1]["Pstar"] >= 1.0 - 1e-9
+        out.append({"curve": f"{curve} (steep branch)", "seed": seed, "liquid": win[0]["liquid"],
+                    "pmin": win[0]["Pstar"], "pmax": win[-1]["Pstar"], "n_levels": f["n"],
+                    "lambda": f["lambda"], "lambda_err": f["lambda_err"],
+                    "e1": f["e1"] if covers else float("nan"), "e1_err": f["e1_err"] if covers else float("nan"),
+                    "capped_levels": int(sum(r["status"] != "ok" for r in win))})
     # the fixed range may miss the steep part of a curve (a collapse below P* = 1): the steepest
     # run of STEEPEST_WINDOW consecutive loading levels, wherever it lies, is reported too, and
     # the steepest among the runs whose levels all reached equilibrium
@@ -301,7 +323,8 @@ def figure_compression_coordination(levels, path):
             ax.plot(lp, [r["z_c"] for r in sel], "o" + style, ms=3, label=f"$z_c$ {tag}")
             if curve == "primary":
                 ax.plot(lp, [r["z_d"] for r in sel], "^" + style, ms=3, label=f"$z_d$ {tag}")
-                ax.plot(lp, [r["bridged"] for r in sel], "." + style, ms=3, label=f"bridged fraction {tag}")
+                ax.plot(lp, [r["bridged_proportion"] for r in sel], "." + style, ms=3,
+                        label=f"bridged proportion {tag}")
     ax.set_xlabel(r"$\log_{10} P^*$")
     ax.set_ylabel("per grain / fraction")
     if ax.lines:
@@ -318,7 +341,8 @@ def shear_rows(done, stages=SHEAR_STAGES):
         if not math.isfinite(row["Pstar"]):
             # no liquid, no bridge: the plugins of the archived runs wrote a bridged fraction
             # of 1 for dry contacts (fixed since); it has no meaning here
-            row["bridged"] = row["bridged_err"] = float("nan")
+            for k in ("bridged_with_contacts", "bridged_proportion"):
+                row[k] = row[k + "_err"] = float("nan")
         rows.append(row)
     return sorted(rows, key=lambda r: (-r["Pstar"], -r["I"]))
 
@@ -987,8 +1011,11 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         t += [f"![compression]({_rel(figs['compression'], docs)})", "",
               f"![coordination along the cycle]({_rel(figs['coordination'], docs)})", ""]
         if lam:
-            t += [f"Compression index λ = −de/dlog10 P* on the loading branch, over the levels with P* in "
-                  f"[{LAMBDA_RANGE[0]:g}, {LAMBDA_RANGE[1]:g}] that the run reached, and over the steepest "
+            t += [f"Compression index λ = −de/d ln P* (natural log, soil mechanics' λ) on the loading "
+                  "branch: over the linear part of the steep branch (regime II; the run of levels around "
+                  f"the steepest segment along which every segment's slope is at least {STEEP_FRACTION:g} of "
+                  "the steepest, `fits.steep_branch`), over the fixed range of levels with P* in "
+                  f"[{LAMBDA_RANGE[0]:g}, {LAMBDA_RANGE[1]:g}] that the run reached, over the steepest "
                   f"{STEEPEST_WINDOW} consecutive loading levels wherever they are, and over the steepest "
                   f"{STEEPEST_WINDOW} that all reached equilibrium (`fit_compression_index`; the error is the "
                   "fit's, from the scatter about the line):", "",
@@ -1011,7 +1038,8 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
             t += [f"Levels of `{curve}`, seed 1 (σ/P: the contact stress at the level's end over its "
                   "target; one state per level, so no error bar):", "",
                   _table(rows, [("Pstar", "P*"), ("phase", "phase"), ("phi", "Φ"), ("e", "e"), ("z_c", "z_c"),
-                                ("z_d", "z_d"), ("bridged", "bridged fraction"), ("stress", "σ/P"),
+                                ("z_d", "z_d"), ("bridged_proportion", "bridged proportion"),
+                                ("bridged_with_contacts", "bridged with contacts"), ("stress", "σ/P"),
                                 ("steps", "steps"), ("status", "status")])]
     else:
         t += ["No compression cycle has finished yet.", ""]

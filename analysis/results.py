@@ -15,7 +15,7 @@ import numpy as np
 
 from .protocols import read_series
 
-QUANTITIES = ["sxy", "syy", "phi", "z_c", "z_d", "bridged", "sxyNc", "sxyT", "sxyd", "sxyNe", "sxycap",
+QUANTITIES = ["sxy", "syy", "phi", "z_c", "z_d", "bridged_with_contacts", "bridged_proportion", "sxyNc", "sxyT", "sxyd", "sxyNe", "sxycap",
               "syyNc", "syyT", "syyd", "syyNe", "syycap"]
 
 
@@ -71,6 +71,9 @@ def summarize_shear(folders):
     strain = series["strain"]
     unsteady = []
     for q in QUANTITIES:
+        if np.all(np.isnan(series[q])):    # a column that files of older decks lack
+            row[q] = row[q + "_err"] = float("nan")
+            continue
         s = steady_mean(strain, series[q])
         row[q] = s["mean"]
         row[q + "_err"] = s["stderr"]

@@ -16,7 +16,7 @@ ComputeGranularWetCoordination::ComputeGranularWetCoordination(LAMMPS *lmp, int 
     ComputeGranularWetTallyClient(lmp, narg, arg)
 {
   vector_flag = 1;
-  size_vector = 7;
+  size_vector = 8;
   extvector = 0;
   vector = values;
 }
@@ -37,4 +37,7 @@ void ComputeGranularWetCoordination::compute_vector()
   values[4] = global[0];
   values[5] = global[1];
   values[6] = global[2];
+  // the bridged proportion of Than et al.: among the separated pairs within D0, the share that
+  // holds a bridge (contacts left out; 0 right after an assembly with hysteresis)
+  values[7] = global[2] > 0.0 ? global[1] / global[2] : 0.0;
 }

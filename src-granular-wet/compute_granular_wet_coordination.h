@@ -3,11 +3,13 @@
 
    Global vector, from the pair style's tallies (so only on steps where it is invoked):
      1 z_c  contacts per grain            2 z_d  distant bridges per grain
-     3 z    bridges per grain (z_c + z_d) 4 bridged fraction: (wet contacts + distant bridges) /
-            (contacts + separated pairs with gap <= D0), i.e. of all pairs within D0, the
-            share that holds a bridge (1 without hysteresis; 0 without liquid: a wet contact
-            always holds a bridge, a dry one never)
+     3 z    bridges per grain (z_c + z_d)
+     4 bridged fraction with contacts: (wet contacts + distant bridges) / (contacts + separated
+            pairs with gap <= D0), i.e. of all pairs within D0, the share that holds a bridge
+            (1 without hysteresis; 0 without liquid: a wet contact always holds a bridge)
      5 contacts  6 distant bridges  7 separated pairs with 0 < gap <= D0   (counts)
+     8 bridged proportion: distant bridges / separated pairs with 0 < gap <= D0 (the paper's
+            definition: contacts left out; 0 right after an assembly with hysteresis)
    Per grain = 2 * count / number of grains.
      compute ID all granular/wet/coordination
 ------------------------------------------------------------------------- */
@@ -31,7 +33,7 @@ class ComputeGranularWetCoordination : public ComputeGranularWetTallyClient {
   void compute_vector() override;
 
  private:
-  double values[7];
+  double values[8];
 };
 
 }    // namespace LAMMPS_NS

@@ -47,7 +47,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     Pair(lmp), young(nullptr), poisson(nullptr), friction(nullptr), damping(nullptr),
     surface_tension(nullptr), volume(nullptr), angle(nullptr), hysteresis(nullptr), law(nullptr),
     explicit_coeff(nullptr), params(nullptr), cut_gap(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
-    any_wet(false), any_friction(false), any_damping(false), law_in_use(LAW_PAPER),
+    any_wet(false), any_friction(false), any_damping(false), law_in_use(LAW_RADIUS),
     store(nullptr), tally_on(false), ledger_on(false)
 {
   single_enable = 1;
@@ -206,7 +206,7 @@ void PairGranularWet::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
   double E = -1, nu = -2, mu = -1, zeta = DEFAULT_DAMPING, gamma = 0.0, vol = 0.0, theta = 0.0;
-  int hyst = 1, lawid = LAW_PAPER;
+  int hyst = 1, lawid = LAW_RADIUS;
   bool have_young = false, have_poisson = false, have_friction = false;
 
   auto value = [&](int iarg, const char *key) -> const char * {
@@ -350,7 +350,7 @@ void PairGranularWet::init_style()
         }
       }
     }
-  law_in_use = wet_law < 0 ? LAW_PAPER : wet_law;
+  law_in_use = wet_law < 0 ? LAW_RADIUS : wet_law;
 
   if (any_wet) {
     if (any_friction) select_damping<true, true>();

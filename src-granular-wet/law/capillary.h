@@ -22,6 +22,7 @@ inline double tensile_strength(double tension_cos, double effective_radius)
 
 // Maugis approximation as printed in Than et al. (2017): F0 [1 - 1/sqrt(1 + 2V/(pi a* h^2))],
 // with a* the (effective) DIAMETER. Written as F0 (1 - h / sqrt(h^2 + c)), c = 2V/(pi a*).
+// It is MaugisRadius with the volume halved; kept as 'law paper' for comparison only.
 struct MaugisDiameter {
   static constexpr const char *name = "paper";
   static double decay(double volume, double effective_radius)
@@ -38,7 +39,8 @@ struct MaugisDiameter {
   }
 };
 
-// The usual Maugis/Pitois form with the RADIUS, 2V/(pi R h^2), R = a*/2 = 2 R* for the pair.
+// The usual Maugis/Pitois form with the RADIUS, 2V/(pi R h^2), R = a*/2 = 2 R* for the pair:
+// the form whose prefactor is F0 = 2 pi Gamma R. The default law ('law radius').
 struct MaugisRadius {
   static constexpr const char *name = "radius";
   static double decay(double volume, double effective_radius)

@@ -26,7 +26,7 @@
 namespace granular_wet {
 
 // Compile-time feature set; features switched off compile away.
-template <bool WetT, bool FrictionT, bool DampedT, class LawT = MaugisDiameter>
+template <bool WetT, bool FrictionT, bool DampedT, class LawT = MaugisRadius>
 struct Features {
   static constexpr bool wet = WetT;
   static constexpr bool friction = FrictionT;

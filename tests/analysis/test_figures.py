@@ -59,9 +59,10 @@ def test_other_figures(tmp_path):
     ages = np.column_stack([t, 1000 * np.exp(-t / 0.3), 5000 * np.exp(-t / 0.1)])
     assert figures.figure_lifetimes(ages, tmp_path / "ages", tau={"bridges": 0.3}).exists()
     lv = tmp_path / "c.levels"
-    lv.write_text("# h\n0.1 load 0.4 1.5 4 0.1 0.9 1 0 0 2 -1 100 ok\n"
-                  "1 load 0.5 1.0 4.5 0.5 0.9 1 0 0 1.5 -0.5 100 ok\n"
-                  "0.1 unload 0.52 0.92 4.4 1.0 0.9 1 0 -0.1 3 -2 100 ok\n")
+    lv.write_text("# Pstar phase phi e z_c z_d bridged_with_contacts sNc/P sT/P sd/P sNe/P scap/P steps "
+                  "status bridged_proportion\n0.1 load 0.4 1.5 4 0.1 0.9 1 0 0 2 -1 100 ok 0.1\n"
+                  "1 load 0.5 1.0 4.5 0.5 0.9 1 0 0 1.5 -0.5 100 ok 0.2\n"
+                  "0.1 unload 0.52 0.92 4.4 1.0 0.9 1 0 -0.1 3 -2 100 ok 0.3\n")
     assert figures.figure_compression_coordination(read_levels(lv), tmp_path / "zc").exists()
     assert figures.figure_e0_vs_eiso({1.0: (0.7, 0.01), 10.0: (0.6, 0.01)}, read_levels(lv),
                                      tmp_path / "e0").exists()

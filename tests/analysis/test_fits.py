@@ -43,7 +43,7 @@ def test_compression_index_recovers_lambda():
     P_lin = np.logspace(0, 3, 13)
 
     def fit(rng):
-        e = 0.9 - 0.12 * np.log10(P_lin) + rng.normal(0, 0.005, P_lin.size)
+        e = 0.9 - 0.12 * np.log(P_lin) + rng.normal(0, 0.005, P_lin.size)
         # points outside the chosen range follow another law and must be ignored
         P = np.r_[1e-3, 1e-2, 0.1, P_lin, 1e4]
         e = np.r_[1.6, 1.5, 1.2, e, 0.1]
@@ -57,12 +57,30 @@ def test_compression_index_recovers_lambda():
     check_coverage(fit, {"lambda": 0.12, "e1": 0.9})
 
 
+def test_steep_branch_finds_the_linear_part_of_regime_ii():
+    # flat loose branch, a steep linear branch from P* 0.1 to 10, a slow dense branch
+    P = 10.0 ** (np.arange(-12, 17) / 4)
+    lp = np.log(P)
+    e = np.where(P < 0.1, 2.0 - 0.01 * (lp - np.log(0.1)),
+                 np.where(P <= 10, 2.0 - 0.2 * (lp - np.log(0.1)),
+                          2.0 - 0.2 * np.log(100) - 0.02 * (lp - np.log(10))))
+    m = F.steep_branch(P, e)
+    assert P[m].min() == pytest.approx(0.1) and P[m].max() == pytest.approx(10)
+    assert F.fit_compression_index(P[m], e[m])["lambda"] == pytest.approx(0.2)
+    assert not F.steep_branch(P[:2], e[:2]).any()
+    assert not F.steep_branch(P, -e).any()    # a curve that only swells has no steep branch
+
+
 def test_compression_index_weighted_and_edge_cases():
     P = np.logspace(0, 2, 5)
-    e = 0.8 - 0.1 * np.log10(P)
+    e = 0.8 - 0.1 * np.log(P)    # natural log: soil mechanics' lambda
     r = F.fit_compression_index(P, e, None, None, e_err=0.01, absolute_sigma=True)
     assert r["lambda"] == pytest.approx(0.1)
-    assert r["lambda_err"] == pytest.approx(0.01 / math.sqrt(np.sum((np.log10(P) - 1) ** 2)))
+    lp = np.log(P)
+    assert r["lambda_err"] == pytest.approx(0.01 / math.sqrt(np.sum((lp - lp.mean()) ** 2)))
+    # a log10 slope is ln 10 times larger: the fit must not be one
+    r10 = F.fit_compression_index(P, 0.8 - 0.1 * np.log10(P))
+    assert r10["lambda"] == pytest.approx(0.1 / math.log(10))
     with pytest.raises(ValueError):
         F.fit_compression_index(P, e, 1e3, 1e4)
     # two points, residual scale undefined -> NaN error

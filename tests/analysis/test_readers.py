@@ -323,11 +323,18 @@ def test_protocol_deck_outputs(runs):
     assert len(th) == 5 and all(r.complete for r in th)
     assert "v_mustar" not in th[0] and th[0]["Step"].size == 1
     assert "v_mustar" in th[1] and th[-1]["Xy"][-1] > th[1]["Xy"][0]
-    series = R.read_ave_time(d / "sh.series")
-    ref = read_series(d / "sh.series")
-    assert list(series)[:4] == ["step", "strain", "mu*", "syy/P"] and len(series) == len(ref)
-    for mine, theirs in zip(series.values(), ref.values()):
-        assert np.array_equal(mine, theirs)
+    # the series: a '# model' line, the header, one row per 'every' steps (fix print), each row
+    # once although the shear runs in chunks; mu* is the ratio of the row's mean stresses
+    text = (d / "sh.series").read_text().splitlines()
+    assert text[0].startswith("# model law radius hysteresis yes")
+    assert text[1].split()[1:5] == ["step", "strain", "mu*", "syy/P"]
+    raw = np.loadtxt(d / "sh.series")
+    series = read_series(d / "sh.series")
+    assert raw.shape == (len(series["step"]), len(text[1].split()) - 1)
+    assert np.array_equal(series["step"], raw[:, 0]) and np.array_equal(series["syy"], raw[:, 3])
+    assert np.array_equal(series["sxy"], raw[:, 18]) and np.array_equal(series["bridged_proportion"], raw[:, 19])
+    assert np.allclose(raw[:, 2], raw[:, 18] / raw[:, 3], rtol=1e-7) and np.allclose(series["mu"], raw[:, 2], rtol=1e-7)
+    assert np.all(np.diff(series["step"]) == 20)
     assert np.all(series["step"] % 20 == 0) and len(series["step"]) > 10
     prof = R.read_ave_chunk(d / "sh.profile")
     assert prof.data.shape[1:] == (4, 4) and np.array_equal(prof.steps, series["step"])

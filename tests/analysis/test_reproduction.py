@@ -58,6 +58,8 @@ CAMPAIGN = textwrap.dedent('''\
     grid = { I = [0.316] }
     ''')
 LAMBDA, E1 = 0.12, 0.9
+# the archived runs' .levels header (decks before the bridged proportion)
+OLD_LEVELS_HEADER = "# Pstar phase phi e z_c z_d bridged_fraction sNc/P sT/P sd/P sNe/P scap/P steps status\n"
 MU0 = {"inf": 0.30, 1: 0.45}
 C, ALPHA = 0.8, 0.9
 
@@ -74,7 +76,7 @@ def _series(folder, mu, rng, strain0=0.0):
         strain = strain0 + 0.02 * k
         vals = {c: 1.0 for c in SERIES_COLUMNS}
         vals.update(step=k, strain=strain, phi=0.58 - 0.1 * mu + 0.001 * rng.standard_normal(), z_c=4.0,
-                    z_d=0.5, bridged=0.9, syycap=-0.2)
+                    z_d=0.5, bridged_with_contacts=0.9, bridged_proportion=0.2, syycap=-0.2)
         vals["sxy"] = mu * (1 + 0.01 * rng.standard_normal())
         rows.append(" ".join(str(vals[c]) for c in SERIES_COLUMNS))
     (folder / "state.series").write_text("# " + " ".join(SERIES_COLUMNS) + "\n" + "\n".join(rows) + "\n")
@@ -102,14 +104,14 @@ def archive(tmp_path):
                 "ASSEMBLED status reached steps 1000 time 5 phi 0.3 z_c 3.9 z_d 0 clusters 1 maxF/F0 1e-5 maxT/aF0 1e-5\n")
         elif r.stage.startswith("load_"):    # one loading curve in two chained pieces
             p = 10.0 ** (np.arange(-12, 1) / 4) if r.stage == "load_1" else 10.0 ** (np.arange(1, 17) / 4)
-            lines = [f"{q:.6g} load {1 / (1 + E1 - LAMBDA * np.log10(q)):.6f} {E1 - LAMBDA * np.log10(q):.6f} "
+            lines = [f"{q:.6g} load {1 / (1 + E1 - LAMBDA * np.log(q)):.6f} {E1 - LAMBDA * np.log(q):.6f} "
                      "5 0.5 0.9 1 0 0 1.1 -0.1 1000 ok" for q in p]
-            (r.archive / "state.levels").write_text("# " + " ".join(LEVEL_COLUMNS) + "\n" + "\n".join(lines) + "\n")
+            (r.archive / "state.levels").write_text(OLD_LEVELS_HEADER + "\n".join(lines) + "\n")
         elif r.stage == "drying_1e0":    # the coordination compute says 1 without liquid
-            (r.archive / "state.levels").write_text("1 dry 0.5 1.0 4 0 1.0 1 0 0 1 0 1000 ok\n"
+            (r.archive / "state.levels").write_text(OLD_LEVELS_HEADER + "1 dry 0.5 1.0 4 0 1.0 1 0 0 1 0 1000 ok\n"
                                                     "0.562341 unload_dry 0.5 1.0 4 0 1.0 1 0 0 1 0 1000 ok\n")
         elif r.stage == "prepare":
-            (r.archive / "state.levels").write_text("1 load 0.55 0.8 4 1 0.9 1 0 0 1 0 1000 ok\n")
+            (r.archive / "state.levels").write_text(OLD_LEVELS_HEADER + "1 load 0.55 0.8 4 1 0.9 1 0 0 1 0 1000 ok\n")
         else:
             mu = MU0[r.params["Pstar"]] + C * r.params["I"] ** ALPHA
             _series(r.archive, mu, rng)
@@ -189,13 +191,14 @@ def test_known_laws_come_back_out(archive):
     levels = np.genfromtxt(res["tables"]["compression_levels"], delimiter=",", names=True, dtype=None,
                            encoding=None)
     drying = levels["stage"] == "drying_1e0"
-    assert drying.sum() == 2 and np.all(levels["bridged"][drying] == 0)
-    assert np.all(levels["bridged"][levels["stage"] == "load_1"] == 0.9)
+    for k in ("bridged_with_contacts", "bridged_proportion"):
+        assert drying.sum() == 2 and np.all(levels[k][drying] == 0)
+    assert np.all(levels["bridged_with_contacts"][levels["stage"] == "load_1"] == 0.9)
     # the table of seed 1's levels, with the contact stress reached: Nc + T + d (1 + 0 + 0 in
     # the synthetic levels, = Ne + T + cap = 1.1 + 0 - 0.1)
     assert "Levels of `primary`, seed 1" in doc
     row = next(l for l in doc.splitlines() if l.startswith("| 1 | load"))
-    assert [c.strip() for c in row.strip("|").split("|")][7] == "1"
+    assert [c.strip() for c in row.strip("|").split("|")][8] == "1"
     for name in ("compression", "coordination", "shear", "mu0", "stress_parts", "e0_eiso", "lifetimes", "profiles"):
         assert res["figures"][name].exists()
     shear = np.genfromtxt(res["tables"]["shear"], delimiter=",", names=True, dtype=None, encoding=None)
@@ -270,7 +273,8 @@ def test_lambda_also_on_the_steepest_levels():
     levels = []
     for k in range(-12, 13):
         lp = k / 4
-        e = 2.0 - 0.8 * (min(max(lp, -1), 0) + 1) - 0.05 * max(lp, 0)
+        # slopes per unit of ln P* (lp is log10 P*)
+        e = 2.0 - math.log(10) * (0.8 * (min(max(lp, -1), 0) + 1) + 0.05 * max(lp, 0))
         levels.append({"curve": "primary", "seed": 1, "phase": "load", "liquid": "wet", "Pstar": 10**lp, "e": e,
                        "status": "CAP_HIT" if lp < 0 else "ok", "order": k})
     fits = {f["curve"]: f for f in reproduction.lambda_fits(levels)}
@@ -283,6 +287,10 @@ def test_lambda_also_on_the_steepest_levels():
     assert 0.1 * 0.99 <= steep["pmin"] and steep["pmax"] <= 1.01 and steep["n_levels"] == 4
     assert steep["capped_levels"] == sum(1 for r in levels if 0.099 <= r["Pstar"] <= steep["pmax"] * 1.001
                                          and r["Pstar"] >= steep["pmin"] * 0.999 and r["status"] != "ok")
+    # the steep branch: exactly the collapse, P* 0.1 to 1
+    branch = fits["primary (steep branch)"]
+    assert branch["lambda"] == pytest.approx(0.8, abs=1e-9) and branch["n_levels"] == 5
+    assert branch["pmin"] == pytest.approx(0.1) and branch["pmax"] == pytest.approx(1.0)
 
 
 def test_compression_figure_marks_the_stress_a_capped_level_reached(tmp_path, monkeypatch):
@@ -304,7 +312,7 @@ def test_steepest_window_away_from_pstar_1_reports_no_e_at_1():
     # the collapse between P* 0.01 and 0.1: a line through it extrapolated to P* = 1 would give
     # a negative void ratio
     levels = [{"curve": "dry", "seed": 1, "phase": "load", "liquid": "dry", "Pstar": 10 ** (k / 4),
-               "e": 2.0 - 1.5 * (min(max(k / 4, -2), -1) + 2), "status": "ok", "order": k}
+               "e": 2.0 - 1.5 * math.log(10) * (min(max(k / 4, -2), -1) + 2), "status": "ok", "order": k}
               for k in range(-12, 5)]
     steep = next(f for f in reproduction.lambda_fits(levels) if f["curve"] == "dry (steepest; 4 levels)")
     assert steep["lambda"] == pytest.approx(1.5) and steep["pmax"] < 0.2
@@ -358,10 +366,13 @@ def test_mu_fits_errors_not_below_the_points_error_bars():
 
 def test_dry_shear_rows_have_no_bridged_fraction(tmp_path, monkeypatch):
     monkeypatch.setattr(reproduction, "summarize_shear",
-                        lambda folders: {"Pstar": folders[0].name, "I": 0.1, "bridged": 1.0, "bridged_err": 0.0})
+                        lambda folders: {"Pstar": folders[0].name, "I": 0.1, "bridged_with_contacts": 1.0,
+                                         "bridged_with_contacts_err": 0.0, "bridged_proportion": 0.5,
+                                         "bridged_proportion_err": 0.0})
     run = type("R", (), {"deck": "shear.in", "stage": "shear_fast", "params": {}, "after": None})
     rows = reproduction.shear_rows([(run, tmp_path / "inf"), (run, tmp_path / "1")])
-    assert math.isnan(rows[0]["bridged"]) and rows[1]["bridged"] == 1.0
+    assert math.isnan(rows[0]["bridged_with_contacts"]) and rows[1]["bridged_with_contacts"] == 1.0
+    assert math.isnan(rows[0]["bridged_proportion"]) and rows[1]["bridged_proportion"] == 0.5
 
 
 def test_a_decay_time_beyond_its_window_is_flagged():
@@ -419,7 +430,7 @@ def test_a_restart_chain_is_one_shear_point(tmp_path):
     for r in runs:
         _done(r.archive, r.params)
         if r.stage == "prepare":
-            (r.archive / "state.levels").write_text("1 load 0.55 0.8 4 1 0.9 1 0 0 1 0 1000 ok\n")
+            (r.archive / "state.levels").write_text(OLD_LEVELS_HEADER + "1 load 0.55 0.8 4 1 0.9 1 0 0 1 0 1000 ok\n")
             continue
         second = r.stage == "shear_xslow_2"
         _series(r.archive, 0.5, rng, strain0=8.0 if second else 0.0)

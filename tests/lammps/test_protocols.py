@@ -365,7 +365,7 @@ def test_si_variant_is_the_same_dimensionless_run(tmp_path):
     lj, si = levels["lj"], levels["si"]
     assert list(lj["Pstar"]) == list(si["Pstar"]) == pytest.approx([1, 10**0.25])
     assert list(lj["steps"]) == list(si["steps"])
-    for k in ("phi", "z_c", "z_d", "bridged"):
+    for k in ("phi", "z_c", "z_d", "bridged_with_contacts", "bridged_proportion"):
         assert np.allclose(si[k], lj[k], rtol=1e-6), k
     for k in ("sNc", "sT", "sd", "sNe", "scap"):     # stress parts in units of P
         assert np.allclose(si[k], lj[k], rtol=1e-3, atol=1e-6), k

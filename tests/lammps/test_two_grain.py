@@ -57,7 +57,7 @@ def test_polydisperse_mixed_materials():
 def test_bridge_hysteresis_path():
     """Approach below D0: nothing; touch: F0; pull apart: Maugis law up to D0; beyond: gone for good."""
     lmp = two_grains(WET + " damping 0", 1.05)
-    c = 2 * VOL / (math.pi * 1.0)  # paper form, 2V/(pi a h^2)
+    c = 2 * VOL / (math.pi * 0.5)  # the default radius form, 2V/(pi R h^2), R = a/2
     steps = [
         (1.05, 0.0),                        # approach from gap 0.05 < D0: no force
         (1.0 - 1e-3, F0 - hertz(1e-3)),     # contact
@@ -215,5 +215,5 @@ def test_switching_features_between_runs_keeps_state():
     assert fx1(lmp) == 0.0
     lmp.command(f"pair_coeff * * {WET} damping 0")
     lmp.command("run 1")
-    assert fx1(lmp) == pytest.approx(maugis(0.05, 2 * VOL / math.pi), rel=1e-12)
+    assert fx1(lmp) == pytest.approx(maugis(0.05, 4 * VOL / math.pi), rel=1e-12)
     lmp.close()

@@ -109,8 +109,8 @@ int main()
                radius_hand(F0, h, V, a), 1e-12, 0.0);
     CHECK_NEAR((bridge<Features<true, true, true, Willett>>(p, in, s).capillary),
                willett_hand(F0, h, V, a), 1e-12, 0.0);
-    // default law is the paper's
-    CHECK_NEAR((bridge<Features<true, true, true>>(p, in, s).capillary), paper_hand(F0, h, V, a),
+    // the default law is the radius form
+    CHECK_NEAR((bridge<Features<true, true, true>>(p, in, s).capillary), radius_hand(F0, h, V, a),
                1e-12, 0.0);
     // in contact the attraction is F0 whatever the law
     const ContactInput c{{1, 0, 0}, -1e-6 * a, a / 2, a / 2, 1.0, {}, {}, {}, 0.0, 0.0};

@@ -118,11 +118,12 @@ int main()
     CHECK(std::fabs(s.tangential_force.x) > 0.0);
     CHECK(s.normal_stiffness > 0.0);
 
-    // 3. pull apart: the bridge holds at gaps up to D0 with the paper law, contact part reset
+    // 3. pull apart: the bridge holds at gaps up to D0 with the default (radius) law, R = a/2;
+    // contact part reset
     for (double g : {1e-6, 0.02, 0.0999, D0}) {
       f = step(g, {0, 0, -1.0});
       CHECK(f.category == Category::Bridge);
-      const double want = F0 * (1.0 - 1.0 / std::sqrt(1.0 + 2.0 * 1e-3 / (pi * a * g * g)));
+      const double want = F0 * (1.0 - 1.0 / std::sqrt(1.0 + 2.0 * 1e-3 / (pi * (a / 2) * g * g)));
       CHECK_NEAR(f.capillary, want, 1e-12, 0.0);
       CHECK(f.elastic == 0.0 && f.viscous == 0.0);
       CHECK_NEAR(f.normal(), want, 1e-12, 0.0);    // attraction: along +n on i
@@ -155,7 +156,7 @@ int main()
     const PairForce f = bridge<WetNoFriction>(nohyst, BridgeInput{0.05, 0.5, 0.5, 7.0}, s);
     CHECK(s.bridge == 1.0 && s.bridge_birth == 7.0 && s.contact == 0.0);
     CHECK_NEAR(f.capillary,
-               pi * 0.073 * (1.0 - 1.0 / std::sqrt(1.0 + 2e-3 / (pi * 0.05 * 0.05))), 1e-12, 0.0);
+               pi * 0.073 * (1.0 - 1.0 / std::sqrt(1.0 + 2e-3 / (pi * 0.5 * 0.05 * 0.05))), 1e-12, 0.0);
   }
 
   // --- dry features: contact never creates a bridge, even with wet parameters -----------------
