@@ -16,6 +16,7 @@
 #include "compute_granular_wet_pairs.h"
 #include "compute_granular_wet_stress.h"
 #include "fix_granular_wet_pbc.h"
+#include "fix_granular_wet_servo.h"
 #include "fix_granular_wet_state.h"
 #include "lammps.h"
 #include "pair_granular_wet.h"
@@ -61,6 +62,11 @@ static void *create_pbc_fix(void *lmp, int argc, char **argv)
   return new FixGranularWetPbc(static_cast<LAMMPS *>(lmp), argc, argv);
 }
 
+static void *create_servo_fix(void *lmp, int argc, char **argv)
+{
+  return new FixGranularWetServo(static_cast<LAMMPS *>(lmp), argc, argv);
+}
+
 static void *create_state_fix(void *lmp, int argc, char **argv)
 {
   return new FixGranularWetState(static_cast<LAMMPS *>(lmp), argc, argv);
@@ -89,6 +95,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "granular/wet/pbc";
   plugin.info = "GRANULAR-WET: wrap grains with remap-v velocity shifts before fix deform flips";
   plugin.creator.v2 = &create_pbc_fix;
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "granular/wet/servo";
+  plugin.info = "GRANULAR-WET: stress servo on box lengths with an affine dilation of the grains";
+  plugin.creator.v2 = &create_servo_fix;
   (*reg)(&plugin, lmp);
 
   const struct {

@@ -12,6 +12,7 @@
 #include "compute_granular_wet_pairs.h"
 #include "compute_granular_wet_stress.h"
 #include "fix_granular_wet_pbc.h"
+#include "fix_granular_wet_servo.h"
 #include "fix_granular_wet_state.h"
 #include "pair_granular_wet.h"
 
@@ -43,6 +44,7 @@ std::map<std::string, FixCreator> in_tree_fix_styles()
 #define FIX_CLASS
 #define FixStyle(key, Class) m[#key] = &fix_creator<Class>;
 #include "fix_granular_wet_pbc.h"
+#include "fix_granular_wet_servo.h"
 #include "fix_granular_wet_state.h"
 #undef FixStyle
 #undef FIX_CLASS
