@@ -69,7 +69,7 @@ def main(argv=None):
     print(f"  {'mu*':>11} {series['sxy'][half].mean() / series['syy'][half].mean():8.4f}"
           "  (<sigma12>/<sigma22>)")
     for name, key in [("sigma_yy/P", "syy"), ("Phi", "phi"), ("z_c", "z_c"),
-                      ("z_d", "z_d")]:
+                      ("z_d", "z_d"), ("bridged", "bridged_proportion")]:
         v = series[key][half]
         print(f"  {name:>11} {v.mean():8.4f} +- {v.std(ddof=1) / np.sqrt(max(len(v) - 1, 1)):.4f}"
               f"  (naive error of {len(v)} samples)")
