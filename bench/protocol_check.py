@@ -39,7 +39,8 @@ COMPRESS = {"Pstar": 1, "kappa": GLASS, "direction": "load", "Pmin": 1e-3, "Pmax
             "quench": 0.05, "maxsteps": 200000}
 # servo variants of the new protocol: name -> compress.in variables over COMPRESS
 VARIANTS = {"stiffness": {}, "adaptive": {"servo": "adaptive"},
-            "adaptive, no drag": {"servo": "adaptive", "quench": 0}}
+            "adaptive, no drag": {"servo": "adaptive", "quench": 0},
+            "adaptive, drag when held": {"servo": "adaptive", "quench_when": "held"}}
 
 
 def decks(work, ref):
