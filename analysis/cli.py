@@ -54,7 +54,7 @@ def _figures(args):
 
 
 PASSTHROUGH = {"demo": "granular_wet.demo", "restitution": "granular_wet.restitution",
-               "reproduction": "granular_wet.reproduction"}
+               "reproduction": "granular_wet.reproduction", "rigidity": "granular_wet.rigidity"}
 
 
 def main(argv=None):
@@ -83,6 +83,7 @@ def main(argv=None):
     sub.add_parser("demo", help="the make demo pipeline (see its --help)")
     sub.add_parser("restitution", help="restitution coefficient of the damping keyword (see its --help)")
     sub.add_parser("reproduction", help="tables, figures and docs/reproduction.md of the reproduction campaign")
+    sub.add_parser("rigidity", help="floppy modes and K/K_aff of a contact network (see its --help)")
     args = p.parse_args(argv)
     try:
         return args.func(args) or 0
