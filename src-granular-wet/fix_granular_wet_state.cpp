@@ -9,6 +9,7 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "output.h"
 #include "neigh_list.h"
 #include "update.h"
 
@@ -53,7 +54,16 @@ FixGranularWetState::~FixGranularWetState()
 
 int FixGranularWetState::setmask()
 {
-  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | POST_NEIGHBOR | MIN_POST_NEIGHBOR | POST_RUN;
+  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | POST_NEIGHBOR | MIN_POST_NEIGHBOR | POST_RUN | END_OF_STEP;
+}
+
+// A restart file written during a run ('restart N') packs the per-atom lists at the end of its
+// step. They were last gathered in that step's pre_exchange, before its force update (LAMMPS
+// reneighbours on restart steps), so they would be one step behind the positions: gather the
+// slots again on such steps.
+void FixGranularWetState::end_of_step()
+{
+  if (valid && !per_atom_current && update->ntimestep == output->next_restart) gather();
 }
 
 /* ----------------------------------------------------------------------

@@ -45,6 +45,7 @@ class FixGranularWetState : public Fix {
   void post_neighbor() override;
   void min_post_neighbor() override { post_neighbor(); }
   void post_run() override;
+  void end_of_step() override;
 
   double memory_usage() override;
   void grow_arrays(int) override;

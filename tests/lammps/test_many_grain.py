@@ -218,3 +218,49 @@ def test_consecutive_runs_continue_exactly(prep):
     one = _positions_after(prep, ["run 300"], undamped)
     chunks = _positions_after(prep, ["run 100", "run 100 post no", "run 100"], undamped)
     assert np.abs(_min_image(one - chunks, PREP_BOX)).max() < 1e-10
+
+
+def _state_after(lmp):
+    n = lmp.extract_setting("nlocal")
+    ids = np.array(lmp.numpy.extract_atom("id"))[:n].copy()
+    order = np.argsort(ids)
+    x = np.array(lmp.numpy.extract_atom("x"))[:n].copy()[order]
+    f = np.array(lmp.numpy.extract_atom("f"))[:n].copy()[order]
+    t = np.array(lmp.numpy.extract_atom("torque"))[:n].copy()[order]
+    return x, f, t
+
+
+@pytest.mark.parametrize("every", [100, 37])
+def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every):
+    """A file written during a run by 'restart N' holds that step's pair states: continued
+    from it, the run is the unbroken one (forces at the restored step, then positions), undamped
+    with friction and bridges. Every restart step of the run is checked (a step whose pair
+    states were gathered at its own reneighbouring, before its force update, was one step
+    behind). Rank count and newton: test_restart_split_on_other_rank_count_matches_unsplit_run."""
+    undamped = "young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3"
+    lmp = new_lammps()
+    lmp.command("comm_modify vel yes")
+    lmp.command(f"read_restart {prep / 'prep.restart'}")
+    lmp.command(f"pair_coeff * * {undamped}")
+    lmp.command("fix 1 all nve/sphere")
+    start = lmp.extract_global("ntimestep")
+    lmp.command(f"restart {every} {tmp_path}/rst.*")
+    lmp.command(f"run {2 * every}")
+    lmp.command("restart 0")
+    lmp.command(f"run {every}")
+    ref = _state_after(lmp)
+    lmp.close()
+    written_steps = sorted(int(f.name.split(".")[1]) for f in tmp_path.glob("rst.*"))
+    assert len(written_steps) >= 2    # 'restart N' writes on multiples of N
+    for written in written_steps:
+        lmp = new_lammps()
+        lmp.command("comm_modify vel yes")
+        lmp.command(f"read_restart {tmp_path}/rst.{written}")
+        lmp.command(f"pair_coeff * * {undamped}")
+        lmp.command("fix 1 all nve/sphere")
+        lmp.command(f"run {start + 3 * every - written}")
+        got = _state_after(lmp)
+        lmp.close()
+        assert np.abs(_min_image(got[0] - ref[0], PREP_BOX)).max() < 1e-10, written
+        assert np.allclose(got[1], ref[1], rtol=1e-8, atol=1e-10), written
+        assert np.allclose(got[2], ref[2], rtol=1e-8, atol=1e-10), written
