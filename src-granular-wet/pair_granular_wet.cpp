@@ -322,7 +322,49 @@ void PairGranularWet::init_style()
     local[atom->type[i]] = std::max(local[atom->type[i]], atom->radius[i]);
   MPI_Allreduce(local.data(), maxrad.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
 
-  // the feature set of this scene, over all type pairs that can occur
+  select_features(true);
+
+  neighbor->add_request(this);
+
+  // fix adapt may later give friction to a frictionless scene (reinit): keep a store then too
+  const bool adapted = !modify->get_fix_by_style("^adapt").empty();
+  const bool stateful = any_wet || any_friction || adapted;
+  store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(STATE_FIX_ID));
+  if (stateful && store == nullptr) {
+    const std::string cmd = fmt::format("{} all GRANULAR/WET/STATE {}", STATE_FIX_ID, max_partners);
+    store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(PLACEHOLDER_FIX_ID)
+                                                    ? modify->replace_fix(PLACEHOLDER_FIX_ID, cmd)
+                                                    : modify->add_fix(cmd));
+  }
+  if (store && store->max_partners() != max_partners)
+    error->all(FLERR,
+               "Pair granular/wet: max_partners changed from {} to {} after the state store was "
+               "created; set it in the first pair_style command",
+               store->max_partners(), max_partners);
+  // A store left from an earlier, stateful run stays attached (its records are kept for a later
+  // run that needs them again); a stateless kernel simply does not read it.
+}
+
+// fix adapt changed coefficients (friction, surface_tension): mix again and choose the kernel
+// again, since a value may have crossed a feature boundary (0 <-> non-zero friction, damping,
+// capillarity), which compiles to another kernel.
+void PairGranularWet::reinit()
+{
+  Pair::reinit();
+  select_features(false);
+  if ((any_wet || any_friction) && store == nullptr)
+    error->all(FLERR, "Pair granular/wet: fix adapt made the scene need per-pair state, which "
+                      "was not created at init (internal error)");
+}
+
+/* ----------------------------------------------------------------------
+   the feature set of this scene, over all type pairs that can occur, and the kernel for it;
+   at init also the checks (one law for all wet pairs, the pendular range)
+------------------------------------------------------------------------- */
+
+void PairGranularWet::select_features(bool at_init)
+{
+  const int ntypes = atom->ntypes;
   any_wet = any_friction = any_damping = false;
   int wet_law = -1;
   for (int i = 1; i <= ntypes; i++)
@@ -340,7 +382,7 @@ void PairGranularWet::init_style()
                      "(found '{}' and '{}')",
                      law_names[wet_law], law_names[l]);
         wet_law = l;
-        if (comm->me == 0 && maxrad[i] > 0.0 && maxrad[j] > 0.0) {
+        if (at_init && comm->me == 0 && maxrad[i] > 0.0 && maxrad[j] > 0.0) {
           const double astar = 4.0 * effective_radius(maxrad[i], maxrad[j]);
           if (!pendular_volume_ok(p.volume, astar))
             error->warning(FLERR,
@@ -350,31 +392,13 @@ void PairGranularWet::init_style()
         }
       }
     }
-  law_in_use = wet_law < 0 ? LAW_RADIUS : wet_law;
+  if (wet_law >= 0) law_in_use = wet_law;
 
   if (any_wet) {
     if (any_friction) select_damping<true, true>();
     else select_damping<true, false>();
   } else if (any_friction) select_damping<false, true>();
   else select_damping<false, false>();
-
-  neighbor->add_request(this);
-
-  const bool stateful = any_wet || any_friction;
-  store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(STATE_FIX_ID));
-  if (stateful && store == nullptr) {
-    const std::string cmd = fmt::format("{} all GRANULAR/WET/STATE {}", STATE_FIX_ID, max_partners);
-    store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(PLACEHOLDER_FIX_ID)
-                                                    ? modify->replace_fix(PLACEHOLDER_FIX_ID, cmd)
-                                                    : modify->add_fix(cmd));
-  }
-  if (store && store->max_partners() != max_partners)
-    error->all(FLERR,
-               "Pair granular/wet: max_partners changed from {} to {} after the state store was "
-               "created; set it in the first pair_style command",
-               store->max_partners(), max_partners);
-  // A store left from an earlier, stateful run stays attached (its records are kept for a later
-  // run that needs them again); a stateless kernel simply does not read it.
 }
 
 template <bool W, bool Fr> void PairGranularWet::select_damping()

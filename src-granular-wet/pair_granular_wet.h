@@ -36,6 +36,7 @@ class PairGranularWet : public Pair {
   void init_style() override;
   void init_list(int, class NeighList *) override;
   double init_one(int, int) override;
+  void reinit() override;
   void setup() override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
@@ -118,6 +119,7 @@ class PairGranularWet : public Pair {
 
   void allocate();
   void mix_params(int, int);
+  void select_features(bool at_init);
 };
 
 }    // namespace LAMMPS_NS

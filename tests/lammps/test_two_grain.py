@@ -217,3 +217,30 @@ def test_switching_features_between_runs_keeps_state():
     lmp.command("run 1")
     assert fx1(lmp) == pytest.approx(maugis(0.05, 4 * VOL / math.pi), rel=1e-12)
     lmp.close()
+
+
+def _sliding_pair(coeff, adapt=None, nsteps=20):
+    """Two dry touching grains, grain 2 moving tangentially: the force on grain 1 after
+    nsteps, with an optional 'fix adapt' line applied from the start."""
+    lmp = two_grains(coeff + " damping 0", 1.0 - 1e-3)
+    lmp.command("velocity all set 0 0 0")
+    lmp.command("set atom 2 vx 0 vy 0.01 vz 0")
+    lmp.command("fix 1 all nve/sphere")
+    if adapt:
+        lmp.command("variable mu equal 0.3")
+        lmp.command(f"fix 2 all adapt 1 {adapt}")
+    lmp.command(f"run {nsteps}")
+    f = per_atom(lmp, "f")[0].copy()
+    lmp.close()
+    return f
+
+
+@pytest.mark.parametrize("start", ["friction 0", "friction 0.1"])
+def test_fix_adapt_friction_selects_the_kernel_again(start):
+    """fix adapt ... friction from a frictionless start (the frictionless kernel keeps no
+    tangential state) gives the run of a frictional start: the kernel is chosen again."""
+    want = _sliding_pair(f"young {E} poisson {NU} friction 0.3")
+    assert abs(want[1]) > 1e-6    # the tangential force exists
+    got = _sliding_pair(f"young {E} poisson {NU} {start}", adapt="pair granular/wet friction * * v_mu")
+    assert np.allclose(got, want, rtol=1e-12, atol=1e-15)
+    assert not np.allclose(_sliding_pair(f"young {E} poisson {NU} friction 0")[1], want[1])
