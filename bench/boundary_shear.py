@@ -1,8 +1,9 @@
 """Shear across the Lees-Edwards boundary, with and without the servo on L_y (protocol C).
 
-shear.in holds sigma_22 = P by moving L_y with fix deform ... remap v, which does not move the
-grains: every change of L_y happens at the periodic boundary y = 0 = L_y. At I >= 0.1 the
-reproduction runs shear 8-30 % faster across that boundary than the imposed rate
+shear.in holds sigma_22 = P with fix granular/wet/servo, which rescales every grain's y with
+L_y. Its earlier servo (fix deform ... y variable ... remap v) did not move the grains, so every
+change of L_y happened at the periodic boundary y = 0 = L_y, and at I >= 0.1 the first
+reproduction runs sheared 8-30 % faster across that boundary than the imposed rate
 (results/reproduction/shear.csv, column boundary_rate). This check shears one state at one I
 until it is steady, then continues it twice from the same restart file for the same strain
 (shear.in -var continue yes): once with the servo (the deck's own ymax), once with L_y fixed
