@@ -13,6 +13,7 @@
 #include "neigh_list.h"
 #include "update.h"
 
+#include <algorithm>
 #include <cstring>
 
 using namespace LAMMPS_NS;
@@ -200,6 +201,12 @@ const PairState *FixGranularWetState::find(int i, int j) const
   for (int k = 0; k < npartner[i]; k++)
     if (partner[i][k] == tj) return reinterpret_cast<const PairState *>(&record[i][k * record_doubles]);
   return nullptr;
+}
+
+void FixGranularWetState::clear_records()
+{
+  std::fill(slots.begin(), slots.end(), PairState{});
+  for (int i = 0; i < atom->nmax; i++) npartner[i] = 0;
 }
 
 bigint FixGranularWetState::count_partners() const

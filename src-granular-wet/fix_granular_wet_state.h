@@ -93,6 +93,9 @@ class FixGranularWetState : public Fix {
   }
   // Number of stored pair records on this rank (each pair counted once per owned grain).
   bigint count_partners() const;
+  // Forget every record (slots and per-atom lists): a stateless scene (dry and frictionless)
+  // would otherwise keep bridges and springs that its kernel no longer updates.
+  void clear_records();
 
  private:
   int maxpartner;          // capacity of each per-atom partner list

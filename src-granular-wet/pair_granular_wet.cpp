@@ -341,8 +341,10 @@ void PairGranularWet::init_style()
                "Pair granular/wet: max_partners changed from {} to {} after the state store was "
                "created; set it in the first pair_style command",
                store->max_partners(), max_partners);
-  // A store left from an earlier, stateful run stays attached (its records are kept for a later
-  // run that needs them again); a stateless kernel simply does not read it.
+  // A store left from an earlier, stateful run stays attached. A stateless kernel (dry and
+  // frictionless) neither reads nor updates it, so its records are dropped: a bridge must not
+  // come back after a dry run (a dry frictional run breaks them at the first update too).
+  if (store && !(any_wet || any_friction)) store->clear_records();
 }
 
 // fix adapt changed coefficients (friction, surface_tension): mix again and choose the kernel
@@ -352,6 +354,7 @@ void PairGranularWet::reinit()
 {
   Pair::reinit();
   select_features(false);
+  if (store && !(any_wet || any_friction)) store->clear_records();
   if ((any_wet || any_friction) && store == nullptr)
     error->all(FLERR, "Pair granular/wet: fix adapt made the scene need per-pair state, which "
                       "was not created at init (internal error)");

@@ -205,17 +205,42 @@ def test_restitution_independent_of_speed():
     assert e2 == pytest.approx(restitution(zeta), rel=5e-3)
 
 
-def test_switching_features_between_runs_keeps_state():
-    """Wet -> dry frictionless (stateless kernel) -> wet: the bridge record is kept meanwhile."""
+@pytest.mark.parametrize("past_rupture", [False, True])
+def test_a_dry_frictionless_run_drops_the_bridges(past_rupture):
+    """Wet -> dry frictionless (a stateless kernel, which updates no record) -> wet: the
+    bridge is gone, whether or not the grains moved past D0 meanwhile (a dry frictional run
+    drops it at its first update too), and forms again at the next contact."""
     lmp = two_grains(WET + " damping 0", 1.0 - 1e-3)
     lmp.command("run 1")
     lmp.command(f"pair_coeff * * young {E} poisson {NU} friction 0 damping 0")
     lmp.command("set atom 2 x 1.05")
     lmp.command("run 3")
     assert fx1(lmp) == 0.0
+    if past_rupture:
+        lmp.command(f"set atom 2 x {1.0 + 1.5 * D0!r}")
+        lmp.command("run 3")
+        lmp.command("set atom 2 x 1.05")
+        lmp.command("run 3")
     lmp.command(f"pair_coeff * * {WET} damping 0")
     lmp.command("run 1")
+    assert fx1(lmp) == 0.0
+    lmp.command("set atom 2 x 0.999")
+    lmp.command("run 1")
+    lmp.command("set atom 2 x 1.05")
+    lmp.command("run 1")
     assert fx1(lmp) == pytest.approx(maugis(0.05, 4 * VOL / math.pi), rel=1e-12)
+    lmp.close()
+
+
+def test_a_dry_frictional_run_breaks_the_bridges_too():
+    lmp = two_grains(WET + " damping 0", 1.0 - 1e-3)
+    lmp.command("run 1")
+    lmp.command(f"pair_coeff * * young {E} poisson {NU} friction {MU} damping 0")
+    lmp.command("set atom 2 x 1.05")
+    lmp.command("run 3")
+    lmp.command(f"pair_coeff * * {WET} damping 0")
+    lmp.command("run 1")
+    assert fx1(lmp) == 0.0
     lmp.close()
 
 
