@@ -4,6 +4,7 @@
 
 #include "fix_granular_wet_state.h"
 
+#include "rank_error.h"
 #include "atom.h"
 #include "comm.h"
 #include "error.h"
@@ -75,7 +76,7 @@ void FixGranularWetState::end_of_step()
 void FixGranularWetState::append(int i, tagint other, const PairState &s)
 {
   if (npartner[i] >= maxpartner)
-    error->one(FLERR,
+    granular_wet::rank_error(lmp, FLERR,
                "Pair granular/wet: atom {} has more than {} bridged or touching partners; "
                "raise 'pair_style granular/wet max_partners N'",
                atom->tag[i], maxpartner);
@@ -105,7 +106,7 @@ void FixGranularWetState::gather()
   // or dropped atoms since (fixes that migrate atoms in pre_exchange must come after this one).
   const int nlocal = atom->nlocal;
   if (nlocal != nlocal_built || atom->nghost != nghost_built)
-    error->one(FLERR,
+    granular_wet::rank_error(lmp, FLERR,
                "Fix {}: atoms were migrated before the per-pair state was gathered; define "
                "pair_style granular/wet before fixes that change the box (e.g. fix deform)",
                style);
@@ -271,7 +272,7 @@ int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
 {
   int m = 0;
   const int n = static_cast<int>(buf[m++]);
-  if (n > maxpartner) error->one(FLERR, "Fix {}: received more partners than max_partners", style);
+  if (n > maxpartner) granular_wet::rank_error(lmp, FLERR, "Fix {}: received more partners than max_partners", style);
   npartner[nlocal] = n;
   for (int k = 0; k < n; k++) {
     partner[nlocal][k] = static_cast<tagint>(ubuf(buf[m++]).i);
@@ -303,13 +304,13 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
   const double format = extra[nlocal][m++];
   const int n = static_cast<int>(extra[nlocal][m++]);
   if (format != restart_format || size != 3 + n * (1 + record_doubles))
-    error->one(FLERR,
+    granular_wet::rank_error(lmp, FLERR,
                "Restart file holds granular/wet pair states in another format than version {} "
                "of this build (written by an older version, or corrupt): start from a data file "
                "or rerun with the version that wrote it",
                restart_format);
   if (n < 0 || n > maxpartner)
-    error->one(FLERR,
+    granular_wet::rank_error(lmp, FLERR,
                "Restart file holds {} granular/wet partners for atom {} (max_partners {}): "
                "file is corrupt or max_partners was lowered",
                n, atom->tag[nlocal], maxpartner);

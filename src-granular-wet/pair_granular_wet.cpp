@@ -6,6 +6,7 @@
 
 #include "pair_granular_wet.h"
 
+#include "rank_error.h"
 #include "age_bins.h"
 #include "atom.h"
 #include "comm.h"
@@ -160,7 +161,7 @@ void PairGranularWet::check_radii() const
   const int *type = atom->type;
   for (int i = 0; i < atom->nlocal; i++)
     if (radius[i] > maxrad[type[i]] * (1.0 + 1e-12))
-      error->one(FLERR,
+      granular_wet::rank_error(lmp, FLERR,
                  "Pair granular/wet: grain {} has radius {} at step {}, larger than the largest "
                  "radius {} of its type at the start of the run: grains must not grow during a "
                  "run (fix adapt on the diameter is not supported), nor may grains inserted "
@@ -172,7 +173,7 @@ void PairGranularWet::check_radii() const
 void PairGranularWet::non_finite_force(int i) const
 {
   const double *x = atom->x[i], *v = atom->v[i];
-  error->one(FLERR,
+  granular_wet::rank_error(lmp, FLERR,
              "Pair granular/wet: non-finite force on grain {} at step {} (position {} {} {}, "
              "velocity {} {} {}): the input holds NaN/inf values, or the time step is far too "
              "large (see max_overlap)",
@@ -181,7 +182,7 @@ void PairGranularWet::non_finite_force(int i) const
 
 void PairGranularWet::overlap_too_large(int i, int j, double overlap, double diameter) const
 {
-  error->one(FLERR,
+  granular_wet::rank_error(lmp, FLERR,
              "Pair granular/wet: grains {} and {} overlap by {:.4g} = {:.3g} of the smaller "
              "diameter at step {} (limit max_overlap {}): the time step is too large for the "
              "contact stiffness (reduce timestep / dtfrac), the grains were created overlapping, "

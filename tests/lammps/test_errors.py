@@ -126,24 +126,30 @@ def test_mixed_capillary_laws_rejected():
     lmp.close()
 
 
-def test_too_many_partners_is_an_error(tmp_path):
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_too_many_partners_is_an_error(tmp_path, nprocs):
+    """On 2 ranks (newton off) all grains sit in the upper half of x, on rank 1 alone: an error
+    found there must still print its ERROR line (error->one writes only where a rank has a
+    screen)."""
     deck = tmp_path / "crowd.in"
     deck.write_text(f"""
 units lj
 atom_style sphere
 comm_modify vel yes
 boundary p p p
+processors 2 1 1
 lattice fcc 1.5
-region box block 0 4 0 4 0 4
+region box block 0 8 0 4 0 4
+region crowd block 4.5 7.5 0 4 0 4
 create_box 1 box
-create_atoms 1 box
+create_atoms 1 region crowd
 set atom * diameter 1.0 density {DENSITY!r}
 pair_style granular/wet max_partners 4
 pair_coeff * * {GOOD} capillary 0.1 1e-3
 fix 1 all nve/sphere
 run 10
-""")
-    r = run_lmp(deck, cwd=tmp_path)
+""".replace("processors 2 1 1", "processors 2 1 1\nnewton off" if nprocs == 2 else ""))
+    r = run_lmp(deck, cwd=tmp_path, nprocs=nprocs)
     assert r.returncode != 0
     assert "more than 4 bridged or touching partners" in r.stdout + r.stderr
     assert "max_partners" in r.stdout + r.stderr
