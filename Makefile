@@ -75,15 +75,20 @@ stress: build
 cluster-check: build
 	.ci/cluster-check
 
-# The reproduction campaign (issue 7; many hours on 2 cores, resumable, skips what
+# The reproduction campaign (round 2; many hours on 2 cores, resumable, skips what
 # results/reproduction/runs/ already holds), then its tables, figures and docs/reproduction.md
+ROUND1 := reproduction_round1_paper_law_early_quench
+REPRO_ROUND2 := $(PY) -m granular_wet reproduction --cost-reference campaigns/$(ROUND1).toml
+REPRO_ROUND1 := $(PY) -m granular_wet reproduction --campaign campaigns/$(ROUND1).toml \
+	--out results/$(ROUND1) --docs docs/$(ROUND1).md --figures docs/figures/$(ROUND1)
 campaign: build
 	$(PY) -m granular_wet campaign run campaigns/reproduction.toml
-	$(PY) -m granular_wet reproduction
+	$(REPRO_ROUND2)
 
-# tables, figures and docs/reproduction.md again from the committed archive (seconds)
+# tables, figures and the reports of both rounds again from the committed archives (seconds)
 reproduction: venv
-	$(PY) -m granular_wet reproduction
+	$(REPRO_ROUND2)
+	$(REPRO_ROUND1)
 
 clean:
 	rm -rf build build.log

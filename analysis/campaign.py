@@ -118,6 +118,7 @@ def load(path):
     if "stages" not in spec or not spec["stages"]:
         raise ValueError(f"{path}: no [stages.NAME] sections")
     settings.setdefault("name", path.stem)
+    settings["file"] = path.resolve()
     settings["dir"] = (path.parent / settings.get("dir", f"runs/{settings['name']}")).resolve()
     if "archive" in settings:
         settings["archive"] = (path.parent / settings["archive"]).resolve()

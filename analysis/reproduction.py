@@ -41,6 +41,8 @@ STEEP_FRACTION = 0.5
 # and the number of consecutive loading levels over which its steepest part is looked for
 STEEPEST_WINDOW = 4
 SHEAR_STAGES = ("shear_fast", "shear_mid", "shear_slow", "shear_vslow", "shear_xslow")
+# the shear stages that vary one thing against the reference points
+SENSITIVITY_STAGES = ("sensitivity", "shear_n1000", "shear_seeds", "shear_size")
 # reruns of archived shear points with the current shear.in (stage -> the stage it repeats):
 # their ages and lifetimes replace the older runs' in the lifetimes table, and each pair of
 # runs, independent trajectories of one steady state, checks the error bars
@@ -750,6 +752,14 @@ def _window(lo, hi, tau=float("nan")):
 
 
 # ---------------------------------------------------------------- the document
+def _walls(done):
+    """stage -> the wall seconds of its finished runs."""
+    walls = {}
+    for r, f in done:
+        walls.setdefault(r.stage, []).append(json.loads((f / "done.json").read_text())["wall_seconds"])
+    return walls
+
+
 def _shear_minutes_per_strain(done):
     """(I, wall minutes per unit strain on one core) of the slowest shear rate that has finished
     runs, or None: the cost of a slower rate scales as 1/I."""
@@ -762,21 +772,27 @@ def _shear_minutes_per_strain(done):
                              if abs(float(r.params["I"]) / slowest - 1) < 0.02])
 
 
-def _stage_cost(run, walls, rate):
-    """How long each run of `run`'s stage takes on one core, and from what: the stage's finished
-    runs (`walls`: stage -> wall seconds), those of the stage a rerun repeats, or for a shear
-    stage the per-strain `rate` of ``_shear_minutes_per_strain`` scaled to its I and strain."""
+def _stage_cost(run, walls, rate, reference=None):
+    """(minutes per run on one core, where the estimate comes from) for `run`'s stage: the
+    stage's finished runs (`walls`: stage -> wall seconds), those of the stage a rerun repeats,
+    those of the same stage in the `reference` campaign (name, walls), or for a shear stage the
+    per-strain `rate` of ``_shear_minutes_per_strain`` scaled to its I and strain; (None, why)
+    when there is nothing to go on."""
     like = RERUN_STAGES.get(run.stage)
     if run.stage in walls:
-        return f"about {np.mean(walls[run.stage]) / 60:.0f} min each on one core (the finished runs of this stage)"
+        return np.mean(walls[run.stage]) / 60, "the finished runs of this stage"
     if like in walls:
-        return f"about {np.mean(walls[like]) / 60:.0f} min each on one core (the runs of `{like}`, which it repeats)"
+        return np.mean(walls[like]) / 60, f"the runs of `{like}`, which it repeats"
+    if reference and run.stage in reference[1] and run.deck != "shear.in":
+        return (np.mean(reference[1][run.stage]) / 60,
+                f"the runs of this stage in `{reference[0]}`, with its protocol")
     if rate and run.deck == "shear.in":
-        slowest, per_strain = rate
-        minutes = per_strain * slowest / float(run.params["I"]) * _strain(run)
-        return (f"about {minutes:.0f} min each on one core (strain {_strain(run):g} at the {per_strain:.1f} "
-                f"min per unit strain of the finished I = {slowest:.3g} runs, × {slowest:.3g}/I)")
-    return "no run of this stage has finished yet"
+        slowest, per_strain, source = rate
+        scale = float(run.params.get("N", 4000)) / 4000
+        minutes = per_strain * slowest / float(run.params["I"]) * _strain(run) * scale
+        return minutes, (f"strain {_strain(run):g} at the {per_strain:.1f} min per unit strain of the finished "
+                         f"I = {slowest:.3g} runs{source}, × {slowest:.3g}/I" + (f" × N/4000" if scale != 1 else ""))
+    return None, "no run of this stage has finished yet"
 
 
 def shear_rates_not_run(campaign_runs, done):
@@ -826,9 +842,16 @@ def _table(rows, cols):
     return head + body
 
 
-def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPAIGN):
+def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPAIGN, cost_reference=None):
+    """Tables, figures and the document of a campaign's archive. `cost_reference`: another
+    campaign file whose finished runs estimate the cost of the stages not run yet (round 1 for
+    round 2)."""
     from .fits import b_bracket, effective_pressure_prediction, fit_mohr_coulomb
 
+    reference = None
+    if cost_reference is not None:
+        ref_settings, ref_runs = campaign.load(cost_reference)
+        reference = (ref_settings["name"], finished_runs(ref_settings, ref_runs)[0])
     settings, runs = campaign.load(campaign_file)
     if archive is not None:
         for r in runs:
@@ -845,12 +868,18 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     shear = shear_rows(done)
     fits = mu_fits(shear)
     shared = shared_alpha_fit(shear, fits)
-    sens = shear_rows(done, stages=("sensitivity", "shear_n1000"))
-    ref = [dict(r, case="reference: paper law, hysteresis, κ 8400, N 4000") for r in shear
-           if r["Pstar"] == 1 and abs(r["I"] - 0.0316) < 1e-9]
+    sens = shear_rows(done, stages=SENSITIVITY_STAGES)
+    # the reference points: the campaign's own defaults at the P* and I of the variations
+    varied = {(r["Pstar"], round(r["I"], 9)) for r in sens}
+    ref = [dict(r, case="reference (the campaign's defaults), N 4000, seed 1") for r in shear
+           if (r["Pstar"], round(r["I"], 9)) in varied]
     for r in sens:
-        r["case"] = ("N = 1000" if r["stage"] == "shear_n1000" else
-                     ", ".join(f"{k} {r[k]}" for k in ("law", "hysteresis", "kappa") if k in r and r[k] != ""))
+        if r["stage"] in ("shear_n1000", "shear_size"):
+            r["case"] = f"N = {r.get('N', 1000)}"
+        elif r["stage"] == "shear_seeds":
+            r["case"] = f"seed {r.get('seed')}"
+        else:
+            r["case"] = ", ".join(f"{k} {r[k]}" for k in ("law", "hysteresis", "kappa", "V") if k in r and r[k] != "")
     ages = lifetimes(done)
     reruns = rerun_check(done, shear)
     runs_table = provenance(done)
@@ -947,7 +976,7 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
 
     text = _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
                      mu0_inf, mohr, figs, docs, Path(out) / "notes.md", runs_table, shared, mohr_shared,
-                     reruns)
+                     reruns, reference)
     Path(docs).write_text(text)
     return {"tables": tables, "figures": figs, "docs": Path(docs)}
 
@@ -960,7 +989,8 @@ def _rel(path, docs):
 
 
 def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
-              mu0_inf, mohr, figs, docs, notes, runs_table=(), shared=None, mohr_shared=None, reruns=()):
+              mu0_inf, mohr, figs, docs, notes, runs_table=(), shared=None, mohr_shared=None, reruns=(),
+              reference=None):
     n_done = len(done)
     by_commit = {}
     for row in runs_table:
@@ -974,10 +1004,15 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
     for row in runs_table:
         by_law[row["law"]] = by_law.get(row["law"], 0) + 1
     laws = ", ".join(f"{law} ({n} runs)" for law, n in sorted(by_law.items()))
-    t = ["# Reproduction campaign: protocols A–C at the reference size (issue 7)", "",
+    def rel(p):
+        p = Path(p).resolve()
+        return p.relative_to(REPO) if p.is_relative_to(REPO) else p
+
+    tables = rel(Path(notes).parent)
+    t = [f"# Reproduction campaign `{settings['name']}`: protocols A–C at the reference size", "",
          "Generated by `make reproduction` (`.venv/bin/python -m granular_wet reproduction`) from the",
-         "archived run outputs in `results/reproduction/runs/` (tables in `results/reproduction/*.csv`).",
-         "The runs come from `make campaign` (`granular_wet campaign run campaigns/reproduction.toml`),",
+         f"archived run outputs in `{rel(settings['archive'])}/` (tables in `{tables}/*.csv`).",
+         f"The runs come from `granular_wet campaign run {rel(settings['file'])}`,",
          "which resumes where it stopped and skips every run already archived. Comparison with the published values",
          "is not made here. Error bars: steady-state standard errors with correlated samples",
          "(`granular_wet.stats.steady_mean`) for the shear points, linearised fit errors for the fits,",
@@ -987,7 +1022,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
          f"(git commits of the runs: {', '.join(commits) or '–'}; {'; '.join(versions) or '–'}).",
          f"Capillary law of the runs: {laws or '–'} (`radius` is the default since round 2; dry runs count "
          "under the law their deck names). Per run: parameters, law, wall time, versions and commit in "
-         "`results/reproduction/runs.csv`.", ""]
+         f"`{tables}/runs.csv`.", ""]
     described = {"compression": "e(P*) of every compression curve (loading, unloading, sub-cycles, dryings, dry)",
                  "coordination": "z_c, z_d and the bridged fraction along the compression cycle",
                  "shear": "μ*(I) and Φ(I) per P*",
@@ -1041,7 +1076,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
               "quasi-static value at that P*. The figure also places each of them, with +, at the contact",
               "stress it reached (σ/P × P*, joined to its target by a thin line): a packing that yields",
               "while the servo compresses it slowly holds less than the target, and this is where it was.", "",
-              "The levels are in `results/reproduction/compression_levels.csv` (Φ, e, z_c, z_d, bridged",
+              f"The levels are in `{tables}/compression_levels.csv` (Φ, e, z_c, z_d, bridged",
               "fraction, stress decomposition, steps, status per level). Their `sT` is 0 to rounding: a",
               "tangential force is normal to the branch vector of two spheres and adds nothing to the trace.", ""]
         for (curve, seed), rows in _curves(levels):
@@ -1086,7 +1121,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
               "Still drifting: the quantities whose steady-state test (`detect_steady_state`) failed; their means are",
               "averages over a slow drift and the error bars understate it. Stress decompositions",
               "(σ^{Nc}, σ^T, σ^d, σ^{Ne}, σ^cap, xy and yy) are the `sxy*`/`syy*` columns of",
-              "`results/reproduction/shear.csv`.", ""]
+              f"`{tables}/shear.csv`.", ""]
         t += ["### Fits μ*(I) = μ0* + C I^α and Φ(I) per P* (four inertial numbers or more)", "",
               _table(fits, [("Pstar", "P*"), ("n_I", "I values"), ("I_min", "smallest I"),
                             (("mu0", "mu0_err"), "μ0*"), (("C", "C_err"), "C"), (("alpha", "alpha_err"), "α"),
@@ -1209,13 +1244,25 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         for r in missing:
             by_stage.setdefault(r.stage, []).append(r.folder.name)
         t.append(f"{len(missing)} runs have no results: {NOT_RUN_REASON}.\n")
-        walls = {}
-        for r, f in done:
-            walls.setdefault(r.stage, []).append(json.loads((f / "done.json").read_text())["wall_seconds"])
+        walls, ref_walls = _walls(done), _walls(reference[1]) if reference else {}
         rate = _shear_minutes_per_strain(done)
+        if rate is not None:
+            rate = (*rate, "")
+        elif reference and _shear_minutes_per_strain(reference[1]) is not None:
+            rate = (*_shear_minutes_per_strain(reference[1]), f" of `{reference[0]}`")
+        total = 0.0
         for stage, names in by_stage.items():
-            cost = _stage_cost(next(r for r in missing if r.stage == stage), walls, rate)
+            minutes, source = _stage_cost(next(r for r in missing if r.stage == stage), walls, rate,
+                                          (reference[0], ref_walls) if reference else None)
+            if minutes is None:
+                cost = source
+            else:
+                total += minutes * len(names) / 60
+                cost = (f"about {minutes:.0f} min each on one core, {minutes * len(names) / 60:.1f} "
+                        f"core-hours (from {source})")
             t.append(f"- `{stage}`: {len(names)} run(s), {cost}: " + ", ".join(f"`{n}`" for n in names))
+        t.append("")
+        t.append(f"Together about {total:.0f} core-hours for the stages with an estimate.")
         t.append("")
     else:
         t += ["Every run of the campaign file has results.", ""]
@@ -1225,7 +1272,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
               f"{len(ages)} shear points with lifetimes have only runs made before compute granular/wet/ages existed, so "
               "they have the lifetimes of the pairs that ended but not the ages of those that exist. The "
               "stages `shear_ages_*` rerun them with the current `shear.in` (above, if not run yet).", ""]
-    t += shear_rates_not_run(runs, done)
+    t += shear_rates_not_run(runs, done if done or not reference else reference[1])
     pending = []
     if not lam:
         pending.append("λ and the compression curves: no compression cycle has finished")
@@ -1256,9 +1303,11 @@ def main(argv=None):
     p.add_argument("--out", type=Path, default=OUT, help="tables folder (default: %(default)s)")
     p.add_argument("--docs", type=Path, default=DOCS, help="document to write (default: %(default)s)")
     p.add_argument("--figures", type=Path, default=FIGURES, help="figures folder (default: %(default)s)")
+    p.add_argument("--cost-reference", type=Path, default=None,
+                   help="campaign file whose finished runs estimate the cost of what has not run")
     a = p.parse_args(argv)
     try:
-        res = build(a.archive, a.out, a.docs, a.figures, a.campaign)
+        res = build(a.archive, a.out, a.docs, a.figures, a.campaign, a.cost_reference)
     except (ValueError, OSError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

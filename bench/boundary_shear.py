@@ -4,7 +4,7 @@ shear.in holds sigma_22 = P with fix granular/wet/servo, which rescales every gr
 L_y. Its earlier servo (fix deform ... y variable ... remap v) did not move the grains, so every
 change of L_y happened at the periodic boundary y = 0 = L_y, and at I >= 0.1 the first
 reproduction runs sheared 8-30 % faster across that boundary than the imposed rate
-(results/reproduction/shear.csv, column boundary_rate). This check shears one state at one I
+(results/reproduction_round1_paper_law_early_quench/shear.csv, column boundary_rate). This check shears one state at one I
 until it is steady, then continues it twice from the same restart file for the same strain
 (shear.in -var continue yes): once with the servo (the deck's own ymax), once with L_y fixed
 (ymax 0). If the boundary excess comes from the servo's dilation at the boundary, it goes away

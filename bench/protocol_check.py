@@ -7,7 +7,7 @@ again), and prints one table:
 * assembly (kappa 8400, seeds 1-3; glass kappa, seed 1): steps, time, z_c and the rigidity of the
   final network (granular_wet.rigidity: floppy modes that are not rattlers', whether one changes
   the volume, K/K_aff), and when the drag started;
-* compression from the glass assembly of seed 1, loading P* 1e-3 -> 1: e and status per level,
+* compression from the glass assembly of seed 1, loading P* 1e-3 -> 0.1: e and status per level,
   for the old protocol and for the new assembly with each servo variant given;
 * shear at kappa 8400 (seed 1, one level prepared at P*): mu* = <sigma12>/<sigma22> and Phi
   (steady means, granular_wet.results.summarize_shear) at I = 0.01, and the shear rate across
@@ -35,11 +35,10 @@ sys.path.insert(0, str(REPO / "analysis"))
 
 N = 1000
 GLASS = 1.14e5
-COMPRESS = {"Pstar": 1, "kappa": GLASS, "direction": "load", "Pmin": 1e-3, "Pmax": 1, "Imax": 0.01,
+COMPRESS = {"Pstar": 1, "kappa": GLASS, "direction": "load", "Pmin": 1e-3, "Pmax": 0.1, "Imax": 0.01,
             "quench": 0.05, "maxsteps": 200000}
 # servo variants of the new protocol: name -> compress.in variables over COMPRESS
-VARIANTS = {"stiffness": {}, "adaptive": {"servo": "adaptive"},
-            "adaptive, no drag": {"servo": "adaptive", "quench": 0},
+VARIANTS = {"adaptive": {"servo": "adaptive"},
             "adaptive, drag when held": {"servo": "adaptive", "quench_when": "held"}}
 
 

@@ -237,7 +237,7 @@ def test_a_rerun_not_run_yet_is_costed_from_the_stage_it_repeats(archive):
         shutil.rmtree(folder)
     res = reproduction.build(out=tmp / "tables", docs=tmp / "doc.md", figures=tmp / "fig", campaign_file=spec)
     doc = res["docs"].read_text()
-    assert "- `shear_ages_fast`: 2 run(s), about 0 min each on one core (the runs of `shear_fast`" in doc
+    assert "- `shear_ages_fast`: 2 run(s), about 0 min each on one core, 0.0 core-hours (from the runs of `shear_fast`" in doc
     assert "reruns" not in res["tables"] and "### Reruns" not in doc
     # without the rerun, the I = 0.316 rows of the lifetimes table are the older runs'
     ages = np.genfromtxt(res["tables"]["lifetimes"], delimiter=",", names=True, dtype=None, encoding=None)
@@ -471,5 +471,22 @@ def test_a_restart_chain_is_one_shear_point(tmp_path):
                              campaign_file=spec)
     doc = res["docs"].read_text()
     # 1 s for strain 8 at I = 0.001: 0.125 s per unit strain, x 8
-    assert re.search(r"- `shear_xslow_2`: 1 run\(s\), about 0 min each on one core \(strain 8 at the "
-                     r"0\.0 min per unit strain of the finished I = 0\.001 runs", doc), doc
+    assert re.search(r"- `shear_xslow_2`: 1 run\(s\), about 0 min each on one core, 0\.0 core-hours \(from "
+                     r"strain 8 at the 0\.0 min per unit strain of the finished I = 0\.001 runs", doc), doc
+
+
+def test_stages_not_run_are_costed_from_a_reference_campaign(archive, tmp_path):
+    """Round 2 before its first run: each stage's cost in core-hours from round 1's runs of the
+    same stage (the synthetic archive's runs take 1 s; 600 s here, so 10 min each)."""
+    spec, tmp = archive
+    for done in (tmp / "archive").glob("*/*/done.json"):
+        d = json.loads(done.read_text())
+        done.write_text(json.dumps(dict(d, wall_seconds=600.0)))
+    empty = tmp_path / "round2.toml"
+    empty.write_text(spec.read_text().replace('archive = "archive"', 'archive = "archive2"'))
+    res = reproduction.build(out=tmp_path / "t2", docs=tmp_path / "d2.md", figures=tmp_path / "f2",
+                             campaign_file=empty, cost_reference=spec)
+    doc = res["docs"].read_text()
+    assert re.search(r"- `assemble`: 2 run\(s\), about 10 min each on one core, 0\.3 core-hours \(from the "
+                     r"runs of this stage in `r`", doc), doc
+    assert "Together about" in doc

@@ -124,7 +124,7 @@ def test_fix_adapt_switches_capillarity_off():
 
 def test_pair_write_tabulates_the_first_approach_curve(tmp_path):
     """pair_write goes through single(): Hertz minus F0 in contact, nothing beyond with
-    hysteresis, the paper's Maugis law with 'hysteresis no'."""
+    hysteresis, the default (radius) Maugis law with 'hysteresis no'."""
     for hyst in ("yes", "no"):
         lmp = two_grains(f"young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3 "
                          f"hysteresis {hyst}", 3.0)
@@ -136,6 +136,6 @@ def test_pair_write_tabulates_the_first_approach_curve(tmp_path):
         f = {round(float(r[1]), 6): float(r[3]) for r in rows}
         hertz = (1e4 / 0.91) / 3 * 0.01**1.5
         assert f[0.99] == pytest.approx(hertz - math.pi * 0.1, rel=1e-9)  # column = F(r)
-        c = 2e-3 / math.pi
+        c = 4e-3 / math.pi    # 2V/(pi R), R = a/2
         want = -math.pi * 0.1 * (1 - 1 / math.sqrt(1 + c / 0.05**2)) if hyst == "no" else 0.0
         assert f[1.05] == pytest.approx(want, rel=1e-9, abs=1e-15)
