@@ -128,10 +128,16 @@ def load(path):
     settings.setdefault("jobs", 1)
     runs, by_stage = [], {}
     for name, st in spec["stages"].items():
+        _check_stage(path, name, st)
         if "deck" not in st:
             raise ValueError(f"{path}: stage '{name}' has no deck")
         if not (INPUTS / st["deck"]).exists():
             raise ValueError(f"{path}: stage '{name}': no deck inputs/{st['deck']}")
+        declared = deck_variables(INPUTS / st["deck"])
+        for key in list(st.get("vars", {})) + _grid_keys(st.get("grid", {})):
+            if key not in declared:
+                raise ValueError(f"{path}: stage '{name}': inputs/{st['deck']} has no variable '{key}' "
+                                 f"(it takes: {', '.join(sorted(declared))})")
         grid = st.get("grid", {})
         keys = sorted(grid)
         combos = []
@@ -182,7 +188,68 @@ def load(path):
                     run.restart_in = str(parent.folder / "state.restart")
                 by_stage[name].append(run)
                 runs.append(run)
+    folders = {}
+    for r in runs:
+        if r.folder in folders:
+            raise ValueError(f"{path}: runs {folders[r.folder].label} and {r.label} would share the folder "
+                             f"{r.folder} (a value given twice in a grid?)")
+        folders[r.folder] = r
     return settings, runs
+
+
+# what each stage key must be: a TOML type, and its name for the error message
+_STAGE_KEYS = {"deck": (str, "a string"), "after": (str, "a string"), "vars": (dict, "a table"),
+               "grid": (dict, "a table of lists"), "from": (dict, "a table"),
+               "inherit": (list, "a list of names"), "keep_restart": (bool, "true or false")}
+
+
+def _check_stage(path, name, st):
+    """One error line naming the key for a stage whose keys have the wrong TOML types."""
+    if not isinstance(st, dict):
+        raise ValueError(f"{path}: stages.{name} must be a table ([stages.{name}])")
+    for key, value in st.items():
+        if key not in _STAGE_KEYS:
+            raise ValueError(f"{path}: stage '{name}': unknown key '{key}' (known: {', '.join(_STAGE_KEYS)})")
+        kind, what = _STAGE_KEYS[key]
+        if not isinstance(value, kind):
+            raise ValueError(f"{path}: stage '{name}': '{key}' must be {what}, got {value!r}")
+    for key, values in st.get("grid", {}).items():
+        if not isinstance(values, list) or not values:
+            raise ValueError(f"{path}: stage '{name}': grid.{key} must be a non-empty list, got {values!r}")
+    if not all(isinstance(k, str) for k in st.get("inherit", [])):
+        raise ValueError(f"{path}: stage '{name}': 'inherit' must be a list of names, got {st['inherit']!r}")
+
+
+def _grid_keys(grid):
+    """The deck variables a grid sets (a table value sets several)."""
+    keys = []
+    for k, values in grid.items():
+        if isinstance(values, list) and values and all(isinstance(v, dict) for v in values):
+            keys += [kk for v in values for kk in v]
+        else:
+            keys.append(k)
+    return list(dict.fromkeys(keys))
+
+
+def deck_variables(deck, _seen=None):
+    """The variables a deck takes from the command line (-var NAME VALUE): those it and the
+    files it includes from ${inputs} declare as index-style, plus 'inputs'."""
+    import re
+
+    deck = Path(deck)
+    seen = _seen if _seen is not None else set()
+    if deck in seen or not deck.exists():
+        return set()
+    seen.add(deck)
+    names = {"inputs"}
+    for line in deck.read_text().splitlines():
+        m = re.match(r"\s*variable\s+(\S+)\s+index\b", line)
+        if m:
+            names.add(m.group(1))
+        m = re.match(r"\s*include\s+\$\{inputs\}/(\S+)", line)
+        if m:
+            names |= deck_variables(deck.parent / m.group(1), seen)
+    return names
 
 
 def _versions():

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from granular_wet import campaign
+from granular_wet.campaign import REPO
 
 STUB = textwrap.dedent('''\
     #!/usr/bin/env python3
@@ -129,6 +130,30 @@ def test_bad_campaign_files(tmp_path):
     r = subprocess.run([sys.executable, "-m", "granular_wet", "campaign", "status", str(tmp_path / "none.toml")],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "no such campaign file" in r.stderr
+
+
+@pytest.mark.parametrize("stage,message", [
+    ('deck = "assemble.in"\ngrid = { seed = [1, 1] }', r"runs assemble/seed1 and assemble/seed1 would share"),
+    ('deck = "assemble.in"\nvars = { Nn = 500 }', r"inputs/assemble.in has no variable 'Nn'"),
+    ('deck = "shear.in"\ngrid = { case = [{ I = 0.1 }, { Ii = 0.2 }] }', r"inputs/shear.in has no variable 'Ii'"),
+    ('deck = "assemble.in"\ngrid = { seed = 1 }', r"grid.seed must be a non-empty list, got 1"),
+    ('deck = "assemble.in"\nvars = 3', r"'vars' must be a table, got 3"),
+    ('deck = "assemble.in"\ninherit = "seed"', r"'inherit' must be a list of names"),
+    ('deck = "assemble.in"\nkeep_restarts = true', r"unknown key 'keep_restarts'"),
+])
+def test_campaign_file_mistakes_are_one_error_naming_the_key(tmp_path, stage, message):
+    """Duplicate grid values (two runs, one folder), misspelled deck variables (silently
+    ignored by LAMMPS) and wrong TOML types are refused with one line naming them."""
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[stages.assemble]\n" + stage + "\n")
+    with pytest.raises(ValueError, match=message):
+        campaign.load(bad)
+
+
+def test_every_campaign_file_of_the_repository_loads():
+    for f in list((REPO / "campaigns").glob("*.toml")) + list((REPO / "bench").glob("*.toml")):
+        settings, runs = campaign.load(f)
+        assert runs, f
 
 
 def test_from_picks_parents_and_inherit_copies_their_parameters(tmp_path):
