@@ -730,3 +730,22 @@ def test_error_messages_name_file_and_line(runs, tmp_path):
     with pytest.raises(ValueError, match="expected 2 header comment lines .* found 3"
                                          "|expected a block header"):
         R.read_ave_time(p)            # an ave/chunk file is not a vector-mode ave/time file
+
+
+@pytest.mark.parametrize("damage,message", [
+    (lambda t: t.rsplit(" ", 3)[0] + "\n", r"line 4: expected 15 columns, got 12"),
+    (lambda t: t.replace("0.5385", "0.53x5"), r"line 3: column bridged_proportion is not a number: '0.53x5'"),
+    (lambda t: "\n".join(l for l in t.splitlines() if not l.startswith("# Pstar")) + "\n",
+     r"line 2: data before the header line '# Pstar \.\.\.'"),
+    (lambda t: "\n".join(t.splitlines()[:2]) + "\n", r"no data rows"),
+    (lambda t: t.replace("# Pstar phase phi", "# Pstar phase phee"), r"its header has no column phi"),
+])
+def test_protocol_readers_name_the_file_and_line_of_damage(tmp_path, damage, message):
+    levels = ("# model law radius hysteresis yes\n"
+              "# Pstar phase phi e z_c z_d bridged_with_contacts sNc/P sT/P sd/P sNe/P scap/P steps status bridged_proportion\n"
+              "1 load 0.497944 1.008258 4.8360 0.7980 0.8917 1.0702 0 -0.070249 1.8364 -0.83643 47000 ok 0.5385\n"
+              "1.77828 load 0.51 0.96 4.9 0.8 0.89 1.07 0 -0.07 1.8 -0.8 1000 ok 0.54\n")
+    f = tmp_path / "c.levels"
+    f.write_text(damage(levels))
+    with pytest.raises(ValueError, match=str(f).replace(".", r"\.") + ".*" + message):
+        read_levels(f)
