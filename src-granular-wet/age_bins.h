@@ -17,6 +17,7 @@
 #include "update.h"
 #include "utils.h"
 
+#include <cmath>
 #include <string>
 
 namespace LAMMPS_NS {
@@ -43,6 +44,8 @@ inline double current_time(const Update *update)
   return update->atime + (update->ntimestep - update->atimestep) * update->dt;
 }
 
+constexpr int MAX_AGE_BINS = 1000000;
+
 struct AgeOptions {
   AgeBins bins;
   double born_from = 0.0;    // pairs born before this time are counted apart
@@ -60,8 +63,11 @@ inline AgeOptions parse_age_options(LAMMPS *lmp, int narg, char **arg)
   AgeBins &b = o.bins;
   b.nbins = utils::inumeric(FLERR, arg[3], false, lmp);
   b.max_age = utils::numeric(FLERR, arg[4], false, lmp);
-  if (b.nbins < 1) error->all(FLERR, "Compute {}: NBINS must be >= 1, got {}", style, b.nbins);
-  if (!(b.max_age > 0.0)) error->all(FLERR, "Compute {}: MAX must be > 0, got {}", style, arg[4]);
+  // the histograms are global arrays of NBINS rows, summed over the ranks every invocation
+  if (b.nbins < 1 || b.nbins > MAX_AGE_BINS)
+    error->all(FLERR, "Compute {}: NBINS must be in [1, {}], got {}", style, MAX_AGE_BINS, arg[3]);
+  if (!(b.max_age > 0.0) || !std::isfinite(b.max_age))
+    error->all(FLERR, "Compute {}: MAX must be finite and > 0, got {}", style, arg[4]);
   const double now = current_time(lmp->update);
   o.born_from = now;
   for (int k = 5; k < narg; k += 2) {

@@ -48,8 +48,7 @@ ComputeGranularWetAges::~ComputeGranularWetAges()
 
 void ComputeGranularWetAges::init()
 {
-  pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
-  if (!pair) error->all(FLERR, "Compute granular/wet/ages requires pair style granular/wet");
+  pair = PairGranularWet::in_use(lmp, style);
 }
 
 // One pass over the stored pair states fills both the array and the vector; a second request on
@@ -58,6 +57,7 @@ void ComputeGranularWetAges::count()
 {
   if (counted_at == update->ntimestep) return;
   counted_at = update->ntimestep;
+  pair = PairGranularWet::in_use(lmp, style);
   FixGranularWetState *store = pair->state_store();
   if (!store)
     error->all(FLERR, "Compute granular/wet/ages: the pair style keeps no pair state (dry and "

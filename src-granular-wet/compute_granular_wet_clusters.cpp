@@ -32,8 +32,7 @@ ComputeGranularWetClusters::ComputeGranularWetClusters(LAMMPS *lmp, int narg, ch
 
 void ComputeGranularWetClusters::init()
 {
-  pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
-  if (!pair) error->all(FLERR, "Compute granular/wet/clusters requires pair style granular/wet");
+  pair = PairGranularWet::in_use(lmp, style);
 }
 
 // gather a variable-length vector of tags from every rank onto every rank
@@ -54,6 +53,7 @@ void ComputeGranularWetClusters::compute_vector()
   invoked_vector = update->ntimestep;
   std::vector<tagint> tags(atom->tag, atom->tag + atom->nlocal);
   std::vector<tagint> bonds;    // pairs of tags
+  pair = PairGranularWet::in_use(lmp, style);
   if (FixGranularWetState *store = pair->state_store())
     store->for_each_record([&](int i, tagint other, const granular_wet::PairState &s) {
       if (s.bridge != 0.0) {

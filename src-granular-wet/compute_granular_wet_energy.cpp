@@ -27,13 +27,13 @@ ComputeGranularWetEnergy::~ComputeGranularWetEnergy() = default;
 // The pair style finds this compute at its own init and keeps the ledger while it exists.
 void ComputeGranularWetEnergy::init()
 {
-  pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
-  if (!pair) error->all(FLERR, "Compute {} requires pair style granular/wet", style);
+  pair = PairGranularWet::in_use(lmp, style);
 }
 
 void ComputeGranularWetEnergy::compute_vector()
 {
   invoked_vector = update->ntimestep;
+  pair = PairGranularWet::in_use(lmp, style);
   const granular_wet::EnergyLedger &e = pair->energy_ledger();
   const double local[7] = {e.normal_elastic, e.tangential_elastic, e.capillary, e.viscous,
                            e.sliding, e.stiffness, e.bridge};

@@ -41,8 +41,7 @@ ComputeGranularWetLifetimes::~ComputeGranularWetLifetimes()
 // The pair style finds this compute at its own init and reports every ending to it.
 void ComputeGranularWetLifetimes::init()
 {
-  pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
-  if (!pair) error->all(FLERR, "Compute granular/wet/lifetimes requires pair style granular/wet");
+  pair = PairGranularWet::in_use(lmp, style);
 }
 
 void ComputeGranularWetLifetimes::pair_ended(bool bridge, double birth, double end, double weight)

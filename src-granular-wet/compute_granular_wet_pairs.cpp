@@ -37,13 +37,13 @@ ComputeGranularWetPairs::~ComputeGranularWetPairs()
 
 void ComputeGranularWetPairs::init()
 {
-  pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
-  if (!pair) error->all(FLERR, "Compute granular/wet/pairs requires pair style granular/wet");
+  pair = PairGranularWet::in_use(lmp, style);
 }
 
 void ComputeGranularWetPairs::compute_local()
 {
   invoked_local = update->ntimestep;
+  pair = PairGranularWet::in_use(lmp, style);
   NeighList *list = pair->neighbor_list();
   FixGranularWetState *store = pair->state_store();
   if (store && !store->slots_valid())

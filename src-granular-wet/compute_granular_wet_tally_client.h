@@ -32,16 +32,16 @@ class ComputeGranularWetTallyClient : public Compute {
 
   void init() override
   {
-    pair = dynamic_cast<PairGranularWet *>(force->pair_match("granular/wet", 1, 0));
-    if (!pair) error->all(FLERR, "Compute {} requires pair style granular/wet", style);
+    pair = PairGranularWet::in_use(lmp, style);
   }
 
  protected:
   PairGranularWet *pair;
 
   // The tallies of the current step, or an error saying why there are none.
-  const PairGranularWet::Tally &current_tally() const
+  const PairGranularWet::Tally &current_tally()
   {
+    pair = PairGranularWet::in_use(lmp, style);
     const PairGranularWet::Tally &t = pair->tally();
     if (t.step != update->ntimestep)
       error->all(FLERR,

@@ -13,9 +13,12 @@
 #include "output.h"
 #include "neigh_list.h"
 #include "update.h"
+#include "utils.h"
 
 #include <algorithm>
 #include <cstring>
+#include <unordered_map>
+#include <vector>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -27,7 +30,7 @@ static constexpr int record_doubles = pair_state_size;
 /* ---------------------------------------------------------------------- */
 
 FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), npartner(nullptr), partner(nullptr), record(nullptr), list(nullptr),
+    Fix(lmp, narg, arg), npartner(nullptr), partner(nullptr), record(nullptr), owner(nullptr), list(nullptr),
     valid(false), per_atom_current(true), nlocal_built(0), nghost_built(0)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix {} command: expected one argument (max_partners)", style);
@@ -36,12 +39,13 @@ FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
 
   restart_peratom = 1;
   create_attribute = 1;
-  maxexchange = 1 + maxpartner * (1 + record_doubles);
+  maxexchange = 2 + maxpartner * (1 + record_doubles);
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nmax; i++) npartner[i] = 0;
+  for (int i = 0; i < atom->nmax; i++) owner[i] = 0;
 }
 
 FixGranularWetState::~FixGranularWetState()
@@ -50,6 +54,7 @@ FixGranularWetState::~FixGranularWetState()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(npartner);
+  memory->destroy(owner);
   memory->destroy(partner);
   memory->destroy(record);
 }
@@ -131,7 +136,79 @@ void FixGranularWetState::gather()
     }
   }
   if (newton_pair) comm->reverse_comm_variable(this);
+  for (int i = 0; i < nlocal; i++) owner[i] = tag[i];
   per_atom_current = true;
+}
+
+/* ----------------------------------------------------------------------
+   Commands between runs may renumber the atoms (delete_atoms with compress yes, reset_atoms
+   id): the partner tags of the per-atom lists then name other atoms. Every atom knows the tag
+   its list was written under, so the old -> new map is known: the lists follow it, and records
+   of deleted partners are dropped. Copies of atoms (replicate) make the map ambiguous: refused.
+------------------------------------------------------------------------- */
+
+void FixGranularWetState::setup_post_neighbor()
+{
+  follow_renumbering();
+  post_neighbor();
+}
+
+void FixGranularWetState::follow_renumbering()
+{
+  const int nlocal = atom->nlocal;
+  const tagint *tag = atom->tag;
+  int changed_here = 0, changed = 0;
+  for (int i = 0; i < nlocal; i++)
+    if (owner[i] != 0 && owner[i] != tag[i]) changed_here = 1;
+  MPI_Allreduce(&changed_here, &changed, 1, MPI_INT, MPI_MAX, world);
+  if (!changed) return;
+
+  std::vector<tagint> mine;
+  for (int i = 0; i < nlocal; i++)
+    if (owner[i] != 0) {
+      mine.push_back(owner[i]);
+      mine.push_back(tag[i]);
+    }
+  int n = static_cast<int>(mine.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  for (int p = 1; p < comm->nprocs; p++) displs[p] = displs[p - 1] + counts[p - 1];
+  std::vector<tagint> all(displs.back() + counts.back());
+  MPI_Allgatherv(mine.data(), n, MPI_LMP_TAGINT, all.data(), counts.data(), displs.data(),
+                 MPI_LMP_TAGINT, world);
+  std::unordered_map<tagint, tagint> renamed;
+  for (size_t k = 0; k < all.size(); k += 2)
+    if (!renamed.emplace(all[k], all[k + 1]).second)
+      error->all(FLERR,
+                 "Pair granular/wet: atom {} now exists more than once (replicate after a run): "
+                 "the bridges and tangential springs cannot follow copies of atoms; replicate the "
+                 "packing before the first run that creates pair states, or start the copies from "
+                 "a data file without them", all[k]);
+  bigint moved_here = 0, dropped_here = 0;
+  for (int i = 0; i < nlocal; i++) {
+    int kept = 0;
+    for (int k = 0; k < npartner[i]; k++) {
+      const auto it = renamed.find(partner[i][k]);
+      if (it == renamed.end()) {
+        dropped_here++;
+        continue;
+      }
+      moved_here += it->second != partner[i][k];
+      partner[i][kept] = it->second;
+      if (kept != k)
+        std::memmove(&record[i][kept * record_doubles], &record[i][k * record_doubles],
+                     sizeof(double) * record_doubles);
+      kept++;
+    }
+    npartner[i] = kept;
+    owner[i] = tag[i];
+  }
+  bigint local[2] = {moved_here, dropped_here}, total[2] = {0, 0};
+  MPI_Allreduce(local, total, 2, MPI_LMP_BIGINT, MPI_SUM, world);
+  if (comm->me == 0)
+    utils::logmesg(lmp, "Pair granular/wet: the atom IDs changed since the pair states were stored "
+                        "(delete_atoms compress yes, reset_atoms id): {} records follow their atoms' "
+                        "new IDs, {} of deleted atoms were dropped\n", total[0], total[1]);
 }
 
 /* ----------------------------------------------------------------------
@@ -224,13 +301,14 @@ bigint FixGranularWetState::count_partners() const
 double FixGranularWetState::memory_usage()
 {
   const double nmax = atom->nmax;
-  double bytes = nmax * (sizeof(int) + maxpartner * (sizeof(tagint) + record_doubles * sizeof(double)));
+  double bytes = nmax * (sizeof(int) + sizeof(tagint) + maxpartner * (sizeof(tagint) + record_doubles * sizeof(double)));
   bytes += slots.capacity() * sizeof(PairState) + first_slot.capacity() * sizeof(bigint);
   return bytes;
 }
 
 void FixGranularWetState::grow_arrays(int nmax)
 {
+  memory->grow(owner, nmax, "granular/wet/state:owner");
   memory->grow(npartner, nmax, "granular/wet/state:npartner");
   memory->grow(partner, nmax, maxpartner, "granular/wet/state:partner");
   memory->grow(record, nmax, maxpartner * record_doubles, "granular/wet/state:record");
@@ -241,6 +319,7 @@ void FixGranularWetState::copy_arrays(int i, int j, int /*delflag*/)
   valid = false;    // atom indices change: the slots no longer match
 
   npartner[j] = npartner[i];
+  owner[j] = owner[i];
   for (int k = 0; k < npartner[i]; k++) partner[j][k] = partner[i][k];
   std::memcpy(record[j], record[i], sizeof(double) * npartner[i] * record_doubles);
 }
@@ -249,6 +328,7 @@ void FixGranularWetState::set_arrays(int i)
 {
   valid = false;
   npartner[i] = 0;
+  owner[i] = 0;
 }
 
 static int pack_partners(int n, const tagint *tags, const double *rec, double *buf)
@@ -265,12 +345,14 @@ static int pack_partners(int n, const tagint *tags, const double *rec, double *b
 
 int FixGranularWetState::pack_exchange(int i, double *buf)
 {
-  return pack_partners(npartner[i], partner[i], record[i], buf);
+  buf[0] = ubuf(owner[i]).d;
+  return 1 + pack_partners(npartner[i], partner[i], record[i], buf + 1);
 }
 
 int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
 {
   int m = 0;
+  owner[nlocal] = static_cast<tagint>(ubuf(buf[m++]).i);
   const int n = static_cast<int>(buf[m++]);
   if (n > maxpartner) granular_wet::rank_error(lmp, FLERR, "Fix {}: received more partners than max_partners", style);
   npartner[nlocal] = n;
@@ -288,6 +370,12 @@ static constexpr int restart_format = 2;
 
 int FixGranularWetState::pack_restart(int i, double *buf)
 {
+  // the file keys the records by partner tags: they must be those of the atoms now
+  if (npartner[i] > 0 && owner[i] != atom->tag[i])
+    granular_wet::rank_error(lmp, FLERR,
+                             "Pair granular/wet: the atom IDs changed since the pair states were "
+                             "stored (atom {} was {}): 'run 0' first, so that the states follow the "
+                             "new IDs, then write_restart", atom->tag[i], owner[i]);
   // first value is the count of values LAMMPS skips over for this fix
   buf[1] = restart_format;
   const int m = pack_partners(npartner[i], partner[i], record[i], buf + 2);
@@ -315,6 +403,7 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
                "file is corrupt or max_partners was lowered",
                n, atom->tag[nlocal], maxpartner);
   npartner[nlocal] = n;
+  owner[nlocal] = atom->tag[nlocal];
   for (int k = 0; k < n; k++) {
     partner[nlocal][k] = static_cast<tagint>(ubuf(extra[nlocal][m++]).i);
     std::memcpy(&record[nlocal][k * record_doubles], &extra[nlocal][m], sizeof(double) * record_doubles);

@@ -41,7 +41,7 @@ class FixGranularWetState : public Fix {
   void setup_pre_exchange() override;
   void pre_exchange() override;
   void min_pre_exchange() override { pre_exchange(); }
-  void setup_post_neighbor() override { post_neighbor(); }
+  void setup_post_neighbor() override;
   void post_neighbor() override;
   void min_post_neighbor() override { post_neighbor(); }
   void post_run() override;
@@ -64,7 +64,12 @@ class FixGranularWetState : public Fix {
   // The slots of local atom i, aligned with its neighbour-list entries; valid between
   // post_neighbor() and the next pre_exchange().
   granular_wet::PairState *slots_of(int i) { return slots.data() + first_slot[i]; }
-  bool slots_valid() const { return valid; }
+  // (and only while the atoms are those of the last build: delete_atoms between runs
+  // leaves the list of the last run behind)
+  bool slots_valid() const
+  {
+    return valid && atom->nlocal == nlocal_built && atom->nghost == nghost_built;
+  }
   // Called by the pair style when a step advanced the slots past the per-atom lists.
   void mark_advanced() { per_atom_current = false; }
   // The record of pair (i, j) seen from i, for local i (nullptr if none is stored): from the
@@ -102,6 +107,7 @@ class FixGranularWetState : public Fix {
   int *npartner;           // per-atom: number of stored partners
   tagint **partner;        // per-atom: partner tags
   double **record;         // per-atom: maxpartner * pair_state_size doubles
+  tagint *owner;           // per-atom: the atom's own tag when its list was written (0: none)
   class NeighList *list;   // the pair style's list the slots are aligned with
   std::vector<granular_wet::PairState> slots;
   std::vector<bigint> first_slot;
@@ -110,6 +116,7 @@ class FixGranularWetState : public Fix {
   int nlocal_built, nghost_built;    // atom counts when the slots were built
 
   void append(int i, tagint other, const granular_wet::PairState &s);
+  void follow_renumbering();
   void gather();
 };
 

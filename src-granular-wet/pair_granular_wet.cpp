@@ -39,7 +39,7 @@ static constexpr int RESTART_MAGIC = 0x67775754;    // "gwWT"
 static constexpr int RESTART_VERSION = 2;
 // Default fraction of critical damping; see doc/pair_granular_wet.md for the restitution.
 static constexpr double DEFAULT_DAMPING = 0.8;
-enum { LAW_PAPER = 0, LAW_RADIUS = 1, LAW_WILLETT = 2 };
+enum { LAW_PAPER = 0, LAW_RADIUS = 1, LAW_WILLETT = 2, NLAWS = 3 };
 static const char *const law_names[] = {"paper", "radius", "willett"};
 
 /* ---------------------------------------------------------------------- */
@@ -139,17 +139,46 @@ void PairGranularWet::settings(int narg, char **arg)
                  arg[iarg]);
     if (iarg + 1 >= narg)
       error->all(FLERR, "Pair style granular/wet: missing value after keyword {}", arg[iarg]);
-    if (strcmp(arg[iarg], "max_partners") == 0) {
+    if (strcmp(arg[iarg], "max_partners") == 0)
       max_partners = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-      if (max_partners < 1)
-        error->all(FLERR, "Pair style granular/wet: max_partners must be >= 1, got {}", max_partners);
-    } else {
+    else
       max_overlap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
-      if (!(max_overlap > 0.0 && max_overlap <= 1.0))
-        error->all(FLERR, "Pair style granular/wet: max_overlap must be in (0, 1] (a fraction of "
-                   "the smaller diameter), got {}", arg[iarg + 1]);
-    }
+    check_settings("Pair style granular/wet");
   }
+}
+
+// The checks of every pair_style value, for the command and for a restart file alike.
+void PairGranularWet::check_settings(const char *where) const
+{
+  if (max_partners < 1)
+    error->all(FLERR, "{}: max_partners must be >= 1, got {}", where, max_partners);
+  if (!(max_overlap > 0.0 && max_overlap <= 1.0))
+    error->all(FLERR, "{}: max_overlap must be in (0, 1] (a fraction of the smaller diameter), got {}",
+               where, max_overlap);
+}
+
+// The checks of every pair_coeff value, for the command and for a restart file alike; theta in
+// degrees.
+void PairGranularWet::check_coeffs(const char *where, double E, double nu, double mu, double zeta,
+                                   double gamma, double vol, double theta, int hyst, int lawid) const
+{
+  if (!(E > 0.0) || !std::isfinite(E)) error->all(FLERR, "{}: young must be finite and > 0, got {}", where, E);
+  if (!(nu > -1.0 && nu < 0.5)) error->all(FLERR, "{}: poisson must be in (-1, 0.5), got {}", where, nu);
+  if (!(mu >= 0.0) || !std::isfinite(mu))
+    error->all(FLERR, "{}: friction must be finite and >= 0, got {}", where, mu);
+  if (!(zeta >= 0.0) || !std::isfinite(zeta))
+    error->all(FLERR, "{}: damping must be finite and >= 0, got {}", where, zeta);
+  if (!(gamma >= 0.0) || !std::isfinite(gamma))
+    error->all(FLERR, "{}: capillary surface tension must be finite and >= 0, got {}", where, gamma);
+  if (!(vol >= 0.0) || !std::isfinite(vol))
+    error->all(FLERR, "{}: capillary volume must be finite and > 0, got {}", where, vol);
+  if (!(theta >= 0.0 && theta < 90.0))
+    error->all(FLERR, "{}: angle must be in [0, 90) degrees, got {}", where, theta);
+  if (theta > 0.0 && vol == 0.0) error->all(FLERR, "{}: keyword 'angle' needs 'capillary GAMMA VOLUME'", where);
+  if (hyst != 0 && hyst != 1) error->all(FLERR, "{}: hysteresis must be yes or no, got {}", where, hyst);
+  if (lawid < 0 || lawid >= NLAWS)
+    error->all(FLERR, "{}: capillary law index {} is not one of the {} laws of this build", where, lawid,
+               static_cast<int>(NLAWS));
 }
 
 // The cutoffs come from the largest radius of each type at the start of the run: a grain that
@@ -221,39 +250,27 @@ void PairGranularWet::coeff(int narg, char **arg)
     const char *key = arg[iarg];
     if (strcmp(key, "young") == 0) {
       E = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
-      if (!(E > 0.0) || !std::isfinite(E))
-        error->all(FLERR, "Pair coeff granular/wet: young must be finite and > 0, got {}", E);
       have_young = true;
       iarg += 2;
     } else if (strcmp(key, "poisson") == 0) {
       nu = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
-      if (!(nu > -1.0 && nu < 0.5))
-        error->all(FLERR, "Pair coeff granular/wet: poisson must be in (-1, 0.5), got {}", nu);
       have_poisson = true;
       iarg += 2;
     } else if (strcmp(key, "friction") == 0) {
       mu = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
-      if (!(mu >= 0.0) || !std::isfinite(mu))
-        error->all(FLERR, "Pair coeff granular/wet: friction must be finite and >= 0, got {}", mu);
       have_friction = true;
       iarg += 2;
     } else if (strcmp(key, "damping") == 0) {
       zeta = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
-      if (!(zeta >= 0.0) || !std::isfinite(zeta))
-        error->all(FLERR, "Pair coeff granular/wet: damping must be finite and >= 0, got {}", zeta);
       iarg += 2;
     } else if (strcmp(key, "capillary") == 0) {
       gamma = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
       vol = utils::numeric(FLERR, value(iarg + 2, key), false, lmp);
-      if (!(gamma >= 0.0) || !std::isfinite(gamma))
-        error->all(FLERR, "Pair coeff granular/wet: capillary surface tension must be finite and >= 0, got {}", gamma);
-      if (!(vol > 0.0) || !std::isfinite(vol))
+      if (!(vol > 0.0))
         error->all(FLERR, "Pair coeff granular/wet: capillary volume must be finite and > 0, got {}", vol);
       iarg += 3;
     } else if (strcmp(key, "angle") == 0) {
       theta = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
-      if (!(theta >= 0.0 && theta < 90.0))
-        error->all(FLERR, "Pair coeff granular/wet: angle must be in [0, 90) degrees, got {}", theta);
       iarg += 2;
     } else if (strcmp(key, "hysteresis") == 0) {
       hyst = utils::logical(FLERR, value(iarg + 1, key), false, lmp);
@@ -275,8 +292,7 @@ void PairGranularWet::coeff(int narg, char **arg)
   if (!have_young) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'young'");
   if (!have_poisson) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'poisson'");
   if (!have_friction) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'friction'");
-  if (theta > 0.0 && vol == 0.0)
-    error->all(FLERR, "Pair coeff granular/wet: keyword 'angle' needs 'capillary GAMMA VOLUME'");
+  check_coeffs("Pair coeff granular/wet", E, nu, mu, zeta, gamma, vol, theta, hyst, lawid);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
@@ -440,6 +456,15 @@ void PairGranularWet::init_list(int id, NeighList *ptr)
 {
   Pair::init_list(id, ptr);
   if (store) store->attach_list(ptr);
+}
+
+PairGranularWet *PairGranularWet::in_use(LAMMPS *lmp, const char *who)
+{
+  auto *p = dynamic_cast<PairGranularWet *>(lmp->force->pair_match("granular/wet", 1, 0));
+  if (!p)
+    lmp->error->all(FLERR, "Compute {} requires pair style granular/wet (the pair style now is {})", who,
+                    lmp->force->pair_style ? lmp->force->pair_style : "none");
+  return p;
 }
 
 const char *PairGranularWet::bridge_law_name() const
@@ -963,6 +988,11 @@ void PairGranularWet::read_restart(FILE *fp)
       hysteresis[i][j] = k[0];
       law[i][j] = k[1];
       explicit_coeff[i][j] = k[2];
+      // a restart file is input too: the same checks as pair_coeff
+      const std::string where = fmt::format("Pair granular/wet restart file, type pair {} {}", i, j);
+      check_coeffs(where.c_str(), d[0], d[1], d[2], d[3], d[4], d[5], d[6] * 180.0 / pi, k[0], k[1]);
+      if (k[2] != 0 && k[2] != 1)
+        error->all(FLERR, "{}: corrupt record (explicit flag {})", where, k[2]);
     }
 }
 
@@ -990,4 +1020,5 @@ void PairGranularWet::read_restart_settings(FILE *fp)
   max_partners = head[2];
   if (comm->me == 0) utils::sfread(FLERR, &max_overlap, sizeof(double), 1, fp, nullptr, error);
   MPI_Bcast(&max_overlap, 1, MPI_DOUBLE, 0, world);
+  check_settings("Pair granular/wet restart file");
 }

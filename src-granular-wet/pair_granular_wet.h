@@ -28,6 +28,10 @@ namespace LAMMPS_NS {
 class PairGranularWet : public Pair {
  public:
   PairGranularWet(class LAMMPS *);
+  // The pair style granular/wet in use now, or an ERROR naming `who` (a compute style). The
+  // computes look it up at every invocation instead of keeping the pointer: pair_style may
+  // replace the style between runs, and a compute invoked then would read a deleted object.
+  static PairGranularWet *in_use(class LAMMPS *lmp, const char *who);
   ~PairGranularWet() override;
 
   void compute(int, int) override;
@@ -120,6 +124,9 @@ class PairGranularWet : public Pair {
   void allocate();
   void mix_params(int, int);
   void select_features(bool at_init);
+  void check_settings(const char *where) const;
+  void check_coeffs(const char *where, double E, double nu, double mu, double zeta, double gamma,
+                    double vol, double theta_degrees, int hyst, int lawid) const;
 };
 
 }    // namespace LAMMPS_NS

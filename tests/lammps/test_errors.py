@@ -370,8 +370,10 @@ def test_grains_growing_during_a_run_is_an_error():
 @pytest.mark.parametrize("style", ["granular/wet/lifetimes", "granular/wet/ages"])
 @pytest.mark.parametrize("args,message", [
     ("10", "expected 'compute ID all {style} NBINS MAX [strain RATE] [since TIME]'"),
-    ("0 1.0", "NBINS must be >= 1, got 0"),
-    ("10 -1", "MAX must be > 0, got -1"),
+    ("0 1.0", "NBINS must be in [1, 1000000], got 0"),
+    # a huge count overflowed 2 NBINS and ended in an MPI abort without an ERROR line
+    ("2000000000 1.0", "NBINS must be in [1, 1000000], got 2000000000"),
+    ("10 -1", "MAX must be finite and > 0, got -1"),
     ("10 1.0 rate 2", "unknown keyword 'rate' (known: strain, since)"),
     ("10 1.0 strain 0", "strain RATE must be > 0, got 0"),
     ("10 1.0 strain", "keyword 'strain' needs a value"),
@@ -399,3 +401,39 @@ def test_ages_of_a_stateless_pair_style_is_an_error():
         lmp.command("run 1")
     assert "keeps no pair state" in str(e.value)
     lmp.close()
+
+
+@pytest.mark.parametrize("field,value,message", [
+    ("poisson", 0.9, "restart file, type pair 1 1: poisson must be in (-1, 0.5), got 0.9"),
+    ("young", float("nan"), "restart file, type pair 1 1: young must be finite and > 0, got nan"),
+    ("friction", -1.0, "restart file, type pair 1 1: friction must be finite and >= 0"),
+    ("max_overlap", float("nan"), "Pair granular/wet restart file: max_overlap must be in (0, 1]"),
+    ("law", 7, "capillary law index 7 is not one of the 3 laws of this build"),
+    ("law", -1, "capillary law index -1 is not one of the 3 laws of this build"),
+    ("hysteresis", 5, "hysteresis must be yes or no, got 5"),
+])
+def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, message):
+    """Every value read from a restart file is checked as the input commands check it: a
+    corrupt file must not run, nor crash (a law index out of range read past a table)."""
+    import struct
+
+    deck = tmp_path / "w.in"
+    deck.write_text(TOUCHING_PAIR_DECK)
+    read = tmp_path / "r.in"
+    read.write_text("read_restart ${in}\nfix 1 all nve/sphere\nrun 1\n")
+    assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
+    raw = (tmp_path / "good.restart").read_bytes()
+    # the pair style's record: magic, version, max_partners, max_overlap, then for type pair
+    # 1 1: setflag, young poisson friction damping gamma volume angle, hysteresis law explicit
+    head = struct.pack("<iii", 0x67775754, 2, 32)
+    at = raw.index(head)
+    values = list(struct.unpack_from("<iiid i 7d 3i", raw, at))
+    names = ["magic", "version", "max_partners", "max_overlap", "setflag", "young", "poisson",
+             "friction", "damping", "gamma", "volume", "angle", "hysteresis", "law", "explicit"]
+    assert values[names.index("young")] == 1e4 and values[names.index("law")] == 1    # radius
+    values[names.index(field)] = value
+    bad = raw[:at] + struct.pack("<iiid i 7d 3i", *values) + raw[at + struct.calcsize("<iiid i 7d 3i"):]
+    (tmp_path / "bad.restart").write_bytes(bad)
+    r = run_lmp(read, {"in": "bad.restart"}, cwd=tmp_path)
+    assert r.returncode != 0 and r.returncode > 0, r.returncode    # an ERROR, not a signal
+    assert message in r.stdout + r.stderr, (r.stdout + r.stderr)[-1500:]

@@ -264,3 +264,59 @@ def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every):
         assert np.abs(_min_image(got[0] - ref[0], PREP_BOX)).max() < 1e-10, written
         assert np.allclose(got[1], ref[1], rtol=1e-8, atol=1e-10), written
         assert np.allclose(got[2], ref[2], rtol=1e-8, atol=1e-10), written
+
+
+def _bridges_by_position(lmp, tmp_path, name):
+    """The bridged pairs as pairs of rounded positions (identities that survive renumbering)."""
+    lmp.command("run 0 post no")
+    lmp.command(f"write_dump all local {tmp_path / name} c_bonds[1] c_bonds[2] c_bonds[7]")
+    n = lmp.extract_setting("nlocal")
+    ids = np.array(lmp.numpy.extract_atom("id"))[:n].copy()
+    x = np.array(lmp.numpy.extract_atom("x"))[:n].copy()
+    where = {int(t): tuple(np.round(p, 9)) for t, p in zip(ids, x)}
+    from granular_wet.readers import read_dump_local
+
+    _, e = read_dump_local(tmp_path / name)[-1]
+    return {frozenset((where[int(a)], where[int(b)]))
+            for a, b, f in zip(e["c_bonds[1]"], e["c_bonds[2]"], e["c_bonds[7]"]) if f == 1}
+
+
+@pytest.mark.parametrize("command", ["delete_atoms group gone compress yes", "reset_atoms id sort yes",
+                                     "delete_atoms group gone compress yes\nreset_atoms id"])
+def test_bridges_follow_renumbered_atoms(prep, tmp_path, command):
+    """delete_atoms (compress yes) and reset_atoms id give the atoms new IDs: the bridges of the
+    grains that remain must be exactly those they had, none lost and none invented."""
+    lmp = new_lammps()
+    lmp.command("comm_modify vel yes")
+    lmp.command(f"read_restart {prep / 'prep.restart'}")
+    lmp.command("fix 1 all nve/sphere")
+    lmp.command("compute bonds all granular/wet/pairs")
+    lmp.command("run 50")
+    before = _bridges_by_position(lmp, tmp_path, "before.pairs")
+    n = lmp.get_natoms()
+    lmp.command(f"group gone id 3 17 {n // 2} {n - 4} {n - 1}")
+    gone = set()
+    if "delete_atoms" in command:
+        ids = np.array(lmp.numpy.extract_atom("id"))[:n]
+        x = np.array(lmp.numpy.extract_atom("x"))[:n]
+        gone = {tuple(np.round(p, 9)) for t, p in zip(ids, x) if t in (3, 17, n // 2, n - 4, n - 1)}
+    for c in command.splitlines():
+        lmp.command(c)
+    after = _bridges_by_position(lmp, tmp_path, "after.pairs")
+    lmp.close()
+    want = {b for b in before if not (b & gone)}
+    assert len(before) > 100 and len(want) < len(before) or not gone
+    assert after == want
+
+
+def test_replicate_after_a_run_is_refused(prep):
+    """Copies of atoms would carry copies of their partners' IDs: LAMMPS refuses replicate
+    while our state fix stores per-atom data (the store also refuses duplicated IDs itself)."""
+    lmp = new_lammps()
+    lmp.command("comm_modify vel yes")
+    lmp.command(f"read_restart {prep / 'prep.restart'}")
+    lmp.command("fix 1 all nve/sphere")
+    lmp.command("run 10")
+    with pytest.raises(Exception, match="Cannot replicate with fixes that store per-atom quantities"):
+        lmp.command("replicate 2 1 1")
+    lmp.close()
