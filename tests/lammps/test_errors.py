@@ -437,3 +437,35 @@ def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, me
     r = run_lmp(read, {"in": "bad.restart"}, cwd=tmp_path)
     assert r.returncode != 0 and r.returncode > 0, r.returncode    # an ERROR, not a signal
     assert message in r.stdout + r.stderr, (r.stdout + r.stderr)[-1500:]
+
+
+@pytest.mark.parametrize("replacement", ["pair_style lj/cut 1.0\npair_coeff * * 1.0 1.0",
+                                         f"pair_style granular/wet\npair_coeff * * {GOOD}"])
+def test_computes_survive_a_replaced_pair_style(replacement):
+    """A compute kept the pointer of a deleted pair style: dumping it after pair_style was
+    replaced crashed (SIGSEGV). Now it looks the style up: an ERROR, or the new style's pairs."""
+    lmp = two_grains(f"{GOOD} capillary 0.1 1e-3", 0.999)
+    lmp.command("compute p all granular/wet/pairs")
+    lmp.command("compute c all granular/wet/coordination")
+    lmp.command("thermo_style custom step c_c[1]")
+    lmp.command("dump d all local 1 /dev/null c_p[1] c_p[2]")
+    lmp.command("run 2")
+    for line in replacement.splitlines():
+        lmp.command(line)
+    if "lj/cut" in replacement:
+        with pytest.raises(Exception, match=r"requires pair style granular/wet \(the pair style now is lj/cut\)"):
+            lmp.command("run 1")
+    else:
+        lmp.command("run 1")    # the new style's computes and dump, no crash
+    lmp.close()
+
+
+def test_pair_dump_after_all_grains_are_deleted():
+    """The slots of the last run must not be read once its atoms are gone."""
+    lmp = two_grains(f"{GOOD} capillary 0.1 1e-3", 0.999)
+    lmp.command("compute p all granular/wet/pairs")
+    lmp.command("run 2")
+    lmp.command("delete_atoms group all")
+    with pytest.raises(Exception, match="can only be invoked during a run"):
+        lmp.command("write_dump all local /dev/null c_p[1] c_p[2]")
+    lmp.close()
