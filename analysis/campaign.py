@@ -306,6 +306,65 @@ def model_of(log):
     return dict(zip(f[0::2], f[1::2]))
 
 
+# A run folder in use holds LOCK: the runner's and the run's process (pid and start time, so a
+# reused pid is not mistaken for them). A resume that finds the run's process alive under a dead
+# runner stops it (an orphan of a killed runner); under a live runner it leaves the run alone.
+LOCK = "running.lock"
+
+
+def _started(pid):
+    """The start time of process `pid` (clock ticks since boot), or None if it does not exist."""
+    try:
+        return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[19])
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def _alive(pid, start):
+    return start is not None and _started(pid) == start
+
+
+def _lock(run, proc):
+    record = {"runner": os.getpid(), "runner_start": _started(os.getpid()),
+              "run": proc.pid, "run_start": _started(proc.pid)}
+    (run.folder / LOCK).write_text(json.dumps(record))
+
+
+def _unlock(run):
+    (run.folder / LOCK).unlink(missing_ok=True)
+
+
+def _claim(run, out):
+    """Whether `run` may start in its folder now: no lock, a stale one, or an orphan of a dead
+    runner (stopped here); not while another live runner runs it."""
+    lock = run.folder / LOCK
+    try:
+        record = json.loads(lock.read_text())
+    except (OSError, ValueError):
+        return True
+    if not _alive(record.get("run"), record.get("run_start")):
+        lock.unlink(missing_ok=True)
+        return True
+    if _alive(record.get("runner"), record.get("runner_start")):
+        print(f"[busy] {run.label}: run by another campaign runner (pid {record['runner']}), "
+              f"lmp pid {record['run']}; not started twice", file=out, flush=True)
+        return False
+    try:    # an orphan: its runner was killed; the run is redone from its start
+        os.killpg(record["run"], signal.SIGTERM)
+        for _ in range(50):
+            if not _alive(record["run"], record["run_start"]):
+                break
+            time.sleep(0.1)
+        else:
+            os.killpg(record["run"], signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    print(f"[orphan] {run.label}: stopped lmp pid {record['run']} left by a killed runner; "
+          "starting it again", file=out, flush=True)
+    lock.unlink(missing_ok=True)
+    return True
+
+
 def _fmt(seconds):
     return f"{seconds / 60:.1f} min" if seconds >= 60 else f"{seconds:.0f} s"
 
@@ -338,6 +397,7 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
 
     def finish(run, proc, t0):
         nonlocal finished, failed
+        _unlock(run)
         wall = time.time() - t0
         record = {"stage": run.stage, "deck": run.deck, "params": run.params,
                   "restart_in": run.restart_in, "returncode": proc.returncode,
@@ -368,10 +428,12 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
     # leaving them running without a runner
     def terminate(signum, frame):
         raise KeyboardInterrupt
-    try:
-        previous = signal.signal(signal.SIGTERM, terminate)
-    except ValueError:    # not the main thread
-        previous = None
+    previous = {}
+    for sig in (signal.SIGTERM, signal.SIGHUP):    # SIGHUP: the terminal closed
+        try:
+            previous[sig] = signal.signal(sig, terminate)
+        except ValueError:    # not the main thread
+            pass
     try:
         while todo or running:
             for run, (proc, t0) in list(running.items()):
@@ -391,11 +453,16 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
                 run = ready.pop(0)
                 todo.remove(run)
                 run.folder.mkdir(parents=True, exist_ok=True)
+                if not _claim(run, out):
+                    failed += 1
+                    failed_here.add(run)
+                    continue
                 (run.folder / "failed.json").unlink(missing_ok=True)    # a new try
                 run.command = command_for(run, settings, lmp)
                 log = open(run.folder / "stdout.txt", "w")
                 proc = subprocess.Popen(run.command, cwd=run.folder, stdout=log, stderr=subprocess.STDOUT,
                                         env=dict(os.environ, OMP_NUM_THREADS="1"), start_new_session=True)
+                _lock(run, proc)
                 running[run] = (proc, time.time())
                 started += 1
                 print(f"[start] {run.label}", file=out, flush=True)
@@ -408,18 +475,27 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
             time.sleep(0.2)
     except KeyboardInterrupt:
         for run, (proc, _) in running.items():
-            os.killpg(proc.pid, signal.SIGTERM)
+            try:
+                os.killpg(proc.pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+        for run, (proc, _) in running.items():
+            try:
+                proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+            _unlock(run)
         print(f"[campaign] interrupted: {len(running)} run(s) stopped; rerun to resume",
               file=out, flush=True)
         raise
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     return failed
 
 
 # outputs too large for the archive (restart files), or repeated in stdout.txt (the log)
-NOT_ARCHIVED = ("*.restart", "log.lammps")
+NOT_ARCHIVED = ("*.restart", "log.lammps", "running.lock")
 GZIP_ABOVE = 32 * 1024    # archived files larger than this (bytes) are kept as NAME.gz
 
 

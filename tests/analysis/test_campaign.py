@@ -310,3 +310,49 @@ def test_large_archived_files_are_gzipped_and_read_back_unpacked(tmp_path):
     assert (view / "state.series").read_text() == big and (view / "state.ages").read_text() == "0 1 2\n"
     assert view.name == "r"    # tables label a run by its folder's name, unpacked or not
     assert campaign.unpacked(run_dir) == run_dir
+
+
+def _live(pattern):
+    r = subprocess.run(["pgrep", "-f", pattern], capture_output=True, text=True)
+    return [int(p) for p in r.stdout.split()]
+
+
+def test_a_killed_runner_leaves_no_orphan_and_no_duplicate(sweep):
+    """SIGKILL of the runner mid-run: its lmp children live on in their own sessions. The resume
+    stops them before it runs their runs again (never two copies in one folder), loses nothing,
+    and leaves no process behind."""
+    spec, log, env = sweep
+    env["STUB_SLEEP"] = "3.0"
+    cmd = [sys.executable, "-m", "granular_wet", "campaign", "run", str(spec)]
+    p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    t0 = time.time()
+    while len(_starts(log)) < 2 and time.time() - t0 < 30:
+        time.sleep(0.05)
+    stub = str(spec.parent / "lmp_stub")
+    p.kill()
+    p.wait(timeout=10)
+    orphans = _live(stub)
+    assert orphans, "the killed runner's runs should still be running"
+    assert len(list((spec.parent / "out").glob("*/*/running.lock"))) == len(orphans)
+    r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert r.stdout.count("[orphan]") == len(orphans)
+    assert not _live(stub)
+    settings, runs = campaign.load(spec)
+    assert all(r.done for r in runs)
+    assert not list((spec.parent / "out").glob("*/*/running.lock"))
+
+
+def test_a_second_runner_does_not_start_a_run_in_use(sweep):
+    spec, log, env = sweep
+    env["STUB_SLEEP"] = "2.0"
+    cmd = [sys.executable, "-m", "granular_wet", "campaign", "run", str(spec)]
+    first = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    t0 = time.time()
+    while len(_starts(log)) < 2 and time.time() - t0 < 30:
+        time.sleep(0.05)
+    second = subprocess.run(cmd + ["--jobs", "2"], env=env, capture_output=True, text=True, timeout=120)
+    assert second.stdout.count("[busy]") == 2, second.stdout
+    first.communicate(timeout=120)
+    starts = _starts(log)
+    assert len(starts) == len(set(starts)) == 6    # every run started once, by one runner
