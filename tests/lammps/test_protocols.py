@@ -409,3 +409,26 @@ def test_shear_takes_a_numeric_skin(assembled, tmp_path):
     assert r.returncode == 0, r.stdout[-2000:]
     # largest diameter 1 + rupture distance D0 = 0.1 + skin
     assert "master list distance cutoff = 1.25" in r.stdout
+
+
+@pytest.mark.parametrize("deck,variables,message", [
+    ("assemble.in", {"Pstar": -1}, "-var Pstar (P* = a^2 P / F0) must be > 0 or inf, got -1"),
+    ("assemble.in", {"Pstar": 0}, "-var Pstar (P* = a^2 P / F0) must be > 0 or inf, got 0"),
+    ("assemble.in", {"dtfrac": 0}, "-var dtfrac (time step over the collision time) must be > 0, got 0"),
+    ("assemble.in", {"N": 1}, "-var N (number of grains) must be at least 2, got 1"),
+    ("assemble.in", {"V": -1e-3}, "-var V (bridge volume, in a^3) must be > 0"),
+    ("assemble.in", {"law": "maugis"}, "-var law must be radius, paper or willett, got maugis"),
+    ("assemble.in", {"hysteresis": "maybe"}, "-var hysteresis must be yes or no, got maybe"),
+    ("assemble.in", {"phi0": 0.8}, "-var phi0 (solid fraction of the insertion) must be in (0, 0.64)"),
+    ("shear.in", {"I": 0}, "-var I (inertial number) must be > 0, got 0"),
+    ("shear.in", {"strain": -2}, "-var strain must be > 0, got -2"),
+    ("compress.in", {"Pmin": 0}, "-var Pmin must be > 0, got 0"),
+    ("compress.in", {"Pmin": 10, "Pmax": 1}, "-var Pmax (1) must be at least -var Pmin (10)"),
+])
+def test_decks_refuse_inputs_out_of_range_by_name(tmp_path, deck, variables, message):
+    """dtfrac 0 used to finish with exit 0 after an assembly in which nothing moved, and
+    P* <= 0, I <= 0 or N < 2 gave errors about something else."""
+    (tmp_path / "x.restart").write_text("")    # shear.in and compress.in check their input first
+    r = _deck(deck, tmp_path, **{"in": "x.restart", **variables})
+    assert r.returncode == 1, r.stdout[-2000:]
+    assert "ERROR" in r.stdout and message in r.stdout, r.stdout[-2000:]
