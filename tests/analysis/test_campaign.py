@@ -317,17 +317,24 @@ def _live(pattern):
     return [int(p) for p in r.stdout.split()]
 
 
-def test_a_killed_runner_leaves_no_orphan_and_no_duplicate(sweep):
-    """SIGKILL of the runner mid-run: its lmp children live on in their own sessions. The resume
-    stops them before it runs their runs again (never two copies in one folder), loses nothing,
-    and leaves no process behind."""
+def _runner_with_two_runs(sweep, sleep):
+    """A campaign runner started in the background, once two of its (stub) runs have started."""
     spec, log, env = sweep
-    env["STUB_SLEEP"] = "3.0"
+    env["STUB_SLEEP"] = str(sleep)
     cmd = [sys.executable, "-m", "granular_wet", "campaign", "run", str(spec)]
     p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     t0 = time.time()
     while len(_starts(log)) < 2 and time.time() - t0 < 30:
         time.sleep(0.05)
+    return cmd, p
+
+
+def test_a_killed_runner_leaves_no_orphan_and_no_duplicate(sweep):
+    """SIGKILL of the runner mid-run: its lmp children live on in their own sessions. The resume
+    stops them before it runs their runs again (never two copies in one folder), loses nothing,
+    and leaves no process behind."""
+    spec, log, env = sweep
+    cmd, p = _runner_with_two_runs(sweep, sleep=3.0)
     stub = str(spec.parent / "lmp_stub")
     p.kill()
     p.wait(timeout=10)
@@ -345,12 +352,7 @@ def test_a_killed_runner_leaves_no_orphan_and_no_duplicate(sweep):
 
 def test_a_second_runner_does_not_start_a_run_in_use(sweep):
     spec, log, env = sweep
-    env["STUB_SLEEP"] = "2.0"
-    cmd = [sys.executable, "-m", "granular_wet", "campaign", "run", str(spec)]
-    first = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    t0 = time.time()
-    while len(_starts(log)) < 2 and time.time() - t0 < 30:
-        time.sleep(0.05)
+    cmd, first = _runner_with_two_runs(sweep, sleep=2.0)
     second = subprocess.run(cmd + ["--jobs", "2"], env=env, capture_output=True, text=True, timeout=120)
     assert second.stdout.count("[busy]") == 2, second.stdout
     first.communicate(timeout=120)
