@@ -133,7 +133,25 @@ def provenance(done):
 
 
 # ---------------------------------------------------------------- assembly
-def assembly_table(done):
+def rigidity_of(folder, cache, friction=0.3):
+    """The rigidity of an assembled state's final network (granular_wet.rigidity, from the
+    state.grains and state.pairs the deck writes), kept in `cache` (a dict from a CSV table:
+    about 10 s per state at N = 4000). None for runs of decks that did not write the network."""
+    key = str(folder.name) + "@" + str(folder.parent.name)
+    if key in cache:
+        return cache[key]
+    if not (folder / "state.grains").exists():
+        return None
+    from .rigidity import from_dumps
+
+    r = from_dumps(folder / "state.grains", folder / "state.pairs", friction)
+    cache[key] = {"key": key, "floppy_nonrattler": r.n_floppy_nonrattler, "rattlers": r.n_rattlers,
+                  "volume_floppy": r.volume_floppy, "K_over_Kaff": r.bulk_ratio}
+    return cache[key]
+
+
+def assembly_table(done, rigidity_cache=None):
+    rigidity_cache = {} if rigidity_cache is None else rigidity_cache
     rows = []
     for r, folder in done:
         if r.deck != "assemble.in":
@@ -148,6 +166,9 @@ def assembly_table(done):
                      "phi": phi, "e": 1 / phi - 1, "z_c": float(info["z_c"]), "z_d": float(info["z_d"]),
                      "clusters": int(float(info["clusters"])), "maxF_over_F0": float(info["maxF/F0"]),
                      "wall_s": json.loads((folder / "done.json").read_text())["wall_seconds"]})
+        rig = rigidity_of(folder, rigidity_cache, float(r.params.get("mu", 0.3)))
+        if rig:
+            rows[-1].update({k: rig[k] for k in ("floppy_nonrattler", "rattlers", "volume_floppy", "K_over_Kaff")})
     return rows
 
 
@@ -862,7 +883,19 @@ def build(archive=None, out=OUT, docs=DOCS, figures=FIGURES, campaign_file=CAMPA
     figures.mkdir(parents=True, exist_ok=True)
     tables, figs = {}, {}
 
-    asm = assembly_table(done)
+    cache_file = out / "rigidity.csv"
+    cache = {}
+    if cache_file.exists():
+        import csv
+
+        with open(cache_file, newline="") as fh:
+            for row in csv.DictReader(fh):
+                cache[row["key"]] = {**row, "floppy_nonrattler": int(row["floppy_nonrattler"]),
+                                     "rattlers": int(row["rattlers"]), "volume_floppy": row["volume_floppy"] == "True",
+                                     "K_over_Kaff": float(row["K_over_Kaff"])}
+    asm = assembly_table(done, cache)
+    if cache:
+        write_table(cache_file, list(cache.values()))
     levels = compression_levels(done)
     lam = lambda_fits(levels)
     shear = shear_rows(done)
@@ -1042,7 +1075,14 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
     if asm:
         t.append(_table(asm, [("stage", "stage"), ("N", "N"), ("seed", "seed"), ("kappa", "κ"),
                               ("status", "status"), ("e", "e"), ("z_c", "z_c"), ("z_d", "z_d"),
-                              ("clusters", "clusters"), ("steps", "steps"), ("wall_s", "wall s")]))
+                              ("clusters", "clusters"), ("floppy_nonrattler", "floppy modes"),
+                              ("volume_floppy", "volume floppy"), ("K_over_Kaff", "K/K_aff"),
+                              ("steps", "steps"), ("wall_s", "wall s")]))
+        if any("K_over_Kaff" in r for r in asm):
+            t.append("Rigidity of the final contact networks (`granular_wet.rigidity`: unit springs, sliding "
+                     "contacts keep their normal spring only): the floppy modes other than those of "
+                     "rattlers, whether one of them changes the volume, and the bulk modulus over the "
+                     "affine one. Runs of decks that did not write the network have no entry.\n")
         for stage in dict.fromkeys(r["stage"] for r in asm):
             big = [r for r in asm if r["N"] == 4000 and r["stage"] == stage]
             if len(big) > 1:
