@@ -102,13 +102,13 @@ def test_servo_holds_stiff_grains_at_small_pstar(compressed, tmp_path):
 
 
 def test_adaptive_servo_compacts_a_yielding_packing_faster(assembled, tmp_path):
-    """The loose assembly (made at kappa 8400) compressed at glass stiffness and P* = 0.01
-    yields while it is compressed: the
-    stiffness servo holds a steady deficit and crawls; the adaptive one raises its gain until the
-    box moves at the rate cap, so the packing compacts more and carries more of P in the same
-    number of steps."""
+    """The loose assembly (made at kappa 8400) compressed at glass stiffness and P* = 0.1
+    yields while it is compressed (regime II: the assembly, rigid since its drag waits for the
+    network to settle, no longer yields at P* = 0.01): the stiffness servo holds a steady
+    deficit and crawls; the adaptive one raises its gain until the box moves at the rate cap, so
+    the packing compacts more and carries more of P in the same number of steps."""
     d, _ = assembled
-    common = {"in": d / "asm.restart", "direction": "load", "Pmin": 0.01, "Pmax": 0.01, "kappa": 1.14e5,
+    common = {"in": d / "asm.restart", "direction": "load", "Pmin": 0.1, "Pmax": 0.1, "kappa": 1.14e5,
               "Imax": 0.01, "quench": 0.05, "maxsteps": 30000}
     lv, out = {}, {}
     for servo in ("stiffness", "adaptive"):
@@ -119,7 +119,7 @@ def test_adaptive_servo_compacts_a_yielding_packing_faster(assembled, tmp_path):
     assert gain["adaptive"] > 2 * gain["stiffness"] > 0
     stress = {k: v["sNc"][0] + v["sT"][0] + v["sd"][0] for k, v in lv.items()}
     assert stress["adaptive"] > stress["stiffness"]
-    boost = float(re.search(r"SERVO level P\* 0.01 done: largest boost ([0-9.e+]+),", out["adaptive"]).group(1))
+    boost = float(re.search(r"SERVO level P\* 0.1 done: largest boost ([0-9.e+]+),", out["adaptive"]).group(1))
     assert boost > 1
 
 
