@@ -320,3 +320,41 @@ def test_replicate_after_a_run_is_refused(prep):
     with pytest.raises(Exception, match="Cannot replicate with fixes that store per-atom quantities"):
         lmp.command("replicate 2 1 1")
     lmp.close()
+
+
+RESTART_EVERY_DECK = """
+units lj
+atom_style sphere
+atom_modify map array
+comm_modify vel yes
+newton ${newton}
+read_restart ${restart_in}
+pair_coeff * * young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3
+fix 1 all nve/sphere
+if "${every} > 0" then "restart ${every} ${prefix}.*"
+run ${nrun}
+write_dump all custom ${out}.dump id x y z fx fy fz modify sort id format float %.17g
+"""
+
+
+@pytest.mark.parametrize("newton", ["off", "on"])
+def test_periodic_restart_files_continue_exactly_on_two_ranks(prep, tmp_path, newton):
+    """restart N during a run on 2 ranks, continued on 2 ranks: the unbroken run's positions."""
+    deck = tmp_path / "every.in"
+    deck.write_text(RESTART_EVERY_DECK)
+    shutil.copy(prep / "prep.restart", tmp_path / "prep.restart")
+    common = {"newton": newton, "prefix": "rst"}
+    r = run_lmp(deck, {**common, "restart_in": "prep.restart", "every": 100, "nrun": 300, "out": "full"},
+                nprocs=2, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    written = sorted(int(f.name.split(".")[1]) for f in tmp_path.glob("rst.*"))
+    assert len(written) >= 2
+    end = int((tmp_path / "full.dump").read_text().splitlines()[1])    # the full run's last step
+    for step in [w for w in written if w < end]:
+        r = run_lmp(deck, {**common, "restart_in": f"rst.{step}", "every": 0, "out": f"from{step}",
+                           "nrun": end - step}, nprocs=2, cwd=tmp_path)
+        assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+        cols, ref = read_dump(tmp_path / "full.dump")
+        _, got = read_dump(tmp_path / f"from{step}.dump")
+        x = [cols.index(c) for c in ("x", "y", "z")]
+        assert np.abs(_min_image(got[:, x] - ref[:, x], PREP_BOX)).max() < 1e-10, step
