@@ -53,8 +53,10 @@ set(GRANULAR_WET_SOURCES
   src-granular-wet/plugin.cpp
   src-granular-wet/pair_granular_wet.cpp
   src-granular-wet/fix_granular_wet_state.cpp
+  src-granular-wet/fix_granular_wet_state_resume.cpp
   src-granular-wet/fix_granular_wet_pbc.cpp
   src-granular-wet/fix_granular_wet_servo.cpp
+  src-granular-wet/fix_granular_wet_shear.cpp
   src-granular-wet/compute_granular_wet_stress.cpp
   src-granular-wet/compute_granular_wet_coordination.cpp
   src-granular-wet/compute_granular_wet_energy.cpp

@@ -62,7 +62,7 @@ def shear_seconds_per_strain(state, I, strain, work):
     work.mkdir(parents=True, exist_ok=True)
     cmd = [str(LMP), "-in", str(REPO / "inputs" / "shear.in"), "-log", "none",
            "-var", "inputs", str(REPO / "inputs"), "-var", "in", str(state), "-var", "I", repr(I),
-           "-var", "strain", repr(strain), "-var", "chunkstrain", repr(strain),
+           "-var", "strain", repr(strain),
            "-var", "out", str(work / f"shear_I{I:g}")]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=work).stdout
     loop = sum(float(t) for t in re.findall(r"^Loop time of ([0-9.eE+-]+)", out, re.M))

@@ -5,6 +5,7 @@
 #include "fix_granular_wet_servo.h"
 
 #include "atom.h"
+#include "comm.h"
 #include "compute.h"
 #include "domain.h"
 #include "error.h"
@@ -24,7 +25,7 @@ static const char *const USAGE =
     "fix ID all granular/wet/servo PRESSURE dim TARGET [dim TARGET ...] rate RATE band BAND";
 
 FixGranularWetServo::FixGranularWetServo(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), pressure(nullptr), last_rate{0.0, 0.0, 0.0}
+    Fix(lmp, narg, arg), pressure(nullptr), pending_rate{0.0, 0.0, 0.0}
 {
   if (narg < 8) error->all(FLERR, "Fix granular/wet/servo: too few arguments: {}", USAGE);
   if (igroup != 0) error->all(FLERR, "Fix granular/wet/servo must use group all (it moves the box)");
@@ -59,6 +60,7 @@ FixGranularWetServo::FixGranularWetServo(LAMMPS *lmp, int narg, char **arg) :
   if (!have_rate) error->all(FLERR, "Fix granular/wet/servo: missing keyword 'rate': {}", USAGE);
   if (!have_band) error->all(FLERR, "Fix granular/wet/servo: missing keyword 'band': {}", USAGE);
   for (int d : dims) box_change |= (d == 0 ? BOX_CHANGE_X : d == 1 ? BOX_CHANGE_Y : BOX_CHANGE_Z);
+  restart_global = 1;
   vector_flag = 1;
   size_vector = 3;
   global_freq = 1;
@@ -99,7 +101,7 @@ double FixGranularWetServo::value_of(Value &v)
 
 int FixGranularWetServo::setmask()
 {
-  return END_OF_STEP;
+  return POST_INTEGRATE | END_OF_STEP;
 }
 
 void FixGranularWetServo::init()
@@ -127,32 +129,56 @@ void FixGranularWetServo::end_of_step()
   if (!(rmax >= 0.0) || !(width > 0.0) || !std::isfinite(rmax) || !std::isfinite(width))
     error->all(FLERR, "Fix granular/wet/servo: rate {} must be finite and >= 0 and band {} finite "
                "and > 0 at step {}", rmax, width, update->ntimestep);
-  const double dt = update->dt;
-  double scale[3] = {1.0, 1.0, 1.0};
   for (size_t k = 0; k < dims.size(); k++) {
     const int d = dims[k];
     const double target = value_of(targets[k]);
     if (!std::isfinite(target))
       error->all(FLERR, "Fix granular/wet/servo: the {} target is {} at step {}", "xyz"[d], target, update->ntimestep);
-    const double e = std::clamp((stress[d] - target) / width, -1.0, 1.0);
-    last_rate[d] = rmax * e;
-    scale[d] = 1.0 + last_rate[d] * dt;
+    pending_rate[d] = rmax * std::clamp((stress[d] - target) / width, -1.0, 1.0);
   }
+  pressure->addstep(update->ntimestep + 1);
+}
+
+void FixGranularWetServo::post_integrate()
+{
+  const double dt = update->dt;
   // box fractions before, new lengths about the centre, positions back from the fractions
   domain->x2lamda(atom->nlocal);
   for (int d : dims) {
     const double centre = 0.5 * (domain->boxlo[d] + domain->boxhi[d]);
-    const double half = 0.5 * (domain->boxhi[d] - domain->boxlo[d]) * scale[d];
+    const double half = 0.5 * (domain->boxhi[d] - domain->boxlo[d]) * (1.0 + pending_rate[d] * dt);
     domain->boxlo[d] = centre - half;
     domain->boxhi[d] = centre + half;
   }
   domain->set_global_box();
   domain->set_local_box();
   domain->lamda2x(atom->nlocal);
-  pressure->addstep(update->ntimestep + 1);
+}
+
+// restart record: a tag (the number of values that follow) and the three pending rates
+void FixGranularWetServo::write_restart(FILE *fp)
+{
+  const double record[4] = {3.0, pending_rate[0], pending_rate[1], pending_rate[2]};
+  if (comm->me == 0) {
+    const int size = sizeof(record);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(record, sizeof(double), 4, fp);
+  }
+}
+
+void FixGranularWetServo::restart(char *buf)
+{
+  const auto *record = reinterpret_cast<const double *>(buf);
+  if (record[0] != 3.0)
+    error->all(FLERR, "Fix granular/wet/servo {}: the restart file holds a servo record of another format", id);
+  for (int d : dims) {
+    pending_rate[d] = record[1 + d];
+    if (!std::isfinite(pending_rate[d]))
+      error->all(FLERR, "Fix granular/wet/servo {}: the restart file's rate of {} is {}", id, "xyz"[d], pending_rate[d]);
+  }
 }
 
 double FixGranularWetServo::compute_vector(int n)
 {
-  return last_rate[n];    // strain rate (1/L dL/dt) of x, y, z on the last step (0 if fixed)
+  return pending_rate[n];    // strain rate (1/L dL/dt) of x, y, z for the next step (0 if fixed)
 }

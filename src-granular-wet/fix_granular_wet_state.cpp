@@ -31,7 +31,8 @@ static constexpr int record_doubles = pair_state_size;
 
 FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), npartner(nullptr), partner(nullptr), record(nullptr), owner(nullptr), list(nullptr),
-    valid(false), per_atom_current(true), nlocal_built(0), nghost_built(0)
+    valid(false), per_atom_current(true), nlocal_built(0), nghost_built(0), end_force(nullptr),
+    has_end_force(nullptr), resume_step(-1), half_step_velocities(false)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix {} command: expected one argument (max_partners)", style);
   maxpartner = utils::inumeric(FLERR, arg[3], false, lmp);
@@ -39,13 +40,14 @@ FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
 
   restart_peratom = 1;
   create_attribute = 1;
-  maxexchange = 2 + maxpartner * (1 + record_doubles);
+  maxexchange = 2 + maxpartner * (1 + record_doubles) + 7;
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nmax; i++) npartner[i] = 0;
   for (int i = 0; i < atom->nmax; i++) owner[i] = 0;
+  for (int i = 0; i < atom->nmax; i++) has_end_force[i] = 0;
 }
 
 FixGranularWetState::~FixGranularWetState()
@@ -57,11 +59,15 @@ FixGranularWetState::~FixGranularWetState()
   memory->destroy(owner);
   memory->destroy(partner);
   memory->destroy(record);
+  memory->destroy(end_force);
+  memory->destroy(has_end_force);
 }
 
 int FixGranularWetState::setmask()
 {
-  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | POST_NEIGHBOR | MIN_POST_NEIGHBOR | POST_RUN | END_OF_STEP;
+  // PRE_FORCE and PRE_REVERSE for their setup hooks only (the restart N force record)
+  return PRE_EXCHANGE | MIN_PRE_EXCHANGE | POST_NEIGHBOR | MIN_POST_NEIGHBOR | POST_RUN | END_OF_STEP |
+      PRE_FORCE | PRE_REVERSE;
 }
 
 // A restart file written during a run ('restart N') packs the per-atom lists at the end of its
@@ -312,6 +318,7 @@ void FixGranularWetState::grow_arrays(int nmax)
   memory->grow(npartner, nmax, "granular/wet/state:npartner");
   memory->grow(partner, nmax, maxpartner, "granular/wet/state:partner");
   memory->grow(record, nmax, maxpartner * record_doubles, "granular/wet/state:record");
+  grow_end_force(nmax);
 }
 
 void FixGranularWetState::copy_arrays(int i, int j, int /*delflag*/)
@@ -322,6 +329,8 @@ void FixGranularWetState::copy_arrays(int i, int j, int /*delflag*/)
   owner[j] = owner[i];
   for (int k = 0; k < npartner[i]; k++) partner[j][k] = partner[i][k];
   std::memcpy(record[j], record[i], sizeof(double) * npartner[i] * record_doubles);
+  has_end_force[j] = has_end_force[i];
+  std::memcpy(end_force[j], end_force[i], sizeof(double) * 6);
 }
 
 void FixGranularWetState::set_arrays(int i)
@@ -329,6 +338,7 @@ void FixGranularWetState::set_arrays(int i)
   valid = false;
   npartner[i] = 0;
   owner[i] = 0;
+  has_end_force[i] = 0;
 }
 
 static int pack_partners(int n, const tagint *tags, const double *rec, double *buf)
@@ -346,7 +356,11 @@ static int pack_partners(int n, const tagint *tags, const double *rec, double *b
 int FixGranularWetState::pack_exchange(int i, double *buf)
 {
   buf[0] = ubuf(owner[i]).d;
-  return 1 + pack_partners(npartner[i], partner[i], record[i], buf + 1);
+  int m = 1 + pack_partners(npartner[i], partner[i], record[i], buf + 1);
+  buf[m++] = has_end_force[i];
+  if (has_end_force[i])
+    for (int d = 0; d < 6; d++) buf[m++] = end_force[i][d];
+  return m;
 }
 
 int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
@@ -361,12 +375,18 @@ int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
     std::memcpy(&record[nlocal][k * record_doubles], &buf[m], sizeof(double) * record_doubles);
     m += record_doubles;
   }
+  has_end_force[nlocal] = static_cast<int>(buf[m++]);
+  if (has_end_force[nlocal])
+    for (int d = 0; d < 6; d++) end_force[nlocal][d] = buf[m++];
   return m;
 }
 
 // Version of the per-atom restart record. 2: the pair state keeps K_N (not F_N^e) for the
-// Elata-Berryman rescale. Files of another version are refused, never reinterpreted.
-static constexpr int restart_format = 2;
+// Elata-Berryman rescale; 3: followed by the end-of-step force record (a flag, then f and
+// torque if 1). Files of version 2 are read (no force record); others are refused, never
+// reinterpreted.
+static constexpr int restart_format = 3;
+static constexpr int restart_format_without_force = 2;
 
 int FixGranularWetState::pack_restart(int i, double *buf)
 {
@@ -378,9 +398,10 @@ int FixGranularWetState::pack_restart(int i, double *buf)
                              "new IDs, then write_restart", atom->tag[i], owner[i]);
   // first value is the count of values LAMMPS skips over for this fix
   buf[1] = restart_format;
-  const int m = pack_partners(npartner[i], partner[i], record[i], buf + 2);
-  buf[0] = m + 2;
-  return m + 2;
+  int m = 2 + pack_partners(npartner[i], partner[i], record[i], buf + 2);
+  m += pack_end_force(i, buf + m);
+  buf[0] = m;
+  return m;
 }
 
 void FixGranularWetState::unpack_restart(int nlocal, int nth)
@@ -388,37 +409,49 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
   double **extra = atom->extra;
   int m = 0;
   for (int i = 0; i < nth; i++) m += static_cast<int>(extra[nlocal][m]);
-  const int size = static_cast<int>(extra[nlocal][m++]);
-  const double format = extra[nlocal][m++];
-  const int n = static_cast<int>(extra[nlocal][m++]);
-  if (format != restart_format || size != 3 + n * (1 + record_doubles))
-    granular_wet::rank_error(lmp, FLERR,
-               "Restart file holds granular/wet pair states in another format than version {} "
-               "of this build (written by an older version, or corrupt): start from a data file "
-               "or rerun with the version that wrote it",
-               restart_format);
+  const double *rec = &extra[nlocal][m];
+  const int size = static_cast<int>(rec[0]);
+  const double format = rec[1];
+  const int n = static_cast<int>(rec[2]);
   if (n < 0 || n > maxpartner)
     granular_wet::rank_error(lmp, FLERR,
                "Restart file holds {} granular/wet partners for atom {} (max_partners {}): "
                "file is corrupt or max_partners was lowered",
                n, atom->tag[nlocal], maxpartner);
+  const int partners_size = 3 + n * (1 + record_doubles);
+  // version 3: a flag after the partners, then f and torque if it is 1
+  const bool old = format == restart_format_without_force && size == partners_size;
+  const double flag = format == restart_format && size > partners_size ? rec[partners_size] : -1.0;
+  const bool with_force = (flag == 0.0 && size == partners_size + 1) || (flag == 1.0 && size == partners_size + 7);
+  if (!old && !with_force)
+    granular_wet::rank_error(lmp, FLERR,
+               "Restart file holds granular/wet pair states in another format than version {} "
+               "of this build (written by an older version, or corrupt): start from a data file "
+               "or rerun with the version that wrote it",
+               restart_format);
   npartner[nlocal] = n;
   owner[nlocal] = atom->tag[nlocal];
+  int k0 = 3;
   for (int k = 0; k < n; k++) {
-    partner[nlocal][k] = static_cast<tagint>(ubuf(extra[nlocal][m++]).i);
-    std::memcpy(&record[nlocal][k * record_doubles], &extra[nlocal][m], sizeof(double) * record_doubles);
-    m += record_doubles;
+    partner[nlocal][k] = static_cast<tagint>(ubuf(rec[k0++]).i);
+    std::memcpy(&record[nlocal][k * record_doubles], &rec[k0], sizeof(double) * record_doubles);
+    k0 += record_doubles;
+  }
+  has_end_force[nlocal] = flag == 1.0;
+  if (has_end_force[nlocal]) {
+    for (int d = 0; d < 6; d++) end_force[nlocal][d] = rec[partners_size + 1 + d];
+    resume_step = update->ntimestep;
   }
 }
 
 int FixGranularWetState::size_restart(int i)
 {
-  return 3 + npartner[i] * (1 + record_doubles);
+  return 3 + npartner[i] * (1 + record_doubles) + (update->whichflag == 0 ? 1 : 7);
 }
 
 int FixGranularWetState::maxsize_restart()
 {
-  return 3 + maxpartner * (1 + record_doubles);
+  return 3 + maxpartner * (1 + record_doubles) + 7;
 }
 
 /* ----------------------------------------------------------------------

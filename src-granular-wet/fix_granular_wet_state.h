@@ -12,6 +12,9 @@
        into restart files, and are read back into the slots once the new list exists.
    Only pairs holding a bridge or a contact are kept, so the per-atom list length is the number
    of bridged/touching partners (bounded by pair_style granular/wet max_partners).
+   A restart file written during a run also holds each grain's force and torque of that step,
+   with which the next run's setup computes the pair forces as the unbroken run did
+   (fix_granular_wet_state_resume.cpp).
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -46,6 +49,8 @@ class FixGranularWetState : public Fix {
   void min_post_neighbor() override { post_neighbor(); }
   void post_run() override;
   void end_of_step() override;
+  void setup_pre_force(int) override;
+  void setup_pre_reverse(int, int) override;
 
   double memory_usage() override;
   void grow_arrays(int) override;
@@ -114,6 +119,15 @@ class FixGranularWetState : public Fix {
   bool valid;               // slots aligned with the current list and atom order
   bool per_atom_current;    // per-atom lists hold the latest state (after post_run)
   int nlocal_built, nghost_built;    // atom counts when the slots were built
+
+  // the end-of-step force record of restart N files (fix_granular_wet_state_resume.cpp)
+  double **end_force;       // per-atom: f and torque of the step the file was written at
+  int *has_end_force;       // per-atom: 1 if end_force holds a record not used yet
+  bigint resume_step;       // the step of the file read (-1: none pending)
+  bool half_step_velocities;
+  std::vector<double> saved_velocity;
+  void grow_end_force(int nmax);
+  int pack_end_force(int i, double *buf) const;
 
   void append(int i, tagint other, const granular_wet::PairState &s);
   void follow_renumbering();

@@ -17,6 +17,7 @@
 #include "compute_granular_wet_stress.h"
 #include "fix_granular_wet_pbc.h"
 #include "fix_granular_wet_servo.h"
+#include "fix_granular_wet_shear.h"
 #include "fix_granular_wet_state.h"
 #include "lammps.h"
 #include "pair_granular_wet.h"
@@ -100,6 +101,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "granular/wet/servo";
   plugin.info = "GRANULAR-WET: stress servo on box lengths with an affine dilation of the grains";
   plugin.creator.v2 = &create_servo_fix;
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "granular/wet/shear";
+  plugin.info = "GRANULAR-WET: Lees-Edwards simple shear by the box tilt, at a rate that follows L_y";
+  plugin.creator.v2 = &create_compute<FixGranularWetShear>;
   (*reg)(&plugin, lmp);
 
   const struct {

@@ -74,7 +74,7 @@ def _shear(asm=None, **v):
         if "V" in v:
             a["V"] = v["V"]
         state = assembled(work, **a)
-        return [("shear.in", {"in": state, "I": 0.1, "strain": 0.5, "chunkstrain": 0.5, "every": 50, **v})]
+        return [("shear.in", {"in": state, "I": 0.1, "strain": 0.5, "every": 50, **v})]
     return make
 
 
@@ -100,7 +100,7 @@ CASES.update({
                                 _compress(1e4, kappa=1.14e5)),
     "shear_I0.562": ("shear at I = 0.562", _shear(I=0.562)),
     "shear_kappa1e3": ("shear, kappa = 1e3", _shear(kappa=1e3)),
-    "shear_kappa1e6": ("shear, kappa = 1e6", _shear(kappa=1e6, strain=0.05, chunkstrain=0.05)),
+    "shear_kappa1e6": ("shear, kappa = 1e6", _shear(kappa=1e6, strain=0.05)),
     "shear_V1e-4": ("assemble + shear, V = 1e-4 a^3", _shear(V=1e-4)),
     "shear_V8e-3": ("assemble + shear, V = 8e-3 a^3", _shear(V=8e-3)),
     "shear_polydisperse3": ("assemble (phi0 0.1) + shear, diameters 0.5-1.5 (ratio 3)",
@@ -143,8 +143,7 @@ def long_sheared(work, steps):
     overlap1 = (3.0 / etilde) ** (2 / 3)
     dt = 0.02 * math.pi * math.sqrt(0.5 / (etilde * math.sqrt(overlap1) / 2))
     strain = steps * 0.1 * dt
-    rc, out, wall = lmp(INPUTS / "shear.in", {"in": str(work / state), "I": 0.1, "gain": 0, "strain": strain,
-                                              "chunkstrain": strain, "every": 1000, "out": "long_sheared",
+    rc, out, wall = lmp(INPUTS / "shear.in", {"in": str(work / state), "I": 0.1, "gain": 0, "strain": strain, "every": 1000, "out": "long_sheared",
                                               "diag_every": 1000, "diag_file": "long_sheared.diag"},
                         work, 3600)
     return rc, out, wall, work / "long_sheared.diag"

@@ -178,7 +178,7 @@ def runs(tmp_path_factory):
     lmp(proto, inputs / "assemble.in", {"inputs": inputs, "N": 60, "chunk": 200,
                                          "maxchunks": 2, "out": "asm"}, log="asm.log")
     lmp(proto, inputs / "shear.in", {"inputs": inputs, "in": "asm.restart", "strain": 0.02,
-                                      "chunkstrain": 0.006, "every": 20, "nbins": 4,
+                                      "every": 20, "nbins": 4,
                                       "out": "sh"}, log="sh.log")
     lmp(proto, inputs / "compress.in", {"inputs": inputs, "in": "asm.restart", "Pmin": 1,
                                          "Pmax": 1.8, "chunk": 100, "maxsteps": 200,
@@ -317,10 +317,10 @@ def test_ave_chunk(runs):
 
 def test_protocol_deck_outputs(runs):
     d = runs / "proto"
-    # shear.in: a 'run 0' (the velocity ramp needs its computes current), then runs of
-    # chunkstrain, a fix ave/time series with a custom title2, a profile
+    # shear.in: a 'run 0' (the velocity ramp needs its computes current), then one run, a fix
+    # ave/time series with a custom title2, a profile
     th = R.read_thermo_log(d / "sh.log")
-    assert len(th) == 5 and all(r.complete for r in th)
+    assert len(th) == 2 and all(r.complete for r in th)
     assert "v_mustar" not in th[0] and th[0]["Step"].size == 1
     assert "v_mustar" in th[1] and th[-1]["Xy"][-1] > th[1]["Xy"][0]
     # the series: a '# model' line, the header, one row per 'every' steps (fix print), each row

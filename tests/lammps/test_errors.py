@@ -197,14 +197,15 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     read.write_text("read_restart ${in}\nfix 1 all nve/sphere\nrun 1\n")
     assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
     assert run_lmp(read, {"in": "good.restart"}, cwd=tmp_path).returncode == 0
-    # each grain carries [size 12, format 2, 1 partner, tag, 8 state values]: set format to 1
+    # each grain carries [size 13, format 3, 1 partner, tag, 8 state values, no force record
+    # (written between runs)]: set format to 1
     raw = (tmp_path / "good.restart").read_bytes()
-    mark = struct.pack("<ddd", 12.0, 2.0, 1.0)
+    mark = struct.pack("<ddd", 13.0, 3.0, 1.0)
     assert raw.count(mark) == 2
-    (tmp_path / "old.restart").write_bytes(raw.replace(mark, struct.pack("<ddd", 12.0, 1.0, 1.0)))
+    (tmp_path / "old.restart").write_bytes(raw.replace(mark, struct.pack("<ddd", 13.0, 1.0, 1.0)))
     r = run_lmp(read, {"in": "old.restart"}, cwd=tmp_path)
     assert r.returncode != 0
-    assert "another format than version 2" in r.stdout + r.stderr
+    assert "another format than version 3" in r.stdout + r.stderr
     # the pair style's settings lead with a magic number and a version: a file without them
     # (written before format 2) is refused before anything is misread
     head = struct.pack("<iii", 0x67775754, 2, 32)

@@ -13,10 +13,10 @@ INPUTS = Path(__file__).resolve().parents[2] / "inputs"
 N = 150
 
 
-def _deck(name, cwd, **variables):
+def _deck(name, cwd, nprocs=1, **variables):
     v = {"inputs": INPUTS}
     v.update(variables)
-    return run_lmp(INPUTS / name, v, cwd=cwd, timeout=900)
+    return run_lmp(INPUTS / name, v, nprocs=nprocs, cwd=cwd, timeout=900)
 
 
 def _fields(out, tag):
@@ -184,7 +184,7 @@ def test_shear_continues_in_restart_chained_pieces(compressed, tmp_path):
     with the first one's velocities, strain and pair ages, so it follows the unbroken run until
     round-off (the restart reorders the sums) makes the chaotic trajectories part."""
     d, _ = compressed
-    common = {"I": 0.1, "every": 100, "chunkstrain": 0.2, "agemax": 0.4}
+    common = {"I": 0.1, "every": 100, "agemax": 0.4}
 
     def piece(out, start, strain, **v):
         r = _deck("shear.in", tmp_path, **{"in": start, "out": out, "strain": strain, **common, **v})
@@ -230,6 +230,46 @@ def test_shear_continues_in_restart_chained_pieces(compressed, tmp_path):
     assert r.returncode != 0 and "-var continue must be yes or no, got maybe" in r.stdout
 
 
+def _positions_of(restart):
+    from helpers import new_lammps
+
+    lmp = new_lammps()
+    lmp.command(f"read_restart {restart}")
+    n = lmp.get_natoms()
+    ids = np.array(lmp.numpy.extract_atom("id")[:n], copy=True)
+    x = np.array(lmp.numpy.extract_atom("x")[:n], copy=True)[np.argsort(ids)]
+    box = lmp.extract_box()
+    lmp.close()
+    return x, np.array([*box[0], *box[1], box[2]])
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_shear_continues_exactly_from_its_restart_every_files(compressed, tmp_path, nprocs):
+    """shear.in -var restart_every K writes restart files during its one run; continued from
+    one with -var continue yes, the shear ends where the unbroken one does, to round-off
+    (damped, under the sigma_yy servo, positions and box)."""
+    d, _ = compressed
+    common = {"I": 0.1, "every": 20, "agemax": 0.2}
+    r = _deck("shear.in", tmp_path, nprocs, **{"in": d / "cmp.restart", "out": "whole", "strain": 0.1,
+                                               "restart_every": 40, **common})
+    assert r.returncode == 0, r.stdout[-3000:]
+    shear = _fields(r.stdout, "SHEAR:")
+    gdot, dt, steps = float(shear["gdot"]), float(shear["dt"]), int(shear["steps"])
+    start = int(r.stdout.split("Current step  :")[-1].split()[0])
+    files = sorted(tmp_path.glob("whole.restart.[0-9]*"), key=lambda f: int(f.suffix[1:]))
+    assert len(files) >= 2
+    mid = files[len(files) // 2]
+    left = start + steps - int(mid.suffix[1:])
+    r = _deck("shear.in", tmp_path, nprocs, **{"in": mid, "out": "rest", "continue": "yes",
+                                               "shear_file": tmp_path / "whole.restart.shear",
+                                               "strain": repr(left * gdot * dt), **common})
+    assert r.returncode == 0, r.stdout[-3000:]
+    x_whole, box_whole = _positions_of(tmp_path / "whole.restart")
+    x_rest, box_rest = _positions_of(tmp_path / "rest.restart")
+    assert np.allclose(box_rest, box_whole, rtol=0, atol=1e-12)
+    assert np.abs(x_rest - x_whole).max() < 1e-9
+
+
 def test_campaign_summary_of_a_shear_run(sheared, tmp_path):
     import json
     import shutil
@@ -265,7 +305,8 @@ def test_assembly_of_dry_grains_is_refused(tmp_path):
 
 def test_reload_subcycle_and_drying(assembled, tmp_path):
     d, _ = assembled
-    common = {"in": "asm.restart", "Imax": 0.01, "maxsteps": 100000, "tolF": 1e-3}
+    # the order of the phases, not equilibrium (test_compression_cycle): short levels
+    common = {"in": "asm.restart", "Imax": 0.01, "maxsteps": 10000, "tolF": 1e-3}
     r = _deck("compress.in", d, out="rl", Pmin=0.1, Pmax=1, reload_from=0.562, reload_to=0.178,
               **common)
     assert r.returncode == 0, r.stdout[-3000:]
@@ -303,7 +344,8 @@ def test_cycle_in_chained_pieces(assembled, tmp_path):
     """direction load / unload / subcycle / unload + dry: bounded runs that chain through their
     restart files, with the levels and phases of one cycle."""
     d, _ = assembled
-    common = {"Imax": 0.01, "maxsteps": 100000, "tolF": 1e-3}
+    # the chain and its phases, not equilibrium (test_compression_cycle): short levels
+    common = {"Imax": 0.01, "maxsteps": 10000, "tolF": 1e-3}
 
     def piece(out, start, **v):
         r = _deck("compress.in", tmp_path, **{"in": start, "out": out, **common, **v})
@@ -359,7 +401,7 @@ def test_si_variant_is_the_same_dimensionless_run(tmp_path):
         assert r.returncode == 0, r.stdout[-2000:]
         levels[units] = read_levels(tmp_path / f"c{units}.levels")
         r = _deck("shear.in", tmp_path, units=units, kappa=kappa, **{"in": f"c{units}.restart"},
-                  out=f"s{units}", I=0.1, strain=0.02, chunkstrain=0.01, every=20)
+                  out=f"s{units}", I=0.1, strain=0.02, every=20)
         assert r.returncode == 0, r.stdout[-2000:]
         series[units] = read_series(tmp_path / f"s{units}.series")
         shear[units] = r.stdout.split("SHEAR:")[1].split()
@@ -406,7 +448,7 @@ def test_parameters_for_non_integer_and_infinite_pstar(tmp_path, pstar):
 def test_shear_takes_a_numeric_skin(assembled, tmp_path):
     d, _ = assembled
     r = _deck("shear.in", d, **{"in": "asm.restart", "out": "skin", "I": 0.3, "strain": 0.02,
-                                "chunkstrain": 0.02, "skin": 0.15, "every": 10})
+                                "skin": 0.15, "every": 10})
     assert r.returncode == 0, r.stdout[-2000:]
     # largest diameter 1 + rupture distance D0 = 0.1 + skin
     assert "master list distance cutoff = 1.25" in r.stdout

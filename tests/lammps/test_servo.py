@@ -35,14 +35,15 @@ def _fractions(lmp):
 @pytest.mark.parametrize("triclinic", [False, True])
 def test_length_follows_the_rate_law_and_grains_dilate_affinely(triclinic):
     """A gas at rest has zero stress; a target of -1 with band 0.5 saturates the clamp, so L_y
-    grows by the factor (1 + rate dt) every step, and every grain keeps its box fractions."""
+    grows by the factor (1 + rate dt) on every step after the first (the rate is set at the end
+    of a step and used on the next), and every grain keeps its box fractions."""
     lmp = new_lammps()
     _gas(lmp, triclinic)
     before = _fractions(lmp)
     lmp.command("fix servo all granular/wet/servo press y -1 rate 0.2 band 0.5")
     lmp.command("run 50")
     after = _fractions(lmp)
-    assert after[3] == pytest.approx(9.0 * (1 + 0.2 * 0.01) ** 50, rel=1e-12)
+    assert after[3] == pytest.approx(9.0 * (1 + 0.2 * 0.01) ** 49, rel=1e-12)
     for b, a in zip(before[:3], after[:3]):
         assert np.allclose(a, b, rtol=0, atol=1e-12)
     assert lmp.extract_box()[1][0] - lmp.extract_box()[0][0] == pytest.approx(9.0, abs=1e-12)
@@ -62,11 +63,16 @@ def test_variable_targets_and_all_three_lengths():
     lmp.command("variable r equal 0.1")
     lmp.command("fix servo all granular/wet/servo press x v_target y v_target z v_target rate v_r band 1")
     lmp.command("run 10")
-    lo, hi = np.array(lmp.extract_box()[0]), np.array(lmp.extract_box()[1])
-    assert np.allclose(hi - lo, 9.0 * (1 + 0.1 * 0.01) ** 10, rtol=1e-12)
-    lmp.command("variable r equal 0")    # rate 0 holds the box
+    lengths = lambda: np.array(lmp.extract_box()[1]) - np.array(lmp.extract_box()[0])
+    assert np.allclose(lengths(), 9.0 * (1 + 0.1 * 0.01) ** 9, rtol=1e-12)
+    # rate 0 holds the box from the second step on: the first step of a run uses the rate the
+    # last step of the previous run set, as an unbroken run would
+    lmp.command("variable r equal 0")
     lmp.command("run 10")
-    assert np.allclose(np.array(lmp.extract_box()[1]) - np.array(lmp.extract_box()[0]), hi - lo, rtol=1e-14)
+    held = lengths()
+    assert np.allclose(held, 9.0 * (1 + 0.1 * 0.01) ** 10, rtol=1e-12)
+    lmp.command("run 10")
+    assert np.allclose(lengths(), held, rtol=1e-14)
     lmp.close()
 
 
