@@ -11,7 +11,8 @@ from pathlib import Path
 import numpy as np
 
 LEVEL_COLUMNS = ["Pstar", "phase", "phi", "e", "z_c", "z_d", "bridged_with_contacts", "sNc", "sT",
-                 "sd", "sNe", "scap", "steps", "status", "bridged_proportion"]
+                 "sd", "sNe", "scap", "steps", "status", "bridged_proportion", "force_residual",
+                 "torque_residual", "stress_residual"]
 SERIES_COLUMNS = ["step", "strain", "mu", "syy", "phi", "z_c", "z_d", "bridged_with_contacts",
                   "sxyNc", "sxyT", "sxyd", "sxyNe", "sxycap", "syyNc", "syyT", "syyd", "syyNe",
                   "syycap", "sxy", "bridged_proportion"]
@@ -20,9 +21,10 @@ _TEXT_COLUMNS = ("phase", "status")
 # the names the decks' header lines use (now or in older files) for our column names
 _ALIASES = {"mu*": "mu", "syy/P": "syy", "sxy/P": "sxy", "bridged": "bridged_with_contacts",
             "bridged_fraction": "bridged_with_contacts", "sNc/P": "sNc", "sT/P": "sT",
-            "sd/P": "sd", "sNe/P": "sNe", "scap/P": "scap", "maxF/F0": "maxF", "maxT/(aF0)": "maxT"}
+            "sd/P": "sd", "sNe/P": "sNe", "scap/P": "scap", "maxF/F0": "maxF", "maxT/(aF0)": "maxT",
+            "maxF/F1": "force_residual", "maxT/(aF1)": "torque_residual", "maxdev/P": "stress_residual"}
 # columns that files of older decks lack: NaN there
-_ADDED_LATER = ("bridged_proportion",)
+_ADDED_LATER = ("bridged_proportion", "force_residual", "torque_residual", "stress_residual")
 
 
 def read_model(path):
@@ -92,7 +94,9 @@ def _read_table(path, columns, first):
 
 def read_levels(path):
     """Rows of a compress.in ``.levels`` file as a dict of numpy arrays (strings for phase and
-    status), keys LEVEL_COLUMNS; ``bridged_proportion`` is NaN in files of older decks."""
+    status), keys LEVEL_COLUMNS. The last three are the residuals of the deck's equilibrium test
+    at the level's last step (max grain force / F1, max torque / (a F1), max relative deviation
+    of a diagonal stress from P). Columns older decks did not write are NaN."""
     return _read_table(path, LEVEL_COLUMNS, "Pstar")
 
 

@@ -1,0 +1,132 @@
+"""Which compression servo brings the levels of a glass-stiffness cycle to equilibrium?
+
+From one rigid assembly at glass stiffness (N = 1000, kappa 1.14e5 at P* = 1, seed 1), load
+P* 1e-3 -> PMAX with compress.in under each servo variant below, and print one row per level:
+void ratio, steps, status and the three residuals of the deck's equilibrium test at the level's
+end (max force / F1, max torque / (a F1), max |sigma_aa / P - 1|), which say what a CAP_HIT
+missed. Where levels yield (regime II), the variants that halve and double Imax and the servo
+band show whether the state a level reaches depends on the servo: compare Phi at the level's end.
+
+  .venv/bin/python bench/servo_study.py [--work runs/servo_study] [--variants a,b] [--csv F]
+      [--figure PREFIX]
+
+The decks are copied into the work folder on the first call (a later edit of inputs/ does not
+change a study under way); each run is skipped when its done.json exists (resumable).
+"""
+
+import argparse
+import csv
+import shutil
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(REPO / "analysis"))
+
+from protocol_check import GLASS, _summary, run  # noqa: E402
+
+N = 1000
+PMAX = 0.1
+BASE = {"Pstar": 1, "kappa": GLASS, "direction": "load", "Pmin": 1e-3, "Pmax": PMAX, "Imax": 0.01,
+        "quench": 0.05, "maxsteps": 200000}
+# name -> compress.in variables over BASE. At glass kappa the band is set by servo_steps (4):
+# its stiffness bound servo_steps M edot dt is above P / gain at every level below P* ~ 1.
+VARIANTS = {
+    "stiffness": {"servo": "stiffness"},
+    "adaptive": {"servo": "adaptive"},
+    "adaptive_held": {"servo": "adaptive", "quench_when": "held"},
+    "rate": {"servo": "rate"},
+    "adaptive_held_drag0.5": {"servo": "adaptive", "quench_when": "held", "quench": 0.5},
+    "adaptive_held_Imax0.005": {"servo": "adaptive", "quench_when": "held", "Imax": 0.005},
+    "adaptive_held_Imax0.02": {"servo": "adaptive", "quench_when": "held", "Imax": 0.02},
+    "adaptive_held_band0.5": {"servo": "adaptive", "quench_when": "held", "servo_steps": 2},
+    "adaptive_held_band2": {"servo": "adaptive", "quench_when": "held", "servo_steps": 8},
+}
+
+
+def frozen_inputs(work):
+    """The decks this study runs: a copy of inputs/ made on the first call."""
+    out = work / "inputs"
+    if not out.exists():
+        shutil.copytree(REPO / "inputs", out)
+    return out
+
+
+def assembly(work, inputs):
+    folder = run(inputs, "assemble.in", work / "assemble", {"N": N, "seed": 1, "kappa": GLASS})
+    return folder, _summary(folder, "ASSEMBLED")
+
+
+def levels(work, inputs, asm, name):
+    from granular_wet.protocols import read_levels
+
+    folder = run(inputs, "compress.in", work / name, {**BASE, **VARIANTS[name]}, asm / "state.restart")
+    lv = read_levels(folder / "state.levels")
+    return [{"variant": name, "Pstar": float(lv["Pstar"][k]), "phi": float(lv["phi"][k]),
+             "e": float(lv["e"][k]), "z_c": float(lv["z_c"][k]), "steps": int(lv["steps"][k]),
+             "status": str(lv["status"][k]), "maxF": float(lv["force_residual"][k]),
+             "maxT": float(lv["torque_residual"][k]), "maxdev": float(lv["stress_residual"][k])}
+            for k in range(len(lv["Pstar"]))]
+
+
+def plot_levels(rows, path):
+    """Void ratio against P* for each variant; open markers: the level ended CAP_HIT."""
+    import numpy as np
+    from granular_wet.figures import _plt, _save
+
+    fig, ax = _plt().subplots(figsize=(6, 4.5))
+    for k, name in enumerate(dict.fromkeys(r["variant"] for r in rows)):
+        sel = [r for r in rows if r["variant"] == name]
+        p = np.array([r["Pstar"] for r in sel])
+        e = np.array([r["e"] for r in sel])
+        ok = np.array([r["status"] == "ok" for r in sel])
+        line, = ax.plot(p, e, "-", lw=0.8, label=name)
+        ax.plot(p[ok], e[ok], "o", color=line.get_color(), ms=5)
+        ax.plot(p[~ok], e[~ok], "o", mfc="none", color=line.get_color(), ms=5)
+    ax.plot([], [], "ko", mfc="none", label="open: CAP_HIT (not in equilibrium)")
+    ax.set_xscale("log")
+    ax.set_xlabel(r"$P^* = a^2 P / F_0$")
+    ax.set_ylabel(r"void ratio $e$")
+    ax.set_title(f"compress.in servos, N = {N}, glass stiffness")
+    ax.legend(fontsize=7)
+    return _save(fig, path)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--work", type=Path, default=REPO / "runs" / "servo_study")
+    p.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated, of: " + ", ".join(VARIANTS))
+    p.add_argument("--csv", type=Path, help="write the rows here too")
+    p.add_argument("--figure", type=Path, help="write the e(P*) figure here (PNG and SVG)")
+    a = p.parse_args(argv)
+    names = a.variants.split(",")
+    unknown = [n for n in names if n not in VARIANTS]
+    if unknown:
+        p.error(f"unknown variant {', '.join(unknown)} (known: {', '.join(VARIANTS)})")
+    work = a.work.resolve()
+    work.mkdir(parents=True, exist_ok=True)
+    inputs = frozen_inputs(work)
+    asm, s = assembly(work, inputs)
+    print(f"assembly: z_c {s['z_c']}, steps {s['steps']}, drag from {s.get('quench_reason', '?')}", flush=True)
+    rows = []
+    for name in names:
+        rows += levels(work, inputs, asm, name)
+        keys = list(rows[0])
+        print("  ".join(f"{k:>10}" for k in keys))
+        for r in (r for r in rows if r["variant"] == name):
+            print("  ".join(f"{v:10.4g}" if isinstance(v, float) else f"{str(v):>10}" for v in r.values()), flush=True)
+    if a.csv:
+        a.csv.parent.mkdir(parents=True, exist_ok=True)
+        with open(a.csv, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+    if a.figure:
+        print("figure:", plot_levels(rows, a.figure))
+    return rows
+
+
+if __name__ == "__main__":
+    main()
