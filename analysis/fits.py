@@ -1,4 +1,4 @@
-"""Fits and derived quantities for the analysis of SPEC section 5D.
+"""Fits and derived quantities for the analysis of docs/model.md, section 5D.
 
 Every fit returns a dict with the best-fit values under their names and one-sigma standard
 uncertainties under ``<name>_err``, plus ``cov`` (covariance matrix, parameter order in
@@ -22,7 +22,7 @@ few points (dof < ~10) a residual-scaled 1-sigma interval covers the truth less 
 
 Conventions
 -----------
-* Stresses are compression-positive (as LAMMPS pressure and SPEC section 3): sigma22 = P > 0.
+* Stresses are compression-positive (as the LAMMPS pressure): sigma22 = P > 0.
   Attractive capillary forces give a negative capillary part ``sigma22^cap < 0``, hence
   ``beta = -sigma22^cap / sigma22 > 0``.
 * P* is the reduced pressure a^2 P / F0; ``np.inf`` stands for the dry material.
@@ -263,7 +263,7 @@ def _fit_powerlaw(x, y, yerr, absolute_sigma, alpha_bounds, p0):
 
 def fit_mu_of_I(I, mu, mu_err=None, *, absolute_sigma=False, alpha_bounds=(1e-3, 10.0),
                 p0=None):
-    """Fit the friction law ``mu*(I) = mu0 + C I^alpha`` (SPEC 5D), one P*.
+    """Fit the friction law ``mu*(I) = mu0 + C I^alpha`` (docs/model.md, section 5D), one P*.
 
     Nonlinear (weighted if ``mu_err`` given) least squares in (mu0, C, alpha); the start
     point comes from a profile over alpha (for each alpha on a grid, mu0 and C by linear least
@@ -304,7 +304,7 @@ def fit_mu_of_I(I, mu, mu_err=None, *, absolute_sigma=False, alpha_bounds=(1e-3,
 
 def fit_phi_of_I(I, phi, phi_err=None, *, absolute_sigma=False, alpha_bounds=(1e-3, 10.0),
                  p0=None):
-    """Fit the dilatancy law ``Phi(I) = phi0 - D I^alpha'`` (SPEC 5D), one P*.
+    """Fit the dilatancy law ``Phi(I) = phi0 - D I^alpha'`` (docs/model.md, section 5D), one P*.
 
     Same method and uncertainty convention as ``fit_mu_of_I``; D > 0 when the packing dilates
     with I.  ``p0`` is (phi0, D, alpha').
@@ -475,7 +475,7 @@ def effective_pressure_prediction(mu0_inf, beta, mu0_inf_err=0.0, beta_err=0.0):
 def beta_from_stress(s22_cap, s22, s22_cap_err=0.0, s22_err=0.0):
     """Capillary stress ratio ``beta = -sigma22^cap / sigma22``.
 
-    Sign convention: stresses are compression-positive (SPEC section 3, as LAMMPS pressure),
+    Sign convention: stresses are compression-positive (as the LAMMPS pressure),
     so the confining ``sigma22 = P > 0`` and the capillary contribution of attractive bridges
     (in contacts and between distant grains, the ``sigma^cap`` of the decomposition
     ``sigma = sigma^Ne + sigma^T + sigma^cap``) is negative; beta > 0 then measures the
@@ -863,7 +863,7 @@ def _window_index(y, v, fraction, period, jump):
 
 def shear_band_index(y, vx, *, method="window", fraction=0.2, period=None, jump=None,
                      return_info=False):
-    """Localisation index of a shear-velocity profile vx(y) (SPEC 5C).
+    """Localisation index of a shear-velocity profile vx(y) (docs/model.md, section 5C).
 
     ``method="window"`` (default): the largest fraction of the total velocity jump carried by
     any contiguous slab of thickness ``fraction * H`` (default 20 % of the height H),

@@ -47,8 +47,8 @@ SENSITIVITY_STAGES = ("sensitivity", "shear_n1000", "shear_seeds", "shear_size")
 # their ages and lifetimes replace the older runs' in the lifetimes table, and each pair of
 # runs, independent trajectories of one steady state, checks the error bars
 RERUN_STAGES = {"shear_ages_fast": "shear_fast", "shear_ages_mid": "shear_mid", "shear_ages_slow": "shear_slow"}
-# SPEC 5C: I from 1e-4 in factors of sqrt(10), and 0.562 at the top
-SPEC_SHEAR_I = (0.562,) + tuple(10.0 ** (k / 2) for k in range(-1, -9, -1))
+# the published study: I from 1e-4 in factors of sqrt(10), and 0.562 at the top
+PUBLISHED_SHEAR_I = (0.562,) + tuple(10.0 ** (k / 2) for k in range(-1, -9, -1))
 NOT_RUN_REASON = ("not reached within the compute budget of the sessions so far (one or two runs "
                   "at a time, one core each, in the campaign file's order); `campaign run` "
                   "resumes with them")
@@ -506,7 +506,7 @@ def figure_shear(shear, path, fits=()):
 
 
 def figure_stress_parts(shear, path):
-    """The parts of sigma_22 and of the shear stress (SPEC 3, both decompositions) at the
+    """The parts of sigma_22 and of the shear stress (both decompositions) at the
     smallest I of each wet P*."""
     from .figures import _plt, _save
 
@@ -817,7 +817,7 @@ def _stage_cost(run, walls, rate, reference=None):
 
 
 def shear_rates_not_run(campaign_runs, done):
-    """Lines for the inertial numbers of SPEC 5C that no shear stage of the campaign file runs,
+    """Lines for the published study's inertial numbers that no shear stage of the campaign file runs,
     with their cost estimated from the slowest rate that did run (wall time per unit strain
     scales as 1/I)."""
     in_file = {float(r.params["I"]) for r in campaign_runs if r.deck == "shear.in" and r.stage in SHEAR_STAGES}
@@ -826,12 +826,12 @@ def shear_rates_not_run(campaign_runs, done):
     if not finished or rate is None:
         return []
     rates = {float(r.params["I"]) for r in finished}
-    missing = [I for I in SPEC_SHEAR_I if not any(abs(I / x - 1) < 0.02 for x in in_file | rates)]
+    missing = [I for I in PUBLISHED_SHEAR_I if not any(abs(I / x - 1) < 0.02 for x in in_file | rates)]
     if not missing:
         return []
     slowest, per_strain = rate
     n_p = len({str(r.params["Pstar"]) for r in finished})
-    out = ["Inertial numbers of SPEC 5C (1e-4 to 0.562) that the campaign file does not run:", ""]
+    out = ["Inertial numbers of the published study (1e-4 to 0.562) that the campaign file does not run:", ""]
     for I in missing:
         if I > max(rates):
             out.append(f"- I = {I:.3g}: not attempted. At I = 0.316 the start-up transient already blew the "
@@ -1308,7 +1308,7 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
         t += ["Every run of the campaign file has results.", ""]
     without_ages = [a for a in ages if "tau_bridge_age" not in a]
     if without_ages:
-        t += [f"Age distributions of the existing bridges and contacts (SPEC 3): {len(without_ages)} of the "
+        t += [f"Age distributions of the existing bridges and contacts: {len(without_ages)} of the "
               f"{len(ages)} shear points with lifetimes have only runs made before compute granular/wet/ages existed, so "
               "they have the lifetimes of the pairs that ended but not the ages of those that exist. The "
               "stages `shear_ages_*` rerun them with the current `shear.in` (above, if not run yet).", ""]

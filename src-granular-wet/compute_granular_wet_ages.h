@@ -2,7 +2,7 @@
    GRANULAR-WET package: compute granular/wet/ages.
 
    Histogram of the ages of the bridges and of the contacts that exist now, among the pairs
-   born after the compute was defined (SPEC 3: the age distribution of the existing bridges;
+   born after the compute was defined (docs/model.md, section 3: the age distribution of the existing bridges;
    compute granular/wet/lifetimes gives the lifetimes of those that ended). Global array of
    NBINS rows:
      1 bin centre (time, or strain with 'strain RATE': age x RATE)

@@ -1,5 +1,5 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   GRANULAR-WET package: compute granular/wet/coordination (SPEC section 3).
+   GRANULAR-WET package: compute granular/wet/coordination (docs/model.md, section 3).
 
    Global vector, from the pair style's tallies (so only on steps where it is invoked):
      1 z_c  contacts per grain            2 z_d  distant bridges per grain

@@ -1,5 +1,5 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   GRANULAR-WET package: compute granular/wet/stress, the stress decompositions of SPEC
+   GRANULAR-WET package: compute granular/wet/stress, the stress decompositions of docs/model.md
    section 3 as a global 6x6 array (rows: parts, columns: xx yy zz xy xz yz), in pressure units,
    compression positive like LAMMPS pressure:
      row 1  sigma^{N,c}: normal forces of contacts (elastic + viscous + capillary in contact)

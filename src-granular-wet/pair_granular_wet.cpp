@@ -9,6 +9,7 @@
 #include "rank_error.h"
 #include "age_bins.h"
 #include "atom.h"
+#include "citeme.h"
 #include "comm.h"
 #include "compute.h"
 #include "domain.h"
@@ -44,6 +45,23 @@ static const char *const law_names[] = {"paper", "radius", "willett"};
 
 /* ---------------------------------------------------------------------- */
 
+// what log.cite lists for a run with this pair style: the model and the package
+static const char cite_granular_wet[] =
+    "pair granular/wet (GRANULAR-WET package): the wet granular model of Than et al. 2017\n\n"
+    "@Article{Than2017,\n"
+    " author = {V.-D. Than and S. Khamseh and A. M. Tang and J.-M. Pereira and F. Chevoir and J.-N. Roux},\n"
+    " title = {Basic Mechanical Properties of Wet Granular Materials: A {DEM} Study},\n"
+    " journal = {Journal of Engineering Mechanics},\n"
+    " year = 2017,\n"
+    " volume = 143,\n"
+    " number = 1\n"
+    "}\n\n"
+    "@Misc{GranularWet,\n"
+    " title = {{GRANULAR-WET}: Hertz-Mindlin contacts with hysteretic capillary bridges, a {LAMMPS} package},\n"
+    " note = {pair style granular/wet and its fixes and computes},\n"
+    " year = 2026\n"
+    "}\n\n";
+
 PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     Pair(lmp), young(nullptr), poisson(nullptr), friction(nullptr), damping(nullptr),
     surface_tension(nullptr), volume(nullptr), angle(nullptr), hysteresis(nullptr), law(nullptr),
@@ -51,6 +69,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     any_wet(false), any_friction(false), any_damping(false), law_in_use(LAW_RADIUS),
     store(nullptr), tally_on(false), ledger_on(false)
 {
+  if (lmp->citeme) lmp->citeme->add(cite_granular_wet);
   single_enable = 1;
   restartinfo = 1;
   finitecutflag = 1;

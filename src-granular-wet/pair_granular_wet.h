@@ -50,7 +50,7 @@ class PairGranularWet : public Pair {
   void *extract(const char *, int &) override;
   double memory_usage() override;
 
-  // Per-contribution tallies (SPEC section 3), accumulated only on steps that compute the
+  // Per-contribution tallies (docs/model.md, section 3), accumulated only on steps that compute the
   // global virial while a compute granular/wet/stress or /coordination exists.
   enum Part { NORMAL_CONTACT = 0, CAPILLARY_CONTACT, TANGENTIAL, CAPILLARY_DISTANT, NPARTS };
   struct Tally {

@@ -112,7 +112,7 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
     const char *name, *info;
     lammpsplugin_factory2 *creator;
   } computes[] = {
-      {"granular/wet/stress", "GRANULAR-WET: stress decompositions of SPEC section 3",
+      {"granular/wet/stress", "GRANULAR-WET: stress decompositions of the model, section 3",
        &create_compute<ComputeGranularWetStress>},
       {"granular/wet/coordination", "GRANULAR-WET: z_c, z_d, z and the bridged fraction",
        &create_compute<ComputeGranularWetCoordination>},

@@ -1,4 +1,4 @@
-// GRANULAR-WET: pendular capillary bridge force laws (SPEC section 2).
+// GRANULAR-WET: pendular capillary bridge force laws (docs/model.md, section 2).
 //
 // All laws return the magnitude of the ATTRACTION (>= 0) at a gap h > 0 between the surfaces,
 // given the tensile strength at contact F0 = pi Gamma a* cos(theta), a* = 4 R*. Each law is a
@@ -82,7 +82,7 @@ struct Willett {
 // Energy of a bridge, zero at the rupture distance D0 and negative below it: the work needed to
 // pull the grains from gap h out to D0 is -U. In contact (h <= 0) the attraction is the constant
 // F0, so U continues linearly. A bridge that forms with U < 0 (on contact, with hysteresis) and
-// breaks at D0 with U = 0 has dissipated -U(formation): the hysteresis loss of SPEC section 2.
+// breaks at D0 with U = 0 has dissipated -U(formation): the hysteresis loss.
 template <class Law>
 inline double bridge_energy(double F0, double gap, double c, double rupture_distance)
 {
@@ -90,7 +90,7 @@ inline double bridge_energy(double F0, double gap, double c, double rupture_dist
   return gap > 0.0 ? Law::potential(F0, gap, c) - at_rupture : F0 * gap - at_rupture;
 }
 
-// Pendular-regime validity of the bridge volume (SPEC section 2): V/a^3 in [1e-4, 8e-3].
+// Pendular-regime validity of the bridge volume (docs/model.md, section 2): V/a^3 in [1e-4, 8e-3].
 inline bool pendular_volume_ok(double volume, double diameter)
 {
   const double r = volume / (diameter * diameter * diameter);

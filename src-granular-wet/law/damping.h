@@ -1,4 +1,4 @@
-// GRANULAR-WET: normal viscous damping of a Hertz contact (SPEC section 1).
+// GRANULAR-WET: normal viscous damping of a Hertz contact (docs/model.md, section 1).
 //
 // F_N^v = 2 zeta sqrt(m* K_N) v_approach, a fraction zeta of the critical damping of the current
 // linearised contact. v_approach = (v_i - v_j).n > 0 when the grains close in; the returned

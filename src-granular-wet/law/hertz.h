@@ -1,4 +1,4 @@
-// GRANULAR-WET: Hertz normal elasticity (SPEC section 1).
+// GRANULAR-WET: Hertz normal elasticity (docs/model.md, section 1).
 //
 // overlap = -gap > 0 is the elastic deflection; the returned force is the magnitude of the
 // repulsion (>= 0), the stiffness is dF/d(overlap).

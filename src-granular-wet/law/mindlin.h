@@ -1,4 +1,4 @@
-// GRANULAR-WET: incremental Mindlin tangential elasticity with Coulomb friction (SPEC section 1).
+// GRANULAR-WET: incremental Mindlin tangential elasticity with Coulomb friction (docs/model.md, section 1).
 //
 // The stored force is the tangential force ON i. Per update:
 //  1. turn it with the pair by the rotation vector Theta = (n x dn/dt + spin n) dt, spin the

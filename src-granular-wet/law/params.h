@@ -3,10 +3,10 @@
 // Units: whatever consistent unit system the caller uses (LAMMPS "units"); every quantity here
 // is in that system. Nothing in law/ knows about LAMMPS.
 //
-// Material mixing for unlike grains (SPEC section 1):
+// Material mixing for unlike grains (docs/model.md, section 6):
 //   1/E* = (1-nu_i^2)/E_i + (1-nu_j^2)/E_j            (Hertz)
 //   1/G* = (2-nu_i)/G_i + (2-nu_j)/G_j,  G = E/(2(1+nu)) (Mindlin)
-// For like grains K_T/K_N = G*/E* * 4 = (2-2nu)/(2-nu), the ratio SPEC section 1 prescribes.
+// For like grains K_T/K_N = G*/E* * 4 = (2-2nu)/(2-nu), the ratio of docs/model.md, section 1.
 #pragma once
 
 #include <cmath>
@@ -15,7 +15,7 @@ namespace granular_wet {
 
 constexpr double pi = 3.14159265358979323846;
 
-// Which length enters the decay term of the Maugis bridge force (SPEC section 2).
+// Which length enters the decay term of the Maugis bridge force (docs/model.md, section 6).
 enum class BridgeLaw { Paper, Radius, Willett };
 
 // What one grain type says about itself in a pair_coeff line.
@@ -83,7 +83,7 @@ inline PairParams mix(const Material &a, const Material &b, bool hysteresis)
   return p;
 }
 
-// R* = Ri Rj / (Ri + Rj); the effective diameter of SPEC section 2 is a* = 4 R*.
+// R* = Ri Rj / (Ri + Rj); the effective diameter of docs/model.md is a* = 4 R*.
 inline double effective_radius(double Ri, double Rj) { return Ri * Rj / (Ri + Rj); }
 
 }    // namespace granular_wet

@@ -91,7 +91,7 @@ def test_compression_index_weighted_and_edge_cases():
 # ------------------------------------------------------------------ mu(I), Phi(I)
 
 I20 = np.logspace(-4, np.log10(0.562), 20)
-I9 = np.logspace(-4, np.log10(0.562), 9)  # the SPEC 5C grid: factors sqrt(10)
+I9 = np.logspace(-4, np.log10(0.562), 9)  # the published grid: factors sqrt(10)
 
 
 def test_mu_of_I_unweighted_coverage():

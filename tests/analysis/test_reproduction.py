@@ -164,7 +164,7 @@ def test_known_laws_come_back_out(archive):
     assert float(re.search(r"One exponent for every P\*: α = ([0-9.]+)", doc).group(1)) == pytest.approx(ALPHA, rel=0.05)
     assert float(re.search(r"μ0\^∞ = ([0-9.]+)", doc).group(1)) == pytest.approx(MU0["inf"], abs=0.01)
     assert "## Not run, and why" in doc and "`seed2`" in doc
-    # the rates of SPEC 5C outside the file, with a cost from the I = 0.01 runs (1 s, strain 2 in
+    # the published rates outside the file, with a cost from the I = 0.01 runs (1 s, strain 2 in
     # the synthetic archive: 0.5 s per unit strain, x 0.01 / 0.001 x strain 4 = 20 s)
     assert "- I = 0.562: not attempted" in doc
     assert re.search(r"- I = 0\.001: about 0\.0 h per run", doc) and "- I = 0.0001:" in doc

@@ -1,4 +1,4 @@
-"""Bad inputs give one clear ERROR naming the problem (and warnings where SPEC asks for them)."""
+"""Bad inputs give one clear ERROR naming the problem (and warnings outside the model's range of validity)."""
 
 import pytest
 

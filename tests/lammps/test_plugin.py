@@ -61,6 +61,15 @@ def test_launcher_autoloads_through_entry_point(deck, tmp_path):
     assert _pe(r.stdout)
 
 
+def test_log_cite_lists_the_paper_and_the_package(deck, tmp_path):
+    r = subprocess.run([str(LMP), "-in", str(deck), "-log", "none", "-cite", "cite.txt"], cwd=tmp_path,
+                       env=_env(), capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    cite = (tmp_path / "cite.txt").read_text()
+    assert "@Article{Than2017," in cite and "Basic Mechanical Properties of Wet Granular Materials" in cite
+    assert "@Misc{GranularWet," in cite
+
+
 def test_plugin_path_variable(deck, tmp_path):
     env = _env(LAMMPS_PLUGIN_PATH=str(PLUGIN.parent), LD_LIBRARY_PATH=str(VENV / "lib"))
     r = subprocess.run([str(_raw_lmp()), "-in", str(deck), "-log", "none"], cwd=tmp_path,

@@ -1,4 +1,4 @@
-"""The protocol decks A-C on tiny packings: each does what SPEC 5 says and reports honestly."""
+"""The protocol decks A-C on tiny packings: each does what docs/model.md, section 5, says and reports honestly."""
 
 import re
 from pathlib import Path

@@ -1,4 +1,4 @@
-"""Two-grain tests through LAMMPS: the pair style against the analytic laws of SPEC 1-2."""
+"""Two-grain tests through LAMMPS: the pair style against the analytic laws (docs/model.md, sections 1-2)."""
 
 import math
 

@@ -1,4 +1,4 @@
-// Pendular bridge laws (law/capillary.h) for an equal-sphere pair, SPEC section 2.
+// Pendular bridge laws (law/capillary.h) for an equal-sphere pair, docs/model.md, section 2.
 #include "check.h"
 #include "law/capillary.h"
 #include "law/kernel.h"
@@ -56,7 +56,7 @@ template <class Law> void monotone_and_continuous(double F0, double V, double a,
 
 int main()
 {
-  // Reference grains of SPEC section 2.
+  // Reference grains of docs/model.md, section 2.
   const double a = 1.15e-4, Gamma = 0.073, V = 1e-3 * a * a * a, theta = 0.0;
   const double Rstar = effective_radius(a / 2, a / 2);
   const double F0_hand = pi * Gamma * a * std::cos(theta);

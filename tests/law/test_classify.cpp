@@ -1,4 +1,4 @@
-// Pair classification and the bridge life cycle with hysteresis (law/kernel.h), SPEC section 2.
+// Pair classification and the bridge life cycle with hysteresis (law/kernel.h), docs/model.md, section 2.
 #include "check.h"
 #include "law/kernel.h"
 

@@ -1,4 +1,4 @@
-// Hertz normal elasticity (law/hertz.h), checked against hand formulas of SPEC section 1.
+// Hertz normal elasticity (law/hertz.h), checked against hand formulas (docs/model.md, section 1).
 #include "check.h"
 #include "law/hertz.h"
 #include "law/params.h"
@@ -51,7 +51,7 @@ int main()
   {
     const double E = 70.07e9, nu = 0.3, a = 1.15e-4;
     const double Etilde = E / (1.0 - nu * nu);
-    CHECK_NEAR(Etilde, 77.0e9, 1e-3, 0.0);    // SPEC reference glass
+    CHECK_NEAR(Etilde, 77.0e9, 1e-3, 0.0);    // the reference glass
     const double Estar = effective_modulus(E, nu, E, nu);
     CHECK_NEAR(Estar, Etilde / 2.0, 1e-14, 0.0);
     const double Rstar = effective_radius(a / 2, a / 2);

@@ -1,5 +1,5 @@
 // Incremental Mindlin tangential spring with Coulomb bound and Elata-Berryman rescale
-// (law/mindlin.h and the friction branch of contact() in law/kernel.h), SPEC section 1.
+// (law/mindlin.h and the friction branch of contact() in law/kernel.h), docs/model.md, section 1.
 #include "check.h"
 #include "law/kernel.h"
 #include "law/mindlin.h"

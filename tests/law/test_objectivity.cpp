@@ -1,4 +1,4 @@
-// Objectivity of the contact law (law/kernel.h, law/mindlin.h), SPEC section 1: the results
+// Objectivity of the contact law (law/kernel.h, law/mindlin.h), docs/model.md, section 1: the results
 // must not depend on the orientation of the frame, and a rigidly moving pair must keep its
 // forces (the stored tangential force turns with the pair, magnitudes unchanged).
 #include "check.h"
@@ -151,8 +151,7 @@ int main()
   // x_i, x_j rotate together at angular velocity W e, both grains spin at W e:
   //   n(t) = Q(W t) n0,  v_i - v_j = W e x (x_i - x_j) = -W |x_j - x_i| e x n,  omega = W e.
   // Nothing deforms, so the tangential force must stay what it was (zero here) and |F_T| must
-  // not change (SPEC: "A rigid rotation of a contacting pair must not change the force
-  // magnitudes").
+  // not change (docs/model.md, section 1: a rigidly rotating pair keeps its forces).
   {
     const Vec3 n0 = unit({1.0, 1.0, 0.0});
     const Vec3 e = {0.0, 0.0, 1.0};

@@ -1,4 +1,4 @@
-// Material mixing and derived pair parameters (law/params.h), SPEC sections 1-2.
+// Material mixing and derived pair parameters (law/params.h), docs/model.md, sections 1, 2 and 6.
 #include "check.h"
 #include "law/params.h"
 
