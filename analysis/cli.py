@@ -63,6 +63,9 @@ def main(argv=None):
         return __import__(PASSTHROUGH[argv[0]], fromlist=["main"]).main(argv[1:]) or 0
     p = argparse.ArgumentParser(prog="python -m granular_wet",
                                 description="GRANULAR-WET analysis: campaigns, results, figures, reports.")
+    from . import __version__
+
+    p.add_argument("--version", action="version", version=f"granular_wet {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("campaign", help="run, resume, inspect or collect a sweep described in a TOML file",
                        description="Run (and resume) a campaign file, show its status, or collect its results.")

@@ -35,7 +35,7 @@ def run_deck(deck, out_dir, variables, label):
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(prog="python -m granular_wet.demo", description=__doc__)
+    p = argparse.ArgumentParser(prog="python -m granular_wet demo", description=__doc__)
     p.add_argument("--out", type=Path, default=REPO / "build" / "demo", help="output folder")
     p.add_argument("--N", type=int, default=500, help="number of grains (default 500)")
     p.add_argument("--Pmax", type=float, default=10.0, help="top of the compression cycle")

@@ -50,7 +50,7 @@ def restitution(zeta, t_max=100.0):
 
 def main(argv=None):
     p = argparse.ArgumentParser(
-        prog="python -m granular_wet.restitution",
+        prog="python -m granular_wet restitution",
         description="Print the normal restitution coefficient of the granular/wet Hertz contact "
         "for a list of damping ratios zeta.")
     p.add_argument("zeta", nargs="*", type=float,

@@ -481,7 +481,7 @@ def from_dumps(atom_dump, pair_dump, friction, frame=-1, columns=None, rtol=1e-6
 def main(argv=None):
     """Command line: print the rigidity of the network of an atom dump + pair dump."""
     ap = argparse.ArgumentParser(
-        prog="python -m granular_wet.rigidity",
+        prog="python -m granular_wet rigidity",
         description="Floppy modes and K/K_aff of the contact network of a granular/wet run "
                     "(unit springs; sliding contacts keep only their normal spring).")
     ap.add_argument("atom_dump", help="dump custom with id x y z radius")

@@ -14,6 +14,16 @@ def test_help(sub):
     assert r.returncode == 0 and "usage" in r.stdout.lower()
 
 
+def test_version_is_the_installed_package_version():
+    from importlib.metadata import version
+
+    import granular_wet
+
+    r = subprocess.run(CLI + ["--version"], capture_output=True, text=True)
+    assert r.returncode == 0
+    assert r.stdout.strip() == f"granular_wet {version('granular-wet')}" == f"granular_wet {granular_wet.__version__}"
+
+
 @pytest.mark.parametrize("args,message", [
     (["report", "/nonexistent.csv"], "No such file"),
     (["figures", "/nonexistent.csv"], "No such file"),
