@@ -43,6 +43,15 @@ that starts from one of them then starts from the kept file instead of recomputi
 (meant for the pieces of a chain too long for one sitting, whose later pieces would otherwise
 recompute every earlier one).
 
+A run that starts from a parent that ended out of equilibrium (a compression level with status
+CAP_HIT, an assembly that did not reach its criterion) is started with a ``[warn]`` line naming
+the parent and what it missed; with ``require_converged = true`` in its stage it is refused
+instead (``[refuse]``, counted as failed, so that the campaign ends non-zero).
+
+The ETA scales each run still to do by its cost: a shear.in run by strain / I (its number of
+steps at a given P*), any other run as one unit; the time per unit comes from the runs of the
+same deck finished in this call.
+
 Environment: ``GRANULAR_WET_LMP`` runs another LAMMPS executable (an in-tree build),
 ``GRANULAR_WET_INPUTS`` takes the decks from another folder (a frozen copy for a long campaign).
 """
@@ -75,6 +84,7 @@ class Run:
     command: list = field(default_factory=list)
     archive: Path | None = None    # where its small outputs are kept (committed), if anywhere
     kept_restart: Path | None = None    # where its restart file is kept, gzipped, if anywhere
+    require_converged: bool = False    # refuse to start from a parent out of equilibrium
 
     @property
     def done(self):
@@ -184,6 +194,7 @@ def load(path):
                     run.archive = settings["archive"] / name / tag
                 if st.get("keep_restart"):
                     run.kept_restart = settings["restarts"] / name / tag / "state.restart.gz"
+                run.require_converged = st.get("require_converged", False)
                 if parent:
                     run.restart_in = str(parent.folder / "state.restart")
                 by_stage[name].append(run)
@@ -200,7 +211,8 @@ def load(path):
 # what each stage key must be: a TOML type, and its name for the error message
 _STAGE_KEYS = {"deck": (str, "a string"), "after": (str, "a string"), "vars": (dict, "a table"),
                "grid": (dict, "a table of lists"), "from": (dict, "a table"),
-               "inherit": (list, "a list of names"), "keep_restart": (bool, "true or false")}
+               "inherit": (list, "a list of names"), "keep_restart": (bool, "true or false"),
+               "require_converged": (bool, "true or false")}
 
 
 def _check_stage(path, name, st):
@@ -365,6 +377,35 @@ def _claim(run, out):
     return True
 
 
+def unconverged(run):
+    """Why a finished run's state is out of equilibrium ('' if it is not, or nothing tells):
+    its compression levels that ended CAP_HIT, or an assembly that did not reach its criterion."""
+    folder = run.results
+    if folder is None:
+        return ""
+    levels = folder / "state.levels"
+    if levels.exists():
+        from .protocols import read_levels
+
+        lv = read_levels(levels)
+        hit = [f"{p:g}" for p, st in zip(lv["Pstar"], lv["status"]) if st != "ok"]
+        return f"CAP_HIT at P* {', '.join(hit)}" if hit else ""
+    stdout = folder / "stdout.txt"
+    if run.deck == "assemble.in" and stdout.exists():
+        line = [l for l in stdout.read_text().splitlines() if l.startswith("ASSEMBLED")]
+        fields = line[-1].split() if line else []
+        status = fields[fields.index("status") + 1] if "status" in fields else "no ASSEMBLED line"
+        return "" if status == "reached" else f"assembly status {status}"
+    return ""
+
+
+def cost(run):
+    """The relative cost of a run, for the ETA: strain / I for shear.in (its steps, at one P*)."""
+    if run.deck == "shear.in" and "I" in run.params:
+        return float(run.params.get("strain", 2.0)) / float(run.params["I"])
+    return 1.0
+
+
 def _fmt(seconds):
     return f"{seconds / 60:.1f} min" if seconds >= 60 else f"{seconds:.0f} s"
 
@@ -410,7 +451,7 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
                 archive(run, out)
             if run.kept_restart is not None:
                 keep_restart(run, out)
-            durations.setdefault(run.deck, []).append(wall)
+            durations.setdefault(run.deck, []).append(wall / cost(run))
             finished += 1
             state = "done"
         else:
@@ -419,8 +460,8 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
             failed_here.add(run)
             state = f"FAILED (exit {proc.returncode}, see {run.folder / 'log.lammps'})"
         left = [r for r in todo if not r.done and r not in running]
-        eta = sum(sum(durations.get(r.deck, [wall])) / len(durations.get(r.deck, [wall]))
-                  for r in left) / jobs
+        per_unit = {deck: sum(d) / len(d) for deck, d in durations.items()}
+        eta = sum(per_unit.get(r.deck, wall / cost(run)) * cost(r) for r in left) / jobs
         print(f"[{finished}/{total}] {run.label} {state} in {_fmt(wall)}; "
               f"{len(running)} running, ETA {_fmt(eta)}", file=out, flush=True)
 
@@ -452,6 +493,16 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
             while ready and len(running) < jobs and (max_runs is None or started < max_runs):
                 run = ready.pop(0)
                 todo.remove(run)
+                why = unconverged(run.after) if run.after is not None else ""
+                if why and run.require_converged:
+                    failed += 1
+                    failed_here.add(run)
+                    print(f"[refuse] {run.label}: its input run {run.after.label} ended out of "
+                          f"equilibrium ({why}); the stage has require_converged = true", file=out, flush=True)
+                    continue
+                if why:
+                    print(f"[warn] {run.label} starts from {run.after.label}, which ended out of "
+                          f"equilibrium ({why})", file=out, flush=True)
                 run.folder.mkdir(parents=True, exist_ok=True)
                 if not _claim(run, out):
                     failed += 1

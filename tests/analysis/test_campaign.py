@@ -33,6 +33,10 @@ STUB = textwrap.dedent('''\
             vals = [k, 0.02 * k] + [0.5 + 0.001 * ((k * 7919) % 13 - 6)] * 17
             f.write(" ".join(str(x) for x in vals) + "\\n")
     open("state.profile", "w").write("")
+    if any(a.endswith("compress.in") for a in args):    # one level, status from STUB_STATUS
+        with open("state.levels", "w") as f:
+            f.write("# Pstar phase phi e z_c z_d bridged_with_contacts sNc/P sT/P sd/P sNe/P scap/P steps status\\n")
+            f.write("1 load 0.5 1 4 0 0.9 1 0 0 1 0 400000 " + os.environ.get("STUB_STATUS", "ok") + "\\n")
     ''')
 
 
@@ -358,3 +362,51 @@ def test_a_second_runner_does_not_start_a_run_in_use(sweep):
     first.communicate(timeout=120)
     starts = _starts(log)
     assert len(starts) == len(set(starts)) == 6    # every run started once, by one runner
+
+
+PREPARE_AND_SHEAR = """
+[campaign]
+name = "t"
+dir = "out"
+jobs = 1
+[stages.prepare]
+deck = "compress.in"
+grid = { Pstar = [1] }
+[stages.shear]
+deck = "shear.in"
+after = "prepare"
+inherit = ["Pstar"]
+vars = { strain = 2.0 }
+grid = { I = [0.1, 0.01] }
+"""
+
+
+@pytest.mark.parametrize("status,required", [("ok", False), ("CAP_HIT", False), ("CAP_HIT", True)])
+def test_a_parent_out_of_equilibrium_is_named_or_refused(sweep, monkeypatch, status, required):
+    import io
+
+    spec, log, env = sweep
+    for k, v in env.items():
+        monkeypatch.setenv(k, v)
+    monkeypatch.setenv("STUB_STATUS", status)
+    text = PREPARE_AND_SHEAR + ("require_converged = true\n" if required else "")
+    spec.write_text(text)
+    settings, runs = campaign.load(spec)
+    out = io.StringIO()
+    failed = campaign.execute(settings, runs, out=out)
+    text = out.getvalue()
+    if status == "ok":
+        assert failed == 0 and "[warn]" not in text and len(_starts(log)) == 3
+    elif not required:
+        assert failed == 0 and len(_starts(log)) == 3
+        assert text.count("[warn] shear/") == 2 and "ended out of equilibrium (CAP_HIT at P* 1)" in text
+    else:
+        assert failed == 2 and len(_starts(log)) == 1 and text.count("[refuse] shear/") == 2
+        assert "require_converged = true" in text
+
+
+def test_the_eta_scales_with_strain_over_i():
+    r = campaign.Run("s", "shear.in", {"I": 0.01, "strain": 4.0}, Path("x"))
+    assert campaign.cost(r) == pytest.approx(400.0)
+    assert campaign.cost(campaign.Run("s", "shear.in", {"I": 0.1, "strain": 2.0}, Path("y"))) == pytest.approx(20.0)
+    assert campaign.cost(campaign.Run("a", "assemble.in", {}, Path("z"))) == 1.0
