@@ -22,6 +22,16 @@ def _by_pstar(rows):
     return [(p, sorted(groups[p], key=lambda r: r["I"])) for p in order]
 
 
+def steady(row):
+    """Whether a shear point's steady-state test passed (True when the row does not say; CSV
+    readers give the flag as text)."""
+    flag = row.get("steady", True)
+    return flag.strip().lower() not in ("false", "0", "no") if isinstance(flag, str) else bool(flag)
+
+
+UNSTEADY_LABEL = "open: still drifting (not steady)"
+
+
 def _save(fig, path):
     path = Path(path)
     fig.tight_layout()
@@ -38,10 +48,18 @@ def _against_I(rows, path, key, ylabel, marker, xlabel=r"inertial number $I$"):
     """One steady-state quantity with its error bar against I, one line per P*."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(5, 4))
+    any_unsteady = False
     for p, rs in _by_pstar(rows):
         I = np.array([r["I"] for r in rs])
-        ax.errorbar(I, [r[key] for r in rs], yerr=[r[key + "_err"] for r in rs], marker=marker,
-                    capsize=3, label=rf"$P^*={p}$" if p != "inf" else r"dry ($P^*=\infty$)")
+        line = ax.errorbar(I, [r[key] for r in rs], yerr=[r[key + "_err"] for r in rs], marker=marker,
+                           capsize=3, label=rf"$P^*={p}$" if p != "inf" else r"dry ($P^*=\infty$)")
+        off = [r for r in rs if not steady(r)]
+        if off:    # the same points again, hollow
+            any_unsteady = True
+            ax.plot([r["I"] for r in off], [r[key] for r in off], marker, ls="none", mfc="white",
+                    color=line[0].get_color(), zorder=3)
+    if any_unsteady:
+        ax.plot([], [], marker, ls="none", mfc="white", color="k", label=UNSTEADY_LABEL)
     ax.set_xscale("log")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)

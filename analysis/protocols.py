@@ -122,7 +122,8 @@ def read_assembly_series(path):
 
 def plot_compression(levels, path, title=None, dry=None):
     """Void ratio against log10 P*, all branches of the cycle (loading, unloading, sub-cycles,
-    drying), with an optional dry comparison cycle (``dry`` = read_levels of a dry run).
+    drying), with an optional dry comparison cycle (``dry`` = read_levels of a dry run). Levels
+    that ended CAP_HIT are drawn hollow, and the legend says so.
     Writes PNG and SVG; returns the PNG path."""
     from .figures import _plt, _save
 
@@ -131,7 +132,13 @@ def plot_compression(levels, path, title=None, dry=None):
                          ("reload", "^:"), ("dry", "x-"), ("unload_dry", "x--")]:
         sel = levels["phase"] == phase
         if sel.any():
-            ax.plot(np.log10(levels["Pstar"][sel]), levels["e"][sel], style, label=phase)
+            line, = ax.plot(np.log10(levels["Pstar"][sel]), levels["e"][sel], style, label=phase)
+            off = sel & (levels["status"] != "ok")    # the same levels again, hollow
+            if off.any() and style[0] != "x":
+                ax.plot(np.log10(levels["Pstar"][off]), levels["e"][off], style[0], mfc="white",
+                        color=line.get_color(), zorder=3)
+    if np.any(levels["status"] != "ok"):
+        ax.plot([], [], "o", mfc="white", color="k", label="open: CAP_HIT (not in equilibrium)")
     if dry is not None:
         ax.plot(np.log10(dry["Pstar"]), dry["e"], "k.-", lw=0.8, label="dry")
     ax.set_xlabel(r"$\log_{10} P^*$  ($P^* = a^2 P / F_0$)")

@@ -468,8 +468,9 @@ def _contact_friction(row):
 
 def figure_shear(shear, path, fits=()):
     """mu*, Phi, z_c and z_d, beta against I per P*; the fitted mu*(I) = mu0* + C I^alpha as
-    lines (where the fit found a power law); beta on a log axis (it spans two decades)."""
-    from .figures import _plt, _save
+    lines (where the fit found a power law); beta on a log axis (it spans two decades). Points
+    whose steady-state test failed are crossed."""
+    from .figures import _plt, _save, steady
 
     plt = _plt()
     fig, axes = plt.subplots(2, 2, figsize=(10, 8))
@@ -486,6 +487,9 @@ def figure_shear(shear, path, fits=()):
                         fmt="o" if key == "mu" else "o-", ms=4, capsize=2, color=colours[p],
                         label=f"$P^*$ = {_pstar_label(p)}")
             colour = colours[p]
+            off = [r for r in rows if not steady(r)]    # crossed: the steady-state test failed
+            if off:
+                ax.plot([r["I"] for r in off], [r[key] for r in off], "x", color="k", ms=7, zorder=4)
             if key == "z_c":
                 ax.errorbar(I, [r["z_d"] for r in rows], yerr=[r["z_d_err"] for r in rows], fmt="o--",
                             mfc="none", color=colour, ms=4, capsize=2)
@@ -500,6 +504,8 @@ def figure_shear(shear, path, fits=()):
         ax.set_xlabel("inertial number $I$")
         ax.set_ylabel(label)
     axes[1, 1].set_yscale("log")
+    if any(not steady(r) for r in shear):
+        axes[0, 0].plot([], [], "x", color="k", label="×: still drifting (not steady)")
     axes[0, 0].legend(fontsize=7)
     axes[0, 0].set_title(r"lines: fits $\mu_0^* + C I^\alpha$ (dotted: no power law)", fontsize=9)
     return _save(fig, path)

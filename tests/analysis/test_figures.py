@@ -92,3 +92,34 @@ def test_the_same_figure_gives_the_same_files(tmp_path):
         out.append((png.read_bytes(), png.with_suffix(".svg").read_bytes()))
     assert out[0][1] == out[1][1]
     assert out[0][0] == out[1][0]
+
+
+def _legend_of(monkeypatch, draw):
+    """The legend texts of the figures `draw` saves."""
+    texts, save = [], figures._save
+
+    def capture(fig, path):
+        texts.extend(t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts())
+        return save(fig, path)
+
+    monkeypatch.setattr(figures, "_save", capture)
+    draw()
+    return texts
+
+
+def test_unconverged_points_are_marked_and_named_in_the_legend(tmp_path, monkeypatch):
+    from granular_wet.protocols import plot_compression
+    from granular_wet.reproduction import figure_shear
+
+    rows = _rows()
+    assert not any("drifting" in t for t in _legend_of(monkeypatch, lambda: figures.figure_mu_of_I(rows, tmp_path / "a")))
+    rows[1]["steady"] = "False"    # as a results.csv gives it
+    assert figures.UNSTEADY_LABEL in _legend_of(monkeypatch, lambda: figures.figure_mu_of_I(rows, tmp_path / "b"))
+    shear = [{**r, "Pstar": float(r["Pstar"]), "z_d": 1.0, "z_d_err": 0.1} for r in rows]
+    assert any("still drifting" in t for t in _legend_of(monkeypatch, lambda: figure_shear(shear, tmp_path / "c")))
+    lv = tmp_path / "c.levels"
+    lv.write_text("# Pstar phase phi e z_c z_d bridged_with_contacts sNc/P sT/P sd/P sNe/P scap/P steps "
+                  "status\n0.1 load 0.4 1.5 4 0.1 0.9 1 0 0 2 -1 200000 CAP_HIT\n"
+                  "1 load 0.5 1.0 4.5 0.5 0.9 1 0 0 1.5 -0.5 100 ok\n")
+    texts = _legend_of(monkeypatch, lambda: plot_compression(read_levels(lv), tmp_path / "d.png"))
+    assert "open: CAP_HIT (not in equilibrium)" in texts
