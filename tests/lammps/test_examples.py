@@ -1,0 +1,64 @@
+"""Every example of examples/ runs on 1 and 2 ranks and reproduces its reference log's thermo
+output (examples/log.*.NAME.g++.N, read with the wheel's lammps.formats.LogFile), and the
+bridge example's force is the law computed by hand."""
+
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from helpers import run_lmp
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+NAMES = sorted(p.name[3:] for p in EXAMPLES.glob("in.*"))
+
+
+def _reference(name, nprocs):
+    logs = sorted(EXAMPLES.glob(f"log.*.{name}.g++.{nprocs}"))
+    assert logs, f"examples/ has no reference log for in.{name} on {nprocs} rank(s)"
+    return logs[-1]
+
+
+def _thermo(path):
+    from lammps.formats import LogFile
+
+    log = LogFile(str(path))
+    assert not log.errors, log.errors
+    return log.runs
+
+
+def test_every_example_has_reference_logs_for_one_and_two_ranks():
+    assert len(NAMES) >= 3
+    for name in NAMES:
+        for n in (1, 2):
+            _reference(name, n)
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+@pytest.mark.parametrize("name", NAMES)
+def test_example_reproduces_its_reference_log(tmp_path, name, nprocs):
+    shutil.copy(EXAMPLES / f"in.{name}", tmp_path)
+    r = run_lmp(tmp_path / f"in.{name}", nprocs=nprocs, cwd=tmp_path, timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    got, ref = _thermo(tmp_path / "log.lammps"), _thermo(_reference(name, nprocs))
+    assert len(got) == len(ref)
+    for run_got, run_ref in zip(got, ref):
+        assert list(run_got) == list(run_ref)
+        for key in run_ref:
+            # the logs print 6 to 8 digits: agreement to the printed precision
+            np.testing.assert_allclose(np.array(run_got[key], float), np.array(run_ref[key], float),
+                                       rtol=2e-6, atol=1e-12, err_msg=f"in.{name}: {key}")
+
+
+def test_the_bridge_example_follows_the_law():
+    runs = _thermo(_reference("bridge_force", 1))
+    pull = runs[-1]
+    gap, force, law = (np.array(pull[k], float) for k in ("v_gap", "v_force", "v_maugis"))
+    bridged = (gap > 0) & (gap <= 0.1)
+    assert bridged.sum() > 20
+    np.testing.assert_allclose(force[bridged], law[bridged], rtol=1e-6)
+    assert np.all(force[gap > 0.1] == 0), "the bridge breaks at the rupture distance"
+    approach = runs[0]
+    apart = np.array(approach["v_gap"], float) > 0
+    assert np.all(np.array(approach["v_force"], float)[apart] == 0), "no bridge before the first contact"
