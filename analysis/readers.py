@@ -564,20 +564,36 @@ class LocalEntries(dict):
         self.time = time
 
 
-def read_dump_local(path):
+# dump local columns read as atom IDs (int64) unless told otherwise: the names that
+# 'dump_modify colname' gives the two IDs of compute granular/wet/pairs in docs/computes.md, and
+# the usual names of LAMMPS's own local computes
+ID_COLUMNS = ("id", "id_i", "id_j", "id1", "id2", "batom1", "batom2", "patom1", "patom2")
+
+
+def read_dump_local(path, ids=ID_COLUMNS):
     """All snapshots of a ``dump local`` text file: a list of ``(timestep, LocalEntries)``.
 
     Each snapshot is ``ITEM: TIMESTEP`` / ``ITEM: NUMBER OF ENTRIES`` / ``ITEM: BOX BOUNDS``
     (orthogonal or ``xy xz yz``) / ``ITEM: ENTRIES <columns>`` and exactly that many rows of
     numbers (``ITEM: UNITS`` / ``ITEM: TIME`` of dump_modify units/time yes are accepted). The
-    columns must be the same in every snapshot.
+    columns must be the same in every snapshot. The columns named in ``ids`` (atom IDs; e.g.
+    ``ids=("c_pp[1]", "c_pp[2]")`` for unnamed columns) are int64 and must hold integers; the
+    others are float64.
     """
     lines, terminated = _read_lines(path)
     out = []
     for s in _scan_dump(path, lines, terminated, "ENTRIES"):
         idx = range(s.first, s.first + s.count)
         data = _parse_rows(path, lines, idx, len(s.columns), "dump local entry")
-        cols = {name: data[:, j].copy() for j, name in enumerate(s.columns)}
+        cols = {}
+        for j, name in enumerate(s.columns):
+            col = data[:, j].copy()
+            if name in ids:
+                if not np.all(col == np.round(col)):
+                    raise ValueError(f"{path}: snapshot at step {s.step}: column {name} holds atom IDs "
+                                     "but has a value that is not an integer")
+                col = col.astype(np.int64)
+            cols[name] = col
         out.append((s.step, LocalEntries(cols, s.box, s.time)))
     return out
 

@@ -369,6 +369,19 @@ def test_dump_local_counts_equal_reduce(runs):
         assert e.box["triclinic"] and e.box["tilt"][0] == tilt[k]
 
 
+def test_dump_local_atom_ids_are_integers(runs, tmp_path):
+    d = runs / "sheared"
+    step, e = R.read_dump_local(d / "local.txt", ids=("c_pp[1]", "c_pp[2]"))[1]
+    assert e["c_pp[1]"].dtype == np.int64 and e["c_pp[2]"].dtype == np.int64
+    assert e["c_pp[3]"].dtype == np.float64
+    named = tmp_path / "named.txt"    # as dump_modify colname names them
+    named.write_text((d / "local.txt").read_text().replace("ENTRIES c_pp[1] c_pp[2]", "ENTRIES id_i id_j"))
+    _, e = R.read_dump_local(named)[1]
+    assert e["id_i"].dtype == np.int64 and set(e["id_i"]) <= set(range(1, 109))
+    with pytest.raises(ValueError, match="column c_pp.3. holds atom IDs"):
+        R.read_dump_local(d / "local.txt", ids=("c_pp[3]",))
+
+
 def test_dump_local_empty_snapshots(runs):
     d = runs / "two"
     snaps = R.read_dump_local(d / "local.txt")
