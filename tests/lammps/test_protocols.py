@@ -52,6 +52,25 @@ def test_assembly_is_one_cluster_in_equilibrium(assembled):
     assert (d / "asm.restart").exists()
 
 
+@pytest.mark.parametrize("extra,phases", [
+    ({"reload_from": 0.316, "reload_to": 0.178},
+     ["load", "load", "load", "unload_sub", "reload", "unload", "unload"]),
+    ({"dry_at": 0.178}, ["load", "load", "dry", "unload_dry"]),
+])
+def test_each_level_reports_its_progress(assembled, tmp_path, extra, phases):
+    """LEVEL k/n lines: the count n known from the start, each level's status and a time left."""
+    d, _ = assembled
+    r = _deck("compress.in", tmp_path, **{"in": d / "asm.restart", "Pmin": 0.1, "Pmax": 0.316,
+                                          "maxsteps": 1000, "chunk": 1000, **extra})
+    assert r.returncode == 0, r.stdout[-3000:]
+    lines = [l for l in r.stdout.splitlines() if l.startswith("LEVEL ")]
+    n = len(phases)
+    assert [l.split()[1] for l in lines] == [f"{k}/{n}" for k in range(1, n + 1)]
+    assert [l.split()[4].rstrip(":") for l in lines] == phases
+    assert all("CAP_HIT after 1000 steps" in l and "s left at this pace" in l for l in lines)
+    assert lines[-1].split("about ")[1].startswith("0 s left")
+
+
 def test_compression_cycle(compressed):
     _, lv = compressed
     load = lv["phase"] == "load"
