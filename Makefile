@@ -8,7 +8,7 @@ PLUGIN  := build/granularwetplugin.so
 JOBS    ?= 2
 PYTEST_ARGS ?=
 
-.PHONY: build venv test test-law test-lammps demo bench bench-quick stress cluster-check campaign reproduction clean distclean
+.PHONY: build venv test test-long test-law test-lammps demo bench bench-quick stress cluster-check campaign reproduction clean distclean
 
 build: $(PLUGIN)
 
@@ -29,15 +29,20 @@ $(PLUGIN): build/CMakeCache.txt $(wildcard src-granular-wet/*.h src-granular-wet
 	cmake --build build -j $(JOBS)
 	@touch $@
 
+# make test: the law tests and every pytest test but the long protocol validations (marked
+# slow), which make test-long runs
 test: build
 	cd build && ctest --output-on-failure
-	$(PY) -m pytest tests $(PYTEST_ARGS)
+	$(PY) -m pytest tests -m "not slow" $(PYTEST_ARGS)
+
+test-long: build
+	$(PY) -m pytest tests -m slow $(PYTEST_ARGS)
 
 test-law: build
 	cd build && ctest --output-on-failure
 
 test-lammps: build
-	$(PY) -m pytest tests $(PYTEST_ARGS)
+	$(PY) -m pytest tests -m "not slow" $(PYTEST_ARGS)
 
 demo: build
 	$(PY) -m granular_wet.demo --out build/demo

@@ -380,21 +380,22 @@ def _claim(run, out):
 def unconverged(run):
     """Why a finished run's state is out of equilibrium ('' if it is not, or nothing tells):
     its compression levels that ended CAP_HIT, or an assembly that did not reach its criterion."""
+    from .protocols import read_levels, summary_line
+
     folder = run.results
     if folder is None:
         return ""
     levels = folder / "state.levels"
     if levels.exists():
-        from .protocols import read_levels
-
         lv = read_levels(levels)
         hit = [f"{p:g}" for p, st in zip(lv["Pstar"], lv["status"]) if st != "ok"]
         return f"CAP_HIT at P* {', '.join(hit)}" if hit else ""
     stdout = folder / "stdout.txt"
     if run.deck == "assemble.in" and stdout.exists():
-        line = [l for l in stdout.read_text().splitlines() if l.startswith("ASSEMBLED")]
-        fields = line[-1].split() if line else []
-        status = fields[fields.index("status") + 1] if "status" in fields else "no ASSEMBLED line"
+        try:
+            status = summary_line(stdout, "ASSEMBLED").get("status", "unknown")
+        except ValueError:
+            status = "without an ASSEMBLED line"
         return "" if status == "reached" else f"assembly status {status}"
     return ""
 

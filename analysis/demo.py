@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .protocols import plot_compression, plot_shear, read_levels, read_series
+from .protocols import plot_compression, plot_shear, read_levels, read_series, summary_line
 
 REPO = Path(__file__).resolve().parent.parent
 LMP = Path(sys.prefix) / "bin" / "lmp"
@@ -44,8 +44,7 @@ def main(argv=None):
     a.out.mkdir(parents=True, exist_ok=True)
 
     out = run_deck("assemble.in", a.out, {"N": a.N, "out": "assembled"}, "assemble")
-    line = [l for l in out.splitlines() if l.startswith("ASSEMBLED")][-1].split()
-    assembled = dict(zip(line[1::2], line[2::2]))
+    assembled = summary_line(out, "ASSEMBLED")
     run_deck("compress.in", a.out, {"in": "assembled.restart", "out": "compression", "Pmin": 0.1,
                                     "Pmax": a.Pmax, "Imax": 0.01, "maxsteps": 20000, "quench": 0.05},
              "compress")

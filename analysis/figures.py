@@ -23,10 +23,8 @@ def _by_pstar(rows):
 
 
 def steady(row):
-    """Whether a shear point's steady-state test passed (True when the row does not say; CSV
-    readers give the flag as text)."""
-    flag = row.get("steady", True)
-    return flag.strip().lower() not in ("false", "0", "no") if isinstance(flag, str) else bool(flag)
+    """Whether a shear point's steady-state test passed (True when the row does not say)."""
+    return bool(row.get("steady", True))
 
 
 UNSTEADY_LABEL = "open: still drifting (not steady)"

@@ -3,6 +3,7 @@
 * ``read_levels(path)``: the ``.levels`` file of ``compress.in`` (one row per pressure level).
 * ``read_series(path)``: the ``.series`` file of ``shear.in`` (``fix ave/time`` rows).
 * ``read_assembly_series(path)``: the ``.series`` file of ``assemble.in``.
+* ``summary_line(text, tag)``: the ``ASSEMBLED ...``/``SHEARED ...`` line a deck prints at its end.
 * ``plot_compression(levels, path)``, ``plot_shear(series, path)``: one figure each.
 """
 
@@ -25,6 +26,21 @@ _ALIASES = {"mu*": "mu", "syy/P": "syy", "sxy/P": "sxy", "bridged": "bridged_wit
             "maxF/F1": "force_residual", "maxT/(aF1)": "torque_residual", "maxdev/P": "stress_residual"}
 # columns that files of older decks lack: NaN there
 _ADDED_LATER = ("bridged_proportion", "force_residual", "torque_residual", "stress_residual")
+
+
+def summary_line(text, tag):
+    """The last ``TAG key value key value ...`` line of a deck's screen output (``ASSEMBLED``,
+    ``SHEARED``) as a dict of strings. ``text`` is the output itself or the path of a file holding
+    it (a stdout.txt). Raises ValueError when there is no such line (the run did not finish)."""
+    if isinstance(text, Path):
+        where, text = f"{text}: ", text.read_text()
+    else:
+        where = ""
+    lines = [l.split() for l in text.splitlines() if l.split()[:1] == [tag]]
+    if not lines:
+        raise ValueError(f"{where}no {tag} line (the deck did not reach its end?)")
+    fields = lines[-1][1:]
+    return dict(zip(fields[0::2], fields[1::2]))
 
 
 def read_model(path):

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from . import campaign
-from .protocols import read_levels
+from .protocols import read_levels, summary_line
 from .results import continues, summarize_shear, write_table
 from .results import shear_points as _shear_points
 
@@ -156,9 +156,7 @@ def assembly_table(done, rigidity_cache=None):
     for r, folder in done:
         if r.deck != "assemble.in":
             continue
-        line = [l for l in (folder / "stdout.txt").read_text().splitlines() if l.startswith("ASSEMBLED")][-1]
-        f = line.split()[1:]
-        info = dict(zip(f[0::2], f[1::2]))
+        info = summary_line(folder / "stdout.txt", "ASSEMBLED")
         phi = float(info["phi"])
         rows.append({"stage": r.stage, "N": r.params.get("N"), "seed": r.params.get("seed"),
                      "kappa": r.params.get("kappa", "8400 (deck default)"),

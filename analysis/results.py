@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .protocols import read_series
+from .protocols import read_series, summary_line
 
 QUANTITIES = ["sxy", "syy", "phi", "z_c", "z_d", "bridged_with_contacts", "bridged_proportion", "sxyNc", "sxyT", "sxyd", "sxyNe", "sxycap",
               "syyNc", "syyT", "syyd", "syyNe", "syycap"]
@@ -36,9 +36,7 @@ def late_velocity_profiles(folders):
     blocks = np.concatenate([p.data for p in profiles])
     late = blocks[len(blocks) // 2:]
     y = late[0][:, cols.index("Coord1")]    # reduced units: the period is 1
-    sheared = [l.split() for l in (folders[-1] / "stdout.txt").read_text().splitlines()
-               if l.startswith("SHEARED")][-1]
-    info = dict(zip(sheared[1::2], sheared[2::2]))
+    info = summary_line(folders[-1] / "stdout.txt", "SHEARED")
     return y, late[:, :, cols.index("vx")], float(info["gdot"]) * float(info["ly"])
 
 
@@ -176,8 +174,12 @@ REQUIRED = ["Pstar", "I", "mu", "mu_err", "phi", "phi_err", "z_c", "z_c_err", "z
             "beta", "beta_err"]
 
 
+# how csv.DictWriter writes Python's booleans
+FLAGS = {"True": True, "False": False}
+
+
 def read_results(path):
-    """A results.csv as a list of dicts with numbers converted.
+    """A results.csv as a list of dicts with numbers and the flags (True/False) converted.
 
     Raises ValueError naming the file (and the line) for anything that is not a complete results
     table: undecodable bytes, missing columns, non-numeric or missing values, no rows."""
@@ -193,7 +195,7 @@ def read_results(path):
                     try:
                         out[k] = float(v)
                     except (TypeError, ValueError):
-                        out[k] = v
+                        out[k] = FLAGS.get(v, v)
                 bad = [k for k in REQUIRED if not isinstance(out.get(k), float)]
                 if bad:
                     what = "missing column" if any(k not in out for k in bad) else "not a number in column"

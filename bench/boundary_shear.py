@@ -35,7 +35,7 @@ INPUTS = REPO / "inputs"
 LMP = Path(sys.prefix) / "bin" / "lmp"
 
 from granular_wet.fits import periodic_boundary_shear_rate, shear_band_index  # noqa: E402
-from granular_wet.protocols import read_series  # noqa: E402
+from granular_wet.protocols import read_series, summary_line  # noqa: E402
 from granular_wet.readers import read_ave_chunk  # noqa: E402
 from granular_wet.results import write_table  # noqa: E402
 
@@ -62,8 +62,7 @@ def _shear(cwd, out, **variables):
     p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"shear.in {out} failed:\n" + "\n".join((p.stdout + p.stderr).splitlines()[-8:]))
-    line = [l.split() for l in p.stdout.splitlines() if l.startswith("SHEARED")][-1]
-    return dict(zip(line[1::2], line[2::2])), time.time() - t0
+    return summary_line(p.stdout, "SHEARED"), time.time() - t0
 
 
 def measure(cwd, out, info):

@@ -33,6 +33,8 @@ REPO = HERE.parent
 LMP = Path(sys.prefix) / "bin" / "lmp"
 sys.path.insert(0, str(REPO / "analysis"))
 
+from granular_wet.protocols import summary_line  # noqa: E402
+
 N = 1000
 GLASS = 1.14e5
 COMPRESS = {"Pstar": 1, "kappa": GLASS, "direction": "load", "Pmin": 1e-3, "Pmax": 0.1, "Imax": 0.01,
@@ -76,11 +78,6 @@ def run(inputs, deck, folder, params, restart_in=None):
     return folder
 
 
-def _summary(folder, tag):
-    line = [l for l in (folder / "stdout.txt").read_text().splitlines() if l.startswith(tag)][-1].split()
-    return dict(zip(line[1::2], line[2::2]))
-
-
 def network(folder, new_inputs):
     """Rigidity of a state's final network (from the assembly's dumps, or written from its
     restart file by the current network.in)."""
@@ -99,7 +96,7 @@ def assemblies(work, old, new, rows):
             for label, inputs in (("old", old), ("new", new)):
                 f = run(inputs, "assemble.in", work / label / f"assemble_k{kappa:g}_s{seed}",
                         {"N": N, "seed": seed, "kappa": kappa})
-                s, rig = _summary(f, "ASSEMBLED"), network(f, new)
+                s, rig = summary_line(f / "stdout.txt", "ASSEMBLED"), network(f, new)
                 rows.append({"part": "assembly", "protocol": label, "kappa": kappa, "seed": seed,
                              "steps": int(s["steps"]), "time": float(s["time"]), "z_c": float(s["z_c"]),
                              "quench": s.get("quench_reason", "at percolation"),

@@ -10,12 +10,14 @@ band show whether the state a level reaches depends on the servo: compare Phi at
   .venv/bin/python bench/servo_study.py [--work runs/servo_study] [--variants a,b] [--csv F]
       [--figure PREFIX]
 
-The decks are copied into the work folder on the first call (a later edit of inputs/ does not
-change a study under way); each run is skipped when its done.json exists (resumable).
+The decks and the plugin (build/granularwetplugin.so) are copied into the work folder on the
+first call, and every run uses those copies: a later edit of inputs/ or rebuild of the plugin
+does not change a study under way. Each run is skipped when its done.json exists (resumable).
 """
 
 import argparse
 import csv
+import os
 import shutil
 import sys
 from pathlib import Path
@@ -25,7 +27,8 @@ REPO = HERE.parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(REPO / "analysis"))
 
-from protocol_check import GLASS, _summary, run  # noqa: E402
+from granular_wet.protocols import summary_line  # noqa: E402
+from protocol_check import GLASS, run  # noqa: E402
 
 N = 1000
 PMAX = 0.1
@@ -54,9 +57,20 @@ def frozen_inputs(work):
     return out
 
 
+def frozen_plugin(work):
+    """The plugin this study runs (a copy of build/'s made on the first call), for the decks'
+    lmp through GRANULAR_WET_PLUGIN_DIR."""
+    out = work / "plugin"
+    if not (out / "granularwetplugin.so").exists():
+        out.mkdir(parents=True, exist_ok=True)
+        shutil.copy(REPO / "build" / "granularwetplugin.so", out)
+    os.environ["GRANULAR_WET_PLUGIN_DIR"] = str(out)
+    return out
+
+
 def assembly(work, inputs):
     folder = run(inputs, "assemble.in", work / "assemble", {"N": N, "seed": 1, "kappa": GLASS})
-    return folder, _summary(folder, "ASSEMBLED")
+    return folder, summary_line(folder / "stdout.txt", "ASSEMBLED")
 
 
 def levels(work, inputs, asm, name):
@@ -108,6 +122,7 @@ def main(argv=None):
     work = a.work.resolve()
     work.mkdir(parents=True, exist_ok=True)
     inputs = frozen_inputs(work)
+    frozen_plugin(work)
     asm, s = assembly(work, inputs)
     print(f"assembly: z_c {s['z_c']}, steps {s['steps']}, drag from {s.get('quench_reason', '?')}", flush=True)
     rows = []

@@ -6,6 +6,7 @@ repeats (so that machine noise hits every style alike), and prints particle-step
 same run. Packings: random ones written once by bench/packing.in into build/bench/ (default), or
 the fcc lattice of the deck (--packing fcc). Variants:
   dry, wet, frictionless, undamped   granular/wet with features on or off
+  dry_order1, wet_order1             dry and wet with time_order 1 (the cost of the second order)
   tally                              dry plus the stress tallies on every step
   ledger                             wet plus the energy ledger (compute granular/wet/energy)
   generic                            dry with the plugin built without -march=native
@@ -29,7 +30,8 @@ from granular_wet.results import write_table
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 VENV = Path(sys.prefix)
-STYLES = ["dry", "wet", "frictionless", "undamped", "tally", "ledger", "generic", "granular", "hertz"]
+STYLES = ["dry", "wet", "frictionless", "undamped", "tally", "ledger", "generic", "granular", "hertz",
+          "dry_order1", "wet_order1"]
 LABELS = {
     "dry": "granular/wet dry (Hertz-Mindlin, damped)",
     "wet": "granular/wet wet (V = 1e-3 a^3, P* = 1)",
@@ -40,6 +42,8 @@ LABELS = {
     "generic": "granular/wet dry, generic x86-64 build",
     "granular": "pair granular hertz/material + mindlin_rescale/force",
     "hertz": "gran/hertz/history",
+    "dry_order1": "granular/wet dry, time_order 1 (first-order damping and spring)",
+    "wet_order1": "granular/wet wet, time_order 1",
 }
 
 
@@ -69,13 +73,15 @@ def packing_file(natoms, out_dir):
 def run(style, data, ranks, steps, warmup, n_fcc=10, plugin=None):
     """One run; returns particle-steps/s of the timed run, neighbours/atom, natoms, z_c, z_d.
     plugin: the folder to load granularwetplugin.so from (default: that of the style)."""
-    deck_style = {"tally": "dry", "generic": "dry", "ledger": "wet"}.get(style, style)
+    deck_style = {"tally": "dry", "generic": "dry", "ledger": "wet", "dry_order1": "dry",
+                  "wet_order1": "wet"}.get(style, style)
     cmd = [str(lammps_binary()), "-in", str(HERE / "throughput.in"), "-log", "none",
            "-var", "style", deck_style, "-var", "packing", "fcc" if data == "fcc" else "data",
            "-var", "data", str(data), "-var", "n", str(n_fcc),
            "-var", "steps", str(steps), "-var", "warmup", str(warmup),
            "-var", "tally", "yes" if style == "tally" else "no",
-           "-var", "ledger", "yes" if style == "ledger" else "no"]
+           "-var", "ledger", "yes" if style == "ledger" else "no",
+           "-var", "time_order", "1" if style.endswith("_order1") else "2"]
     if ranks > 1:
         cmd = [str(VENV / "bin" / "mpirun"), "-np", str(ranks)] + cmd
     env = dict(os.environ, OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(plugin or plugin_dir(style)),

@@ -40,7 +40,7 @@ FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
 
   restart_peratom = 1;
   create_attribute = 1;
-  maxexchange = 2 + maxpartner * (1 + record_doubles) + 7;
+  maxexchange = 2 + maxpartner * (1 + record_doubles) + 1 + end_record_doubles;
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
@@ -330,7 +330,7 @@ void FixGranularWetState::copy_arrays(int i, int j, int /*delflag*/)
   for (int k = 0; k < npartner[i]; k++) partner[j][k] = partner[i][k];
   std::memcpy(record[j], record[i], sizeof(double) * npartner[i] * record_doubles);
   has_end_force[j] = has_end_force[i];
-  std::memcpy(end_force[j], end_force[i], sizeof(double) * 6);
+  std::memcpy(end_force[j], end_force[i], sizeof(double) * end_record_doubles);
 }
 
 void FixGranularWetState::set_arrays(int i)
@@ -359,7 +359,7 @@ int FixGranularWetState::pack_exchange(int i, double *buf)
   int m = 1 + pack_partners(npartner[i], partner[i], record[i], buf + 1);
   buf[m++] = has_end_force[i];
   if (has_end_force[i])
-    for (int d = 0; d < 6; d++) buf[m++] = end_force[i][d];
+    for (int d = 0; d < end_record_doubles; d++) buf[m++] = end_force[i][d];
   return m;
 }
 
@@ -377,15 +377,17 @@ int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
   }
   has_end_force[nlocal] = static_cast<int>(buf[m++]);
   if (has_end_force[nlocal])
-    for (int d = 0; d < 6; d++) end_force[nlocal][d] = buf[m++];
+    for (int d = 0; d < end_record_doubles; d++) end_force[nlocal][d] = buf[m++];
   return m;
 }
 
 // Version of the per-atom restart record. 2: the pair state keeps K_N (not F_N^e) for the
 // Elata-Berryman rescale; 3: followed by the end-of-step force record (a flag, then f and
-// torque if 1). Files of version 2 are read (no force record); others are refused, never
-// reinterpreted.
-static constexpr int restart_format = 3;
+// torque if 1); 4: the record also holds the half-kick of the full-step damping
+// (fix_granular_wet_velocity.h). Files of versions 2 and 3 are read (no force record, no
+// half-kick: the run that wrote them had none); others are refused, never reinterpreted.
+static constexpr int restart_format = 4;
+static constexpr int restart_format_without_kick = 3;
 static constexpr int restart_format_without_force = 2;
 
 int FixGranularWetState::pack_restart(int i, double *buf)
@@ -419,10 +421,13 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
                "file is corrupt or max_partners was lowered",
                n, atom->tag[nlocal], maxpartner);
   const int partners_size = 3 + n * (1 + record_doubles);
-  // version 3: a flag after the partners, then f and torque if it is 1
+  // versions 3 and 4: a flag after the partners, then the force record if it is 1
   const bool old = format == restart_format_without_force && size == partners_size;
-  const double flag = format == restart_format && size > partners_size ? rec[partners_size] : -1.0;
-  const bool with_force = (flag == 0.0 && size == partners_size + 1) || (flag == 1.0 && size == partners_size + 7);
+  const int record_size = format == restart_format ? end_record_doubles
+      : format == restart_format_without_kick ? end_record_doubles - 3 : -1;
+  const double flag = record_size > 0 && size > partners_size ? rec[partners_size] : -1.0;
+  const bool with_force =
+      (flag == 0.0 && size == partners_size + 1) || (flag == 1.0 && size == partners_size + 1 + record_size);
   if (!old && !with_force)
     granular_wet::rank_error(lmp, FLERR,
                "Restart file holds granular/wet pair states in another format than version {} "
@@ -439,19 +444,20 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
   }
   has_end_force[nlocal] = flag == 1.0;
   if (has_end_force[nlocal]) {
-    for (int d = 0; d < 6; d++) end_force[nlocal][d] = rec[partners_size + 1 + d];
+    for (int d = 0; d < end_record_doubles; d++)
+      end_force[nlocal][d] = d < record_size ? rec[partners_size + 1 + d] : 0.0;
     resume_step = update->ntimestep;
   }
 }
 
 int FixGranularWetState::size_restart(int i)
 {
-  return 3 + npartner[i] * (1 + record_doubles) + (update->whichflag == 0 ? 1 : 7);
+  return 3 + npartner[i] * (1 + record_doubles) + (update->whichflag == 0 ? 1 : 1 + end_record_doubles);
 }
 
 int FixGranularWetState::maxsize_restart()
 {
-  return 3 + maxpartner * (1 + record_doubles) + 7;
+  return 3 + maxpartner * (1 + record_doubles) + 1 + end_record_doubles;
 }
 
 /* ----------------------------------------------------------------------

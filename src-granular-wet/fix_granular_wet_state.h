@@ -12,9 +12,9 @@
        into restart files, and are read back into the slots once the new list exists.
    Only pairs holding a bridge or a contact are kept, so the per-atom list length is the number
    of bridged/touching partners (bounded by pair_style granular/wet max_partners).
-   A restart file written during a run also holds each grain's force and torque of that step,
-   with which the next run's setup computes the pair forces as the unbroken run did
-   (fix_granular_wet_state_resume.cpp).
+   A restart file written during a run also holds each grain's force and torque of that step
+   (and the half-kick of the full-step damping), with which the next run's setup computes the
+   pair forces as the unbroken run did (fix_granular_wet_state_resume.cpp).
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -121,7 +121,8 @@ class FixGranularWetState : public Fix {
   int nlocal_built, nghost_built;    // atom counts when the slots were built
 
   // the end-of-step force record of restart N files (fix_granular_wet_state_resume.cpp)
-  double **end_force;       // per-atom: f and torque of the step the file was written at
+  static constexpr int end_record_doubles = 9;    // f, torque, the damping's half-kick
+  double **end_force;       // per-atom: that record of the step the file was written at
   int *has_end_force;       // per-atom: 1 if end_force holds a record not used yet
   bigint resume_step;       // the step of the file read (-1: none pending)
   bool half_step_velocities;

@@ -12,12 +12,15 @@
    with the half-step velocities the unbroken run had:
      v(n - 1/2) = v(n) - dt/2 f(n)/m,   omega(n - 1/2) = omega(n) - dt/2 torque(n)/(0.4 m r^2)
    (fix nve/sphere's half-kick, undone), restoring v(n) and omega(n) right after the pair
-   compute. Positions, coefficients and every other force are computed afresh, so a deck that
+   compute. With the full-step damping (fix_granular_wet_velocity.h) the record also holds the
+   half-kick dt/2 f(n-1)/m the unbroken run added to v(n - 1/2) for the viscous force of step n,
+   which the setup gives back to that fix. Positions, coefficients and every other force are computed afresh, so a deck that
    changes something before the run gets that change. write_restart between runs holds no such
    record: 'run A' then 'run B' recompute the forces at the second setup as well.
 ------------------------------------------------------------------------- */
 
 #include "fix_granular_wet_state.h"
+#include "fix_granular_wet_velocity.h"
 
 #include "atom.h"
 #include "comm.h"
@@ -52,7 +55,7 @@ static const Fix *sphere_integrator(LAMMPS *lmp, std::string &why)
 
 void FixGranularWetState::grow_end_force(int nmax)
 {
-  memory->grow(end_force, nmax, 6, "granular/wet/state:end_force");
+  memory->grow(end_force, nmax, end_record_doubles, "granular/wet/state:end_force");
   memory->grow(has_end_force, nmax, "granular/wet/state:has_end_force");
 }
 
@@ -65,11 +68,13 @@ int FixGranularWetState::pack_end_force(int i, double *buf) const
     return 1;
   }
   buf[0] = 1.0;
+  const auto *velocity = dynamic_cast<FixGranularWetVelocity *>(modify->get_fix_by_id(FixGranularWetVelocity::internal_id));
   for (int d = 0; d < 3; d++) {
     buf[1 + d] = atom->f[i][d];
     buf[4 + d] = atom->torque[i][d];
+    buf[7 + d] = velocity ? velocity->half_kick()[i][d] : 0.0;
   }
-  return 7;
+  return 1 + end_record_doubles;
 }
 
 void FixGranularWetState::setup_pre_force(int /*vflag*/)
@@ -102,6 +107,12 @@ void FixGranularWetState::setup_pre_force(int /*vflag*/)
     }
   comm->forward_comm();    // the ghosts' half-step velocities
   half_step_velocities = true;
+  // the half-kicks of the unbroken run, for the velocity fix's setup to keep
+  if (auto *velocity = dynamic_cast<FixGranularWetVelocity *>(modify->get_fix_by_id(FixGranularWetVelocity::internal_id))) {
+    const double zero[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < nlocal; i++) velocity->restore_half_kick(i, has_end_force[i] ? &end_force[i][6] : zero);
+    comm->forward_comm(velocity);
+  }
 }
 
 // right after the pair compute of the setup: the full-step velocities back, the record used

@@ -15,6 +15,7 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_granular_wet_state.h"
+#include "fix_granular_wet_velocity.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -25,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 using namespace LAMMPS_NS;
 using namespace granular_wet;
@@ -37,7 +39,9 @@ static constexpr int DEFAULT_MAX_PARTNERS = 32;
 static constexpr double DEFAULT_MAX_OVERLAP = 0.1;
 // Leads the pair style's restart settings (then a version): older files have none.
 static constexpr int RESTART_MAGIC = 0x67775754;    // "gwWT"
-static constexpr int RESTART_VERSION = 2;
+// 3: followed by time_order (version 2 files have none: they get the default)
+static constexpr int RESTART_VERSION = 3;
+static constexpr int RESTART_VERSION_WITHOUT_TIME_ORDER = 2;
 // Default fraction of critical damping; see doc/pair_granular_wet.md for the restitution.
 static constexpr double DEFAULT_DAMPING = 0.8;
 enum { LAW_PAPER = 0, LAW_RADIUS = 1, LAW_WILLETT = 2, NLAWS = 3 };
@@ -66,8 +70,8 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     Pair(lmp), young(nullptr), poisson(nullptr), friction(nullptr), damping(nullptr),
     surface_tension(nullptr), volume(nullptr), angle(nullptr), hysteresis(nullptr), law(nullptr),
     explicit_coeff(nullptr), params(nullptr), cut_gap(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
-    any_wet(false), any_friction(false), any_damping(false), law_in_use(LAW_RADIUS),
-    store(nullptr), tally_on(false), ledger_on(false)
+    second_order(true), any_wet(false), any_friction(false), any_damping(false),
+    law_in_use(LAW_RADIUS), store(nullptr), velocity(nullptr), tally_on(false), ledger_on(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_granular_wet);
   single_enable = 1;
@@ -111,6 +115,8 @@ PairGranularWet::~PairGranularWet()
   }
   if (modify->get_fix_by_id(STATE_FIX_ID)) modify->delete_fix(STATE_FIX_ID);
   if (modify->get_fix_by_id(PLACEHOLDER_FIX_ID)) modify->delete_fix(PLACEHOLDER_FIX_ID);
+  if (modify->get_fix_by_id(FixGranularWetVelocity::internal_id))
+    modify->delete_fix(FixGranularWetVelocity::internal_id);
 }
 
 void PairGranularWet::allocate()
@@ -151,17 +157,24 @@ void PairGranularWet::settings(int narg, char **arg)
 {
   max_partners = DEFAULT_MAX_PARTNERS;
   max_overlap = DEFAULT_MAX_OVERLAP;
+  second_order = true;
   for (int iarg = 0; iarg < narg; iarg += 2) {
-    const bool known = strcmp(arg[iarg], "max_partners") == 0 || strcmp(arg[iarg], "max_overlap") == 0;
-    if (!known)
-      error->all(FLERR, "Pair style granular/wet: unknown keyword '{}' (known: max_partners, max_overlap)",
-                 arg[iarg]);
+    const std::string key = arg[iarg];
+    if (key != "max_partners" && key != "max_overlap" && key != "time_order")
+      error->all(FLERR, "Pair style granular/wet: unknown keyword '{}' (known: max_partners, "
+                 "max_overlap, time_order)", key);
     if (iarg + 1 >= narg)
-      error->all(FLERR, "Pair style granular/wet: missing value after keyword {}", arg[iarg]);
-    if (strcmp(arg[iarg], "max_partners") == 0)
+      error->all(FLERR, "Pair style granular/wet: missing value after keyword {}", key);
+    const std::string value = arg[iarg + 1];
+    if (key == "max_partners") {
       max_partners = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
-    else
+    } else if (key == "max_overlap") {
       max_overlap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    } else {
+      if (value != "1" && value != "2")
+        error->all(FLERR, "Pair style granular/wet: time_order must be 1 or 2, got '{}'", value);
+      second_order = value == "2";
+    }
     check_settings("Pair style granular/wet");
   }
 }
@@ -377,6 +390,13 @@ void PairGranularWet::init_style()
                "Pair granular/wet: max_partners changed from {} to {} after the state store was "
                "created; set it in the first pair_style command",
                store->max_partners(), max_partners);
+  // The half-kicks of the second-order damping (a fix left from an earlier damped run stays,
+  // unused by an undamped kernel)
+  velocity = dynamic_cast<FixGranularWetVelocity *>(modify->get_fix_by_id(FixGranularWetVelocity::internal_id));
+  if (second_order && (any_damping || adapted) && velocity == nullptr)
+    velocity = dynamic_cast<FixGranularWetVelocity *>(
+        modify->add_fix(fmt::format("{} all GRANULAR/WET/VELOCITY", FixGranularWetVelocity::internal_id)));
+  if (!second_order) velocity = nullptr;
   // A store left from an earlier, stateful run stays attached. A stateless kernel (dry and
   // frictionless) neither reads nor updates it, so its records are dropped: a bridge must not
   // come back after a dry run (a dry frictional run breaks them at the first update too).
@@ -394,6 +414,9 @@ void PairGranularWet::reinit()
   if ((any_wet || any_friction) && store == nullptr)
     error->all(FLERR, "Pair granular/wet: fix adapt made the scene need per-pair state, which "
                       "was not created at init (internal error)");
+  if (any_damping && second_order && velocity == nullptr)
+    error->all(FLERR, "Pair granular/wet: fix adapt made the scene damped, but the half-kick fix "
+                      "of the second-order damping was not created at init (internal error)");
 }
 
 /* ----------------------------------------------------------------------
@@ -440,21 +463,28 @@ void PairGranularWet::select_features(bool at_init)
   else select_damping<false, false>();
 }
 
+// (time_order 2 changes only the damping and the tangential spring: a dry frictionless
+// undamped scene has one kernel)
 template <bool W, bool Fr> void PairGranularWet::select_damping()
 {
-  if (any_damping) select_law<W, Fr, true>();
-  else select_law<W, Fr, false>();
+  if (any_damping) {
+    if (second_order) select_law<W, Fr, true, true>();
+    else select_law<W, Fr, true, false>();
+  } else {
+    if (second_order && Fr) select_law<W, Fr, false, true>();
+    else select_law<W, Fr, false, false>();
+  }
 }
 
-template <bool W, bool Fr, bool D> void PairGranularWet::select_law()
+template <bool W, bool Fr, bool D, bool SO> void PairGranularWet::select_law()
 {
   if constexpr (!W) {
-    select_ev_tally<Features<W, Fr, D>>();
+    select_ev_tally<Features<W, Fr, D, MaugisRadius, SO>>();
   } else {
     switch (law_in_use) {
-      case LAW_RADIUS: select_ev_tally<Features<W, Fr, D, MaugisRadius>>(); break;
-      case LAW_WILLETT: select_ev_tally<Features<W, Fr, D, Willett>>(); break;
-      default: select_ev_tally<Features<W, Fr, D, MaugisDiameter>>(); break;
+      case LAW_RADIUS: select_ev_tally<Features<W, Fr, D, MaugisRadius, SO>>(); break;
+      case LAW_WILLETT: select_ev_tally<Features<W, Fr, D, Willett, SO>>(); break;
+      default: select_ev_tally<Features<W, Fr, D, MaugisDiameter, SO>>(); break;
     }
   }
 }
@@ -585,7 +615,7 @@ void PairGranularWet::account_pair_lost(const granular_wet::PairParams &p,
   const double separating = ((v[i][0] - v[j][0]) * delx + (v[i][1] - v[j][1]) * dely +
                              (v[i][2] - v[j][2]) * delz) / r;
   if constexpr (F::damped)
-    if (s.contact != 0.0) ledger.viscous += weight * contact_end(p, s, i, j, -separating);
+    if (s.contact != 0.0) ledger.viscous += weight * contact_end<F>(p, s, i, j, -separating);
   if constexpr (F::wet) {
     if (s.bridge != 0.0) {
       const double gap = r - atom->radius[i] - atom->radius[j];
@@ -594,12 +624,13 @@ void PairGranularWet::account_pair_lost(const granular_wet::PairParams &p,
   }
 }
 
+template <class F>
 double PairGranularWet::contact_end(const granular_wet::PairParams &p, const granular_wet::PairState &s,
                                     int i, int j, double approach) const
 {
   const double *rmass = atom->rmass;
-  return contact_end_viscous(p, rmass[i] * rmass[j] / (rmass[i] + rmass[j]), s.normal_stiffness,
-                             approach, update->dt);
+  return contact_end_viscous<F>(p, rmass[i] * rmass[j] / (rmass[i] + rmass[j]), s.normal_stiffness,
+                                approach, update->dt);
 }
 
 template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::eval()
@@ -623,6 +654,9 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
   // iterations, whose velocities mean nothing)
   [[maybe_unused]] const double ledger_dt = advance && update->whichflag == 1 ? dt : 0.0;
   PairState scratch, before;    // see the pair loop
+  // second-order damping: the half-kicks dt/2 f/m of the step before (zero in a setup)
+  [[maybe_unused]] double **kick = nullptr;
+  if constexpr (F::full_step_damping) kick = velocity->half_kick();
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -706,7 +740,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
           spring_left = stored_spring_energy(p, s);
           if constexpr (F::damped)
             if (ledger_dt > 0.0)
-              ledger.viscous += weight * contact_end(p, s, i, j, (v[i][0] - v[j][0]) * n.x +
+              ledger.viscous += weight * contact_end<F>(p, s, i, j, (v[i][0] - v[j][0]) * n.x +
                                                      (v[i][1] - v[j][1]) * n.y + (v[i][2] - v[j][2]) * n.z);
         }
       }
@@ -725,6 +759,10 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
           in.omega_j = {omega[j][0], omega[j][1], omega[j][2]};
         }
         if constexpr (F::damped) in.reduced_mass = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
+        if constexpr (F::full_step_damping) {
+          in.full_step_correction = {kick[i][0] - kick[j][0], kick[i][1] - kick[j][1], kick[i][2] - kick[j][2]};
+          in.damping_dt = update->dt;
+        }
         in.dt = dt;
         in.time = time;
         in.inverse_distance = rinv;
@@ -732,7 +770,8 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
           TangentialLosses losses;
           pf = contact<F>(p, in, s, &losses);
           account_contact<F>(ledger, p, pf, s, losses, gap, radi, radius[j],
-                             dot(in.relative_velocity, n), !had_bridge && s.bridge != 0.0, ledger_dt, weight);
+                             dot(in.relative_velocity, n), !had_bridge && s.bridge != 0.0, ledger_dt, weight,
+                             dot(in.relative_velocity + in.full_step_correction, n));
         } else {
           pf = contact<F>(p, in, s);
         }
@@ -903,6 +942,11 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
       in.omega_i = {w[i][0], w[i][1], w[i][2]};
       in.omega_j = {w[j][0], w[j][1], w[j][2]};
       in.reduced_mass = atom->rmass[i] * atom->rmass[j] / (atom->rmass[i] + atom->rmass[j]);
+      if constexpr (F::full_step_damping) {
+        double **kick = velocity->half_kick();
+        in.full_step_correction = {kick[i][0] - kick[j][0], kick[i][1] - kick[j][1], kick[i][2] - kick[j][2]};
+        in.damping_dt = update->dt;
+      }
       in.dt = 0.0;
       in.time = time;
       pf = contact<F>(p, in, s);
@@ -910,11 +954,17 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
       pf = bridge<F>(p, BridgeInput{gap, atom->radius[i], atom->radius[j], time}, s);
     }
   };
-  switch (law_in_use) {
-    case LAW_RADIUS: run(Features<true, true, true, MaugisRadius>{}); break;
-    case LAW_WILLETT: run(Features<true, true, true, Willett>{}); break;
-    default: run(Features<true, true, true, MaugisDiameter>{}); break;
-  }
+  // the force the kernel applied: at the time order it used
+  auto with_law = [&](auto order) {
+    constexpr bool SO = decltype(order)::value;
+    switch (law_in_use) {
+      case LAW_RADIUS: run(Features<true, true, true, MaugisRadius, SO>{}); break;
+      case LAW_WILLETT: run(Features<true, true, true, Willett, SO>{}); break;
+      default: run(Features<true, true, true, MaugisDiameter, SO>{}); break;
+    }
+  };
+  if (second_order && velocity) with_law(std::true_type{});
+  else with_law(std::false_type{});
   return pf;
 }
 
@@ -1020,6 +1070,8 @@ void PairGranularWet::write_restart_settings(FILE *fp)
   const int head[3] = {RESTART_MAGIC, RESTART_VERSION, max_partners};
   fwrite(head, sizeof(int), 3, fp);
   fwrite(&max_overlap, sizeof(double), 1, fp);
+  const int order = second_order ? 2 : 1;
+  fwrite(&order, sizeof(int), 1, fp);
 }
 
 void PairGranularWet::read_restart_settings(FILE *fp)
@@ -1033,11 +1085,19 @@ void PairGranularWet::read_restart_settings(FILE *fp)
                "version that wrote it", RESTART_VERSION);
   if (comm->me == 0) utils::sfread(FLERR, &head[1], sizeof(int), 2, fp, nullptr, error);
   MPI_Bcast(head, 3, MPI_INT, 0, world);
-  if (head[1] != RESTART_VERSION)
+  if (head[1] != RESTART_VERSION && head[1] != RESTART_VERSION_WITHOUT_TIME_ORDER)
     error->all(FLERR, "Pair granular/wet: restart format {} is not the {} of this build",
                head[1], RESTART_VERSION);
   max_partners = head[2];
   if (comm->me == 0) utils::sfread(FLERR, &max_overlap, sizeof(double), 1, fp, nullptr, error);
   MPI_Bcast(&max_overlap, 1, MPI_DOUBLE, 0, world);
+  int order = 2;
+  if (head[1] == RESTART_VERSION) {
+    if (comm->me == 0) utils::sfread(FLERR, &order, sizeof(int), 1, fp, nullptr, error);
+    MPI_Bcast(&order, 1, MPI_INT, 0, world);
+  }
+  if (order != 1 && order != 2)
+    error->all(FLERR, "Pair granular/wet restart file: time_order must be 1 or 2, got {}", order);
+  second_order = order == 2;
   check_settings("Pair granular/wet restart file");
 }

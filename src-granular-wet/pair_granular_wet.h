@@ -94,10 +94,12 @@ class PairGranularWet : public Pair {
   std::vector<double> maxrad;          // largest radius of each type at init
   int max_partners;
   double max_overlap;       // largest overlap allowed, as a fraction of the smaller diameter
+  bool second_order;        // time_order 2 (law/kernel.h, fix_granular_wet_velocity.h)
 
   bool any_wet, any_friction, any_damping;
   int law_in_use;
   class FixGranularWetState *store;
+  class FixGranularWetVelocity *velocity;    // the half-kicks of the full-step damping, or nullptr
   bool tally_on, ledger_on;
   Tally tallies;
   granular_wet::EnergyLedger ledger;
@@ -112,6 +114,7 @@ class PairGranularWet : public Pair {
   using Kernel = void (PairGranularWet::*)();
   Kernel kernel[2][2][2];    // [evflag][tally][ledger]
   template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void eval();
+  template <class F>
   double contact_end(const granular_wet::PairParams &, const granular_wet::PairState &, int, int,
                      double) const;
   template <class F>
@@ -119,7 +122,7 @@ class PairGranularWet : public Pair {
                          double, double, double, double);
   template <class F> void select_ev_tally();
   template <bool W, bool Fr> void select_damping();
-  template <bool W, bool Fr, bool D> void select_law();
+  template <bool W, bool Fr, bool D, bool SO> void select_law();
 
   void allocate();
   void mix_params(int, int);

@@ -19,6 +19,7 @@
 #include "fix_granular_wet_servo.h"
 #include "fix_granular_wet_shear.h"
 #include "fix_granular_wet_state.h"
+#include "fix_granular_wet_velocity.h"
 #include "lammps.h"
 #include "pair_granular_wet.h"
 
@@ -73,6 +74,11 @@ static void *create_state_fix(void *lmp, int argc, char **argv)
   return new FixGranularWetState(static_cast<LAMMPS *>(lmp), argc, argv);
 }
 
+static void *create_velocity_fix(void *lmp, int argc, char **argv)
+{
+  return new FixGranularWetVelocity(static_cast<LAMMPS *>(lmp), argc, argv);
+}
+
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
 {
   auto reg = reinterpret_cast<lammpsplugin_regfunc>(regfunc);
@@ -91,6 +97,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "GRANULAR/WET/STATE";
   plugin.info = "GRANULAR-WET: per-pair bridge and contact state (internal to granular/wet)";
   plugin.creator.v2 = &create_state_fix;
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "GRANULAR/WET/VELOCITY";
+  plugin.info = "GRANULAR-WET: half-kicks for the full-step damping (internal to granular/wet)";
+  plugin.creator.v2 = &create_velocity_fix;
   (*reg)(&plugin, lmp);
 
   plugin.name = "granular/wet/pbc";

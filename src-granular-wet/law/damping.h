@@ -17,4 +17,24 @@ inline double viscous_normal_force(double damping_ratio, double reduced_mass, do
   return 2.0 * damping_ratio * std::sqrt(reduced_mass * stiffness) * approach_speed;
 }
 
+// The coefficient 2 zeta sqrt(m* K_N), which goes as overlap^(1/4), averaged over the time the
+// force acts for, as a factor on its value at `overlap`. Velocity Verlet applies the force of
+// step n over t_n +- dt/2, while the overlap runs through overlap +- step/2 (step = |approach
+// speed| dt). Where the step on the side of smaller overlap has no contact (overlap - step <= 0:
+// the contact begins or ends within a step), the span reaches down to zero overlap, so that
+// this kick carries the whole impulse from the touch (or to the release). With the value at the
+// step instead, the onset of a force ~ overlap^(1/4) limits a collision to order 5/4 in dt.
+//   factor = (hi^(5/4) - lo^(5/4)) / (5/4 step overlap^(1/4)), hi = overlap + step/2,
+//   lo = overlap - step/2, or 0 at the ends of a contact.
+inline double step_averaged_damping_factor(double overlap, double step)
+{
+  if (!(overlap > 0.0)) return 0.0;
+  const double s = step / overlap;
+  if (overlap - step > 0.0 && s < 1e-2) return 1.0 - s * s / 128.0;    // + O(s^4): < 1e-11
+  auto five_quarters = [](double x) { return x * std::sqrt(std::sqrt(x)); };
+  const double hi = 1.0 + 0.5 * s;
+  const double lo = overlap - step > 0.0 ? 1.0 - 0.5 * s : 0.0;
+  return (five_quarters(hi) - five_quarters(lo)) / (1.25 * s);
+}
+
 }    // namespace granular_wet

@@ -14,7 +14,12 @@
 //              (K_N ~ overlap^(1/2)), so a scene without per-pair state has it too; the sum
 //              by parts leaves c_N v_(N+1/2)^2 dt / 4 at the step after the last contact step N,
 //              booked when the state says a contact ended (a dry frictionless scene has no
-//              state: there that term, of order dt^(5/4), is missing)
+//              state: there that term, of order dt^(5/4), is missing).
+//              With the full-step damping (kernel.h) the force is F_k = c_k u_k, u_k the
+//              estimate of v_k, and the trapezoid F_k (v_(k-1/2) + v_(k+1/2)) dt / 2 is
+//              F_k u_k dt to second order (u_k is the midpoint of the two half steps up to
+//              dt (a_k - a_(k-1)) / 2): each step books its own work, nothing is left at the
+//              end of a contact
 //   sliding    Coulomb clips, stiffness: K_T changes and Elata-Berryman rescales, plus the spring
 //              energy left when a contact ends (law/mindlin.h)
 //   bridge     -U of each bridge at its formation: with hysteresis, the energy a bridge gives
@@ -48,15 +53,17 @@ struct EnergyLedger {
 constexpr int energy_ledger_size = sizeof(EnergyLedger) / sizeof(double);
 
 // One pair in contact after contact(): pf its forces, s its updated state, losses what
-// contact() reported for its spring, approach_speed (v_i - v_j).n, formed whether the bridge
-// was born in this update.
+// contact() reported for its spring, approach_speed (v_i - v_j).n at the half step, formed
+// whether the bridge was born in this update; with the full-step damping also the full-step
+// approach speed the viscous force used.
 // dt = 0 (a setup evaluation) counts the stored energies only. The weight is 1/2 for a pair
 // that two ranks both evaluate (newton off across a rank boundary).
 template <class F>
 inline void account_contact(EnergyLedger &e, const PairParams &p, const PairForce &pf,
                             const PairState &s, const TangentialLosses &losses, double gap,
                             double radius_i, double radius_j, double approach_speed,
-                            bool formed, double dt, double weight)
+                            bool formed, double dt, double weight,
+                            double full_step_approach_speed = 0.0)
 {
   e.normal_elastic += weight * elastic_normal_energy(pf.elastic, -gap);
   if constexpr (F::friction)
@@ -73,9 +80,13 @@ inline void account_contact(EnergyLedger &e, const PairParams &p, const PairForc
   }
   if (dt > 0.0) {
     if constexpr (F::damped) {
-      const double overlap = -gap, before = overlap - approach_speed * dt;
-      const double c_ratio = before > 0.0 && overlap > 0.0 ? std::sqrt(std::sqrt(before / overlap)) : 0.0;
-      e.viscous += weight * pf.viscous * approach_speed * dt * (0.75 + 0.25 * c_ratio);
+      if constexpr (F::full_step_damping) {
+        e.viscous += weight * pf.viscous * full_step_approach_speed * dt;
+      } else {
+        const double overlap = -gap, before = overlap - approach_speed * dt;
+        const double c_ratio = before > 0.0 && overlap > 0.0 ? std::sqrt(std::sqrt(before / overlap)) : 0.0;
+        e.viscous += weight * pf.viscous * approach_speed * dt * (0.75 + 0.25 * c_ratio);
+      }
     }
     e.sliding += weight * losses.sliding;
     e.stiffness += weight * losses.stiffness;
@@ -125,10 +136,12 @@ inline double rupture_loss(const PairParams &p, double gap, double separation, d
 }
 
 // The viscous term left at the end of a contact (see the header): last_stiffness the K_N of
-// its last contact step, approach_speed (v_i - v_j).n now.
+// its last contact step, approach_speed (v_i - v_j).n now (half step).
+template <class F>
 inline double contact_end_viscous(const PairParams &p, double reduced_mass, double last_stiffness,
                                   double approach_speed, double dt)
 {
+  if constexpr (F::full_step_damping) return 0.0;    // (each step booked its own work)
   return 0.5 * dt * p.damping * std::sqrt(reduced_mass * last_stiffness) * approach_speed *
       approach_speed;
 }

@@ -25,12 +25,20 @@
 
 namespace granular_wet {
 
-// Compile-time feature set; features switched off compile away.
-template <bool WetT, bool FrictionT, bool DampedT, class LawT = MaugisRadius>
+// Compile-time feature set; features switched off compile away. SecondOrderT: the forces that
+// depend on velocities or on the path are second order in dt. The normal damping of step n
+// uses the full-step velocity estimate (ContactInput::full_step_correction) and its
+// coefficient averaged over the step (law/damping.h); the tangential spring's increment
+// integrates K_T over the step, from the touch in the step where the contact begins
+// (law/mindlin.h). Without it the damping sees the half-step velocity and the increment takes
+// K_T at the step's end, as LAMMPS's granular styles do: both are first order.
+template <bool WetT, bool FrictionT, bool DampedT, class LawT = MaugisRadius, bool SecondOrderT = false>
 struct Features {
   static constexpr bool wet = WetT;
   static constexpr bool friction = FrictionT;
   static constexpr bool damped = DampedT;
+  static constexpr bool second_order = SecondOrderT;
+  static constexpr bool full_step_damping = DampedT && SecondOrderT;
   using Law = LawT;
   // A pair state must be kept from step to step only for bridges or tangential springs.
   static constexpr bool stateful = WetT || FrictionT;
@@ -59,6 +67,13 @@ struct ContactInput {
   double dt;               // 0 = evaluate without advancing the state
   double time;             // for contact and bridge birth times
   double inverse_distance = 0.0;    // 1/|x_j - x_i| when the caller has it; 0 = compute it
+  // Full-step damping only. Velocity Verlet gives the forces of step n the half-step
+  // velocities v(n - 1/2); the viscous force needs v(n). The caller's estimate of
+  // (v_i - v_j)(n) - (v_i - v_j)(n - 1/2): dt/2 (f_i/m_i - f_j/m_j) of step n - 1. Only the
+  // viscous force uses it: the tangential spring integrates the half-step velocity, which is
+  // the midpoint of the step it advances.
+  Vec3 full_step_correction{};
+  double damping_dt = 0.0;    // the step the viscous force acts over (also in setup, where dt = 0)
 };
 
 // What the adapter needs of a bridge between separated grains.
@@ -112,15 +127,35 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
         inverse_distance * cross(in.n, in.relative_velocity);
     const double previous = s.contact != 0.0 ? s.normal_stiffness : hertz.stiffness;
     const Vec3 stored = s.contact != 0.0 ? s.tangential_force : Vec3{};
+    double stiffness_time = -1.0;    // first order: K_T,new dt
+    if constexpr (F::second_order) {
+      // the step where the grains touch holds the contact since the touch, overlap / approach
+      // speed (the half-step speed is the mean one over the step) before its end, with K_T
+      // grown from 0 (a new record of grains that already overlapped at the last step, e.g.
+      // created so, counts the whole step at its K_T)
+      double time = in.dt, before = previous;
+      if (s.contact == 0.0) {
+        const double approach = dot(in.relative_velocity, in.n);
+        if (approach * in.dt > overlap) {
+          time = overlap / approach;
+          before = 0.0;
+        }
+      }
+      stiffness_time = step_stiffness_time(p.stiffness_ratio * hertz.stiffness, p.stiffness_ratio * before, time);
+    }
     const TangentialResult t =
         tangential_force(stored, in.n, vt, rotation, in.dt, p.stiffness_ratio, hertz.stiffness,
-                         previous, hertz.force, p.friction, losses);
+                         previous, hertz.force, p.friction, losses, stiffness_time);
     out.tangential = t.force;
     out.sliding = t.sliding;
     s.tangential_force = t.force;
   }
 
-  if constexpr (F::damped) {
+  if constexpr (F::full_step_damping) {
+    const double approach = dot(in.relative_velocity + in.full_step_correction, in.n);
+    out.viscous = step_averaged_damping_factor(overlap, std::fabs(approach) * in.damping_dt) *
+        viscous_normal_force(p.damping, in.reduced_mass, hertz.stiffness, approach);
+  } else if constexpr (F::damped) {
     out.viscous = viscous_normal_force(p.damping, in.reduced_mass, hertz.stiffness,
                                        dot(in.relative_velocity, in.n));
   }

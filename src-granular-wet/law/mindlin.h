@@ -9,7 +9,10 @@
 //     1996) so that no elastic energy is created in a load-unload cycle. For one pair (fixed E*,
 //     R*) F_N^e ~ overlap^(3/2) and K_N ~ overlap^(1/2), so (F_new/F_old)^(1/3) = K_new/K_old:
 //     the state keeps K_N and the rescale costs one division instead of a cube root;
-//  3. add -K_T v_t dt, v_t the tangential velocity of i's contact point relative to j's;
+//  3. add -K_T v_t dt, v_t the tangential velocity of i's contact point relative to j's (the
+//     half-step velocity, the midpoint of the step); at second order K_T dt is the integral of
+//     K_T over the step (step_stiffness_time below), otherwise K_T at the step's end times dt,
+//     which is first order in dt on loading;
 //  4. Coulomb: |F_T| <= mu F_N^e with the ELASTIC normal force only (capillarity not included).
 // dt = 0 evaluates the current force without advancing it (used for setup forces).
 #pragma once
@@ -94,20 +97,33 @@ struct TangentialLosses {
   double sliding = 0.0;
 };
 
+// The integral of K_T over a step, for the second-order increment: `time` is dt, or the time
+// since the touch in the step where the contact begins (then K_old = 0). On loading
+// K_T ~ overlap^(1/2) with the overlap linear in time gives
+//   (2/3) K_T,new time (1 + rho + rho^2) / (1 + rho),  rho = K_old / K_new (1 at a steady overlap);
+// on unloading the Elata-Berryman rescale already carries F_T / K_T, so K_T,new time is exact.
+inline double step_stiffness_time(double kt_new, double kt_old, double time)
+{
+  if (!(kt_new > kt_old)) return kt_new * time;
+  const double rho = kt_old / kt_new;
+  return (2.0 / 3.0) * kt_new * time * (1.0 + rho + rho * rho) / (1.0 + rho);
+}
+
 // rotation_rate: the pair's angular velocity, n x dn/dt + spin n. The tangential stiffness is
-// K_T = stiffness_ratio * K_N (new).
+// K_T = stiffness_ratio * K_N (new). stiffness_time: the integral of K_T over the step
+// (step_stiffness_time), or < 0 for K_T,new dt (first order).
 inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_velocity,
                                          Vec3 rotation_rate, double dt, double stiffness_ratio,
                                          double normal_stiffness_new, double normal_stiffness_old,
                                          double elastic_force_new, double friction,
-                                         TangentialLosses *losses = nullptr)
+                                         TangentialLosses *losses = nullptr, double stiffness_time = -1.0)
 {
   Vec3 f = turn_with_pair(stored, n, dt * rotation_rate);
   const double kt_old = stiffness_ratio * normal_stiffness_old;
   const double kt_new = stiffness_ratio * normal_stiffness_new;
   f = elata_berryman_factor(normal_stiffness_new, normal_stiffness_old) * f;
   const double rescaled = losses ? tangential_elastic_energy(f, kt_new) : 0.0;
-  f = f - (kt_new * dt) * tangential_velocity;
+  f = f - (stiffness_time < 0.0 ? kt_new * dt : stiffness_time) * tangential_velocity;
   TangentialResult r;
   r.force = coulomb_limit(f, friction, elastic_force_new, &r.sliding);
   if (losses) {

@@ -36,12 +36,16 @@ def test_results_table_round_trip(tmp_path):
 
     path = tmp_path / "results.csv"
     rows = _rows()
+    rows[1]["steady"] = False
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
     back = read_results(path)
     assert back[0]["Pstar"] == float("inf") and back[3]["Pstar"] == 1.0
+    # the flags come back as booleans ("False" as text would be true)
+    assert back[0]["steady"] is True and back[1]["steady"] is False
+    assert back[0]["git_commit"] == "abc"
     assert figures.figure_mu_of_I(back, tmp_path / "m").exists()
 
 
@@ -113,7 +117,7 @@ def test_unconverged_points_are_marked_and_named_in_the_legend(tmp_path, monkeyp
 
     rows = _rows()
     assert not any("drifting" in t for t in _legend_of(monkeypatch, lambda: figures.figure_mu_of_I(rows, tmp_path / "a")))
-    rows[1]["steady"] = "False"    # as a results.csv gives it
+    rows[1]["steady"] = False
     assert figures.UNSTEADY_LABEL in _legend_of(monkeypatch, lambda: figures.figure_mu_of_I(rows, tmp_path / "b"))
     shear = [{**r, "Pstar": float(r["Pstar"]), "z_d": 1.0, "z_d_err": 0.1} for r in rows]
     assert any("still drifting" in t for t in _legend_of(monkeypatch, lambda: figure_shear(shear, tmp_path / "c")))

@@ -762,3 +762,17 @@ def test_protocol_readers_name_the_file_and_line_of_damage(tmp_path, damage, mes
     f.write_text(damage(levels))
     with pytest.raises(ValueError, match=str(f).replace(".", r"\.") + ".*" + message):
         read_levels(f)
+
+
+def test_summary_line_of_a_deck(tmp_path):
+    from granular_wet.protocols import summary_line
+
+    out = ("ASSEMBLED status chunk steps 10\nSHEARED gdot 0.1 ly 12.5\n"
+           "ASSEMBLED status reached steps 2000 z_c 4.07\n")
+    assert summary_line(out, "ASSEMBLED") == {"status": "reached", "steps": "2000", "z_c": "4.07"}
+    f = tmp_path / "stdout.txt"
+    f.write_text(out)
+    assert summary_line(f, "SHEARED") == {"gdot": "0.1", "ly": "12.5"}
+    # a tag must be the whole first word, and a missing line names the file
+    with pytest.raises(ValueError, match="stdout.txt: no SHEAR line"):
+        summary_line(f, "SHEAR")

@@ -36,18 +36,27 @@ def test_throughput_on_a_small_random_packing(tmp_path):
 def test_collision_converges_to_the_exact_contact_law(tmp_path):
     out = tmp_path / "c.csv"
     r = subprocess.run([PY, str(REPO / "bench" / "collision.py"), "--zeta", "0", "0.8",
-                        "--fractions", "0.05", "0.01", "--csv", str(out)],
+                        "--fractions", "0.04", "0.02", "0.01", "--csv", str(out)],
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]
     rows = _rows(out)
-    by = {(float(x["zeta"]), float(x["dt_over_collision"])): x for x in rows}
-    for zeta in (0.0, 0.8):
-        coarse, fine = by[(zeta, 0.05)], by[(zeta, 0.01)]
+    by = {(int(x["time_order"]), float(x["zeta"]), float(x["dt_over_collision"])): x for x in rows}
+    assert (1, 0.0, 0.01) not in by    # undamped and frictionless: the time order does not matter
+
+    def error(mode, zeta, frac, key="peak_rel_error"):
+        return abs(float(by[(mode, zeta, frac)][key]))
+
+    for mode, zeta in ((2, 0.0), (2, 0.8), (1, 0.8)):
         # the errors shrink with dt, and at dt = t_coll / 100 they are small
-        assert abs(float(fine["peak_rel_error"])) < abs(float(coarse["peak_rel_error"]))
-        assert abs(float(fine["peak_rel_error"])) < 0.01
-        assert abs(float(fine["e_error"])) < 2e-3
-    assert abs(float(by[(0.0, 0.01)]["e_error"])) < 1e-5   # elastic: energy is conserved
+        assert error(mode, zeta, 0.01) < error(mode, zeta, 0.04)
+        assert error(mode, zeta, 0.01) < 0.01
+        assert error(mode, zeta, 0.01, "e_error") < 2e-3
+    assert error(2, 0.0, 0.01, "e_error") < 1e-5   # elastic: energy is conserved
+    # the damped collision is second order in the peak overlap at time_order 2, first at 1
+    for frac in (0.02, 0.01):
+        assert error(2, 0.8, 2 * frac) / error(2, 0.8, frac) > 3.0
+        assert 1.4 < error(1, 0.8, 2 * frac) / error(1, 0.8, frac) < 2.5
+    assert error(2, 0.8, 0.02) < 0.2 * error(1, 0.8, 0.02)
 
 
 def test_pareto_scaling_ab_and_profile_scripts_explain_their_use():

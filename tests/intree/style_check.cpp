@@ -13,7 +13,9 @@
 #include "compute_granular_wet_stress.h"
 #include "fix_granular_wet_pbc.h"
 #include "fix_granular_wet_servo.h"
+#include "fix_granular_wet_shear.h"
 #include "fix_granular_wet_state.h"
+#include "fix_granular_wet_velocity.h"
 #include "pair_granular_wet.h"
 
 #include <map>
@@ -45,7 +47,9 @@ std::map<std::string, FixCreator> in_tree_fix_styles()
 #define FixStyle(key, Class) m[#key] = &fix_creator<Class>;
 #include "fix_granular_wet_pbc.h"
 #include "fix_granular_wet_servo.h"
+#include "fix_granular_wet_shear.h"
 #include "fix_granular_wet_state.h"
+#include "fix_granular_wet_velocity.h"
 #undef FixStyle
 #undef FIX_CLASS
   return m;

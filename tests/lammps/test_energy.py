@@ -15,7 +15,7 @@ comm_modify vel yes
 newton ${newton}
 boundary p p p
 read_data ${start}
-pair_style granular/wet
+pair_style granular/wet time_order ${time_order}
 pair_coeff * * young 700000 poisson 0.3 friction 0.3 damping 0.5 capillary 0.3183 0.001 law ${law}
 neighbor 0.1 bin
 neigh_modify every 1 delay 0 check yes
@@ -68,11 +68,12 @@ def start(tmp_path_factory):
 
 
 def _run(tmp_path, start, nprocs=1, newton="on", gdot=0.0, steps=40000, every=500, ledger="yes",
-         law="paper", deck_text=DECK):
+         law="paper", deck_text=DECK, time_order=2):
     deck = tmp_path / "energy.in"
     deck.write_text(deck_text)
     r = run_lmp(deck, {"start": start, "newton": newton, "gdot": gdot, "steps": steps, "every": every,
-                       "ledger": ledger, "law": law}, nprocs=nprocs, cwd=tmp_path)
+                       "ledger": ledger, "law": law, "time_order": time_order},
+                nprocs=nprocs, cwd=tmp_path)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     final = np.loadtxt(tmp_path / "final.dump", skiprows=9)
     if ledger != "yes":
@@ -81,14 +82,18 @@ def _run(tmp_path, start, nprocs=1, newton="on", gdot=0.0, steps=40000, every=50
     return {c: d[:, k] for k, c in enumerate(COLUMNS)}, final
 
 
-@pytest.mark.parametrize("gdot,law", [(0.0, "paper"), (0.1, "paper"), (0.1, "willett")])
-def test_kinetic_plus_stored_plus_dissipated_minus_work_is_constant(tmp_path, start, gdot, law):
-    e, _ = _run(tmp_path, start, gdot=gdot, law=law)
+@pytest.mark.parametrize("gdot,law,time_order", [(0.0, "paper", 2), (0.1, "paper", 2), (0.1, "willett", 2),
+                                                 (0.0, "paper", 1)])
+def test_kinetic_plus_stored_plus_dissipated_minus_work_is_constant(tmp_path, start, gdot, law, time_order):
+    e, _ = _run(tmp_path, start, gdot=gdot, law=law, time_order=time_order)
     balance = e["ke"] + e["rot"] + e["stored"] + e["dissipated"] - e["work"]
     scale = max(e["ke"][0], e["dissipated"][-1], abs(e["work"][-1]))
     error = np.max(np.abs(balance - balance[0])) / scale
-    print(f"energy balance error {error:.2e} (gdot {gdot}, law {law})")    # pytest -s shows it
-    assert error < 1e-3    # measured 6.4e-4 (fixed cell), 3.5e-4 to 3.7e-4 (shear)
+    print(f"energy balance error {error:.2e} (gdot {gdot}, law {law}, time_order {time_order})")    # pytest -s
+    # measured: time_order 2 1.04e-3 (fixed cell), 5.5e-4 to 6.1e-4 (shear); time_order 1 6.4e-4
+    # (fixed cell). Both are second order (next test); the booking F_k u_k dt of the
+    # second-order damping differs from velocity Verlet's trapezoid by F_k (a_(k-1) - a_k) dt^2 / 2
+    assert error < (1.5e-3 if time_order == 2 else 1e-3)
     # every channel is exercised by this scene, and the kinetic energy really went somewhere
     for c in ("viscous", "sliding", "stiffness", "bridge"):
         assert e[c][-1] > 1e-4 * scale, c

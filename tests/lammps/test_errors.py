@@ -197,23 +197,34 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     read.write_text("read_restart ${in}\nfix 1 all nve/sphere\nrun 1\n")
     assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
     assert run_lmp(read, {"in": "good.restart"}, cwd=tmp_path).returncode == 0
-    # each grain carries [size 13, format 3, 1 partner, tag, 8 state values, no force record
+    # each grain carries [size 13, format 4, 1 partner, tag, 8 state values, no force record
     # (written between runs)]: set format to 1
     raw = (tmp_path / "good.restart").read_bytes()
-    mark = struct.pack("<ddd", 13.0, 3.0, 1.0)
+    mark = struct.pack("<ddd", 13.0, 4.0, 1.0)
     assert raw.count(mark) == 2
     (tmp_path / "old.restart").write_bytes(raw.replace(mark, struct.pack("<ddd", 13.0, 1.0, 1.0)))
     r = run_lmp(read, {"in": "old.restart"}, cwd=tmp_path)
     assert r.returncode != 0
-    assert "another format than version 3" in r.stdout + r.stderr
+    assert "another format than version 4" in r.stdout + r.stderr
+    # format 3 (before the damping's half-kick) is still read
+    (tmp_path / "f3.restart").write_bytes(raw.replace(mark, struct.pack("<ddd", 13.0, 3.0, 1.0)))
+    assert run_lmp(read, {"in": "f3.restart"}, cwd=tmp_path).returncode == 0
     # the pair style's settings lead with a magic number and a version: a file without them
     # (written before format 2) is refused before anything is misread
-    head = struct.pack("<iii", 0x67775754, 2, 32)
+    head = struct.pack("<iii", 0x67775754, 3, 32)
     assert raw.count(head) == 1
-    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 2, 32)))
+    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 3, 32)))
     r = run_lmp(read, {"in": "older.restart"}, cwd=tmp_path)
     assert r.returncode != 0
-    assert "written by a version older than restart format 2" in r.stdout + r.stderr
+    assert "written by a version older than restart format 3" in r.stdout + r.stderr
+    # version 2 (max_overlap, then no time_order) is read, with the default
+    at = raw.index(head) + len(head)
+    settings = struct.pack("<d", 0.1) + struct.pack("<i", 2)
+    assert raw[at:at + 12] == settings
+    v2 = raw[:raw.index(head)] + struct.pack("<iii", 0x67775754, 2, 32) + settings[:8] + raw[at + 12:]
+    (tmp_path / "v2.restart").write_bytes(v2)
+    r = run_lmp(read, {"in": "v2.restart"}, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout[-2000:]
 
 
 @pytest.mark.parametrize("args,message", [
@@ -224,6 +235,10 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     ("max_overlap", "missing value after keyword max_overlap"),
     ("max_partners 8 max_overlap", "missing value after keyword max_overlap"),
     ("max_partners 2.5", "Expected integer parameter instead of '2.5'"),
+    ("time_order", "missing value after keyword time_order"),
+    ("time_order 3", "time_order must be 1 or 2, got '3'"),
+    ("time_order two", "time_order must be 1 or 2, got 'two'"),
+    ("order 2", "unknown keyword 'order' (known: max_partners, max_overlap, time_order)"),
 ])
 def test_pair_style_values_are_checked(args, message):
     lmp = new_lammps()
@@ -412,6 +427,7 @@ def test_ages_of_a_stateless_pair_style_is_an_error():
     ("law", 7, "capillary law index 7 is not one of the 3 laws of this build"),
     ("law", -1, "capillary law index -1 is not one of the 3 laws of this build"),
     ("hysteresis", 5, "hysteresis must be yes or no, got 5"),
+    ("time_order", 3, "time_order must be 1 or 2, got 3"),
 ])
 def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, message):
     """Every value read from a restart file is checked as the input commands check it: a
@@ -424,16 +440,19 @@ def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, me
     read.write_text("read_restart ${in}\nfix 1 all nve/sphere\nrun 1\n")
     assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
     raw = (tmp_path / "good.restart").read_bytes()
-    # the pair style's record: magic, version, max_partners, max_overlap, then for type pair
-    # 1 1: setflag, young poisson friction damping gamma volume angle, hysteresis law explicit
-    head = struct.pack("<iii", 0x67775754, 2, 32)
+    # the pair style's record: magic, version, max_partners, max_overlap, time_order,
+    # then for type pair 1 1: setflag, young poisson friction damping gamma volume angle,
+    # hysteresis law explicit
+    layout = "<iiidi i 7d 3i"
+    head = struct.pack("<iii", 0x67775754, 3, 32)
     at = raw.index(head)
-    values = list(struct.unpack_from("<iiid i 7d 3i", raw, at))
-    names = ["magic", "version", "max_partners", "max_overlap", "setflag", "young", "poisson",
-             "friction", "damping", "gamma", "volume", "angle", "hysteresis", "law", "explicit"]
+    values = list(struct.unpack_from(layout, raw, at))
+    names = ["magic", "version", "max_partners", "max_overlap", "time_order", "setflag", "young",
+             "poisson", "friction", "damping", "gamma", "volume", "angle", "hysteresis", "law", "explicit"]
     assert values[names.index("young")] == 1e4 and values[names.index("law")] == 1    # radius
+    assert values[names.index("time_order")] == 2
     values[names.index(field)] = value
-    bad = raw[:at] + struct.pack("<iiid i 7d 3i", *values) + raw[at + struct.calcsize("<iiid i 7d 3i"):]
+    bad = raw[:at] + struct.pack(layout, *values) + raw[at + struct.calcsize(layout):]
     (tmp_path / "bad.restart").write_bytes(bad)
     r = run_lmp(read, {"in": "bad.restart"}, cwd=tmp_path)
     assert r.returncode != 0 and r.returncode > 0, r.returncode    # an ERROR, not a signal

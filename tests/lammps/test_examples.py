@@ -35,13 +35,17 @@ def test_every_example_has_reference_logs_for_one_and_two_ranks():
             _reference(name, n)
 
 
+def _run(name, nprocs, cwd):
+    shutil.copy(EXAMPLES / f"in.{name}", cwd)
+    r = run_lmp(cwd / f"in.{name}", nprocs=nprocs, cwd=cwd, timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    return _thermo(cwd / "log.lammps")
+
+
 @pytest.mark.parametrize("nprocs", [1, 2])
 @pytest.mark.parametrize("name", NAMES)
 def test_example_reproduces_its_reference_log(tmp_path, name, nprocs):
-    shutil.copy(EXAMPLES / f"in.{name}", tmp_path)
-    r = run_lmp(tmp_path / f"in.{name}", nprocs=nprocs, cwd=tmp_path, timeout=300)
-    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
-    got, ref = _thermo(tmp_path / "log.lammps"), _thermo(_reference(name, nprocs))
+    got, ref = _run(name, nprocs, tmp_path), _thermo(_reference(name, nprocs))
     assert len(got) == len(ref)
     for run_got, run_ref in zip(got, ref):
         assert list(run_got) == list(run_ref)
@@ -51,8 +55,8 @@ def test_example_reproduces_its_reference_log(tmp_path, name, nprocs):
                                        rtol=2e-6, atol=1e-12, err_msg=f"in.{name}: {key}")
 
 
-def test_the_bridge_example_follows_the_law():
-    runs = _thermo(_reference("bridge_force", 1))
+def test_the_bridge_example_follows_the_law(tmp_path):
+    runs = _run("bridge_force", 1, tmp_path)
     pull = runs[-1]
     gap, force, law = (np.array(pull[k], float) for k in ("v_gap", "v_force", "v_maugis"))
     bridged = (gap > 0) & (gap <= 0.1)

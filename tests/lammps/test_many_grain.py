@@ -175,8 +175,10 @@ def test_pbc_guard_makes_flips_exact_in_free_shear(prep):
     """Free shear through a flip: with fix granular/wet/pbc ahead of fix deform the flipped and
     unflipped runs agree; without it LAMMPS's flip drops the velocity shift of a grain crossing
     the y boundary on the flip step and the two runs part (the bug the guard works around)."""
+    # (time_order 1: on that trajectory a grain crosses the y boundary on the flip step, which
+    # the unguarded run must show)
     run = lambda name, flip, guard: _run(prep, name, nrun=400, motion="shear", erate=2.0,
-                                         flip=flip, guard=guard)[1]
+                                         flip=flip, guard=guard, time_order=1)[1]
     flipped, tilted = run("g_yes", "yes", "yes"), run("g_no", "no", "yes")
     assert abs(flipped[9]) <= 0.5 * flipped[10] < tilted[9]
     assert flipped[6:8].tolist() == tilted[6:8].tolist()
@@ -210,6 +212,29 @@ def test_runs_with_pre_no_continue_exactly(prep):
     one = _positions_after(prep, ["run 300"])
     split = _positions_after(prep, ["run 100", "run 100 pre no", "run 100 pre no post no"])
     assert np.abs(_min_image(one - split, PREP_BOX)).max() < 1e-12
+
+
+def test_minimization_after_a_damped_run_uses_no_half_kicks(prep, tmp_path):
+    """A minimisation has no dynamics: the second-order damping's half-kicks are zero there, on
+    the ghosts of every list it builds too. Minimising right after a damped run (stale half-kicks
+    in memory) equals minimising the same state read back from a restart file."""
+    damped = "young 1e4 poisson 0.3 friction 0.3 damping 0.8 capillary 0.1 1e-3"
+    mid = tmp_path / "mid.restart"
+    minimize = ["unfix 1", "neigh_modify every 1 delay 0 check no", "min_modify dmax 0.01",
+                "minimize 0 1e-12 40 400"]
+    after_run = _positions_after(prep, ["run 200", f"write_restart {mid}"] + minimize, damped)
+    lmp = new_lammps()
+    lmp.command("comm_modify vel yes")
+    lmp.command(f"read_restart {mid}")
+    lmp.command("fix 1 all nve/sphere")
+    for c in minimize:
+        lmp.command(c)
+    n = lmp.extract_setting("nlocal")
+    x = np.array(lmp.numpy.extract_atom("x"))[:n].copy()
+    ids = np.array(lmp.numpy.extract_atom("id"))[:n].copy()
+    lmp.close()
+    from_file = x[np.argsort(ids)]
+    assert np.abs(_min_image(after_run - from_file, PREP_BOX)).max() < 1e-10
 
 
 def test_consecutive_runs_continue_exactly(prep):

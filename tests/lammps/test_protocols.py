@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from granular_wet.protocols import read_levels, read_series
+from granular_wet.protocols import read_levels, read_series, summary_line
 from helpers import run_lmp
 
 INPUTS = Path(__file__).resolve().parents[2] / "inputs"
@@ -19,24 +19,21 @@ def _deck(name, cwd, nprocs=1, **variables):
     return run_lmp(INPUTS / name, v, nprocs=nprocs, cwd=cwd, timeout=900)
 
 
-def _fields(out, tag):
-    line = [l for l in out.splitlines() if l.startswith(tag)][-1].split()
-    return dict(zip(line[1::2], line[2::2]))
-
-
 @pytest.fixture(scope="module")
 def assembled(tmp_path_factory):
     d = tmp_path_factory.mktemp("protocols")
     r = _deck("assemble.in", d, N=N, seed=7, out="asm")
     assert r.returncode == 0, r.stdout[-3000:]
-    return d, _fields(r.stdout, "ASSEMBLED")
+    return d, summary_line(r.stdout, "ASSEMBLED")
 
 
 @pytest.fixture(scope="module")
 def compressed(assembled):
     d, _ = assembled
+    # (the drag of the demo: without it the first level, where the loose assembly collapses,
+    # takes about 200 000 steps, with it 100 000)
     r = _deck("compress.in", d, **{"in": "asm.restart", "out": "cmp", "Pmin": 0.1, "Pmax": 1,
-                                   "Imax": 0.01, "maxsteps": 200000})
+                                   "Imax": 0.01, "maxsteps": 200000, "quench": 0.05})
     assert r.returncode == 0, r.stdout[-3000:]
     return d, read_levels(d / "cmp.levels")
 
@@ -90,6 +87,7 @@ def test_compression_cycle(compressed):
     assert np.allclose(lv["sNe"] + lv["scap"], total, atol=1e-3)  # printed to 5 digits
 
 
+@pytest.mark.slow
 def test_servo_holds_stiff_grains_at_small_pstar(compressed, tmp_path):
     """Glass stiffness at P* = 0.0316: one step at the rate cap moves the stress by about P, so
     the servo of relative gain (servo rate) oscillates about the target and never meets tolP;
@@ -120,6 +118,7 @@ def test_servo_holds_stiff_grains_at_small_pstar(compressed, tmp_path):
     assert r.returncode != 0 and "-var servo must be stiffness, adaptive or rate, got pid" in r.stdout
 
 
+@pytest.mark.slow
 def test_adaptive_servo_compacts_a_yielding_packing_faster(assembled, tmp_path):
     """The loose assembly (made at kappa 8400) compressed at glass stiffness and P* = 0.1
     yields while it is compressed (regime II: the assembly, rigid since its drag waits for the
@@ -272,7 +271,7 @@ def test_shear_continues_exactly_from_its_restart_every_files(compressed, tmp_pa
     r = _deck("shear.in", tmp_path, nprocs, **{"in": d / "cmp.restart", "out": "whole", "strain": 0.1,
                                                "restart_every": 40, **common})
     assert r.returncode == 0, r.stdout[-3000:]
-    shear = _fields(r.stdout, "SHEAR:")
+    shear = summary_line(r.stdout, "SHEAR:")
     gdot, dt, steps = float(shear["gdot"]), float(shear["dt"]), int(shear["steps"])
     start = int(r.stdout.split("Current step  :")[-1].split()[0])
     files = sorted(tmp_path.glob("whole.restart.[0-9]*"), key=lambda f: int(f.suffix[1:]))
@@ -303,8 +302,10 @@ def test_campaign_summary_of_a_shear_run(sheared, tmp_path):
                                                     "versions": {}}))
     row = summarize_shear(tmp_path)
     assert "band_note" not in row, row.get("band_note")
-    # a homogeneous shear: the band index of the linear profile (0.2 for the 20 % window)
-    assert row["band_index"] == pytest.approx(0.2, abs=0.1)
+    # a homogeneous shear: the band index of a linear profile is 0.2 (the 20 % window), that of
+    # a band about 1; the noise of 150 grains raises the former by about 2 sigma_v / jump
+    # (measured 0.30 with time_order 2, 0.2-0.3 before)
+    assert 0.15 < row["band_index"] < 0.45
     assert 0 < row["band_index_err"] < 0.1
     assert row["syy"] == pytest.approx(1.0, abs=0.1) and row["mu"] > 0.1
 
@@ -322,6 +323,7 @@ def test_assembly_of_dry_grains_is_refused(tmp_path):
     assert "needs a wet material" in r.stdout
 
 
+@pytest.mark.slow
 def test_reload_subcycle_and_drying(assembled, tmp_path):
     d, _ = assembled
     # the order of the phases, not equilibrium (test_compression_cycle): short levels
@@ -344,6 +346,7 @@ def test_reload_subcycle_and_drying(assembled, tmp_path):
     assert np.all(lv["z_d"][dried] == 0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("pstar", [0.436, "inf"])
 def test_single_level_prepares_a_state_at_exactly_that_pstar(assembled, tmp_path, pstar):
     d, _ = assembled
@@ -359,6 +362,7 @@ def test_single_level_prepares_a_state_at_exactly_that_pstar(assembled, tmp_path
     assert (lv["scap"][0] < 0) == (pstar != "inf")
 
 
+@pytest.mark.slow
 def test_cycle_in_chained_pieces(assembled, tmp_path):
     """direction load / unload / subcycle / unload + dry: bounded runs that chain through their
     restart files, with the levels and phases of one cycle."""
@@ -399,7 +403,7 @@ def test_si_variant_is_the_same_dimensionless_run(tmp_path):
         r = _deck("assemble.in", tmp_path, units=units, kappa=kappa, N=100, chunk=500,
                   maxchunks=2, out=f"u{units}")
         assert r.returncode == 0, r.stdout[-2000:]
-        runs[units] = (np.loadtxt(tmp_path / f"u{units}.series"), _fields(r.stdout, "ASSEMBLED"))
+        runs[units] = (np.loadtxt(tmp_path / f"u{units}.series"), summary_line(r.stdout, "ASSEMBLED"))
     lj, si = runs["lj"][0], runs["si"][0]
     a, m = 1.15e-4, 2500 * np.pi / 6 * 1.15e-4**3
     F0 = np.pi * 0.073 * a
@@ -455,7 +459,7 @@ def test_parameters_for_non_integer_and_infinite_pstar(tmp_path, pstar):
                     "print \"PARAMS wet ${wet} Gamma $(v_Gamma:%.12g) F0 $(v_F0:%.12g)\"\n")
     r = run_lmp(deck, {"Pstar": pstar}, cwd=tmp_path)
     assert r.returncode == 0, r.stdout[-2000:]
-    f = _fields(r.stdout, "PARAMS")
+    f = summary_line(r.stdout, "PARAMS")
     if pstar == "inf":
         assert f["wet"] == "no" and float(f["Gamma"]) == 0.0
     else:

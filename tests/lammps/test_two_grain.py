@@ -269,3 +269,23 @@ def test_fix_adapt_friction_selects_the_kernel_again(start):
     got = _sliding_pair(f"young {E} poisson {NU} {start}", adapt="pair granular/wet friction * * v_mu")
     assert np.allclose(got, want, rtol=1e-12, atol=1e-15)
     assert not np.allclose(_sliding_pair(f"young {E} poisson {NU} friction 0")[1], want[1])
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_damped_scene_minimizes_and_runs_on(order):
+    """A minimisation between runs of a damped scene: the second-order damping's half-kicks
+    are zero there (no dynamics), and the run after it starts from zero half-kicks again."""
+    lmp = two_grains(WET + " damping 0.8", 0.998)
+    lmp.command(f"pair_style granular/wet time_order {order}")
+    lmp.command("fix 1 all nve/sphere")
+    lmp.command("set atom 1 vx 0.01")
+    lmp.command("run 50")
+    lmp.command("unfix 1")
+    lmp.command("minimize 0 1e-10 200 2000")
+    f = per_atom(lmp, "f")
+    assert np.all(np.isfinite(f))
+    lmp.command("fix 1 all nve/sphere")
+    lmp.command("run 50")
+    x = per_atom(lmp, "x")
+    assert np.all(np.isfinite(x)) and x[1, 0] - x[0, 0] > 0.99
+    lmp.close()

@@ -90,6 +90,8 @@ template <class F> double collision_balance(double steps_per_contact, double *di
   EnergyLedger e;
   bool left = false;
   for (int k = 0; k < 200000 && !left; ++k) {
+    // the full-step estimate of (v_i - v_j): the pair style's, with the force of the step before
+    const double correction = F::full_step_damping ? dt * fi / m : 0.0;
     vi += 0.5 * dt * fi / m;
     vj -= 0.5 * dt * fi / m;
     xi += dt * vi;
@@ -100,20 +102,21 @@ template <class F> double collision_balance(double steps_per_contact, double *di
     const Category cat = classify<F>(p, gap, s);
     const bool had_bridge = s.bridge != 0.0;
     if (cat == Category::Contact) {
-      ContactInput in{{1, 0, 0}, gap, R, R, 0.5 * m, {vi - vj, 0, 0}, {}, {}, dt, 0.0, 0.0};
+      ContactInput in{{1, 0, 0}, gap, R, R, 0.5 * m, {vi - vj, 0, 0}, {}, {}, dt, 0.0, 0.0, {correction, 0, 0}, dt};
       TangentialLosses losses;
       const PairForce pf = contact<F>(p, in, s, &losses);
-      account_contact<F>(e, p, pf, s, losses, gap, R, R, vi - vj, !had_bridge && s.bridge != 0.0, dt, 1.0);
+      account_contact<F>(e, p, pf, s, losses, gap, R, R, vi - vj, !had_bridge && s.bridge != 0.0, dt, 1.0,
+                         vi - vj + correction);
       fi = pf.normal();
     } else if (cat == Category::Bridge) {
       const double spring = stored_spring_energy(p, s);
-      if (s.contact != 0.0) e.viscous += contact_end_viscous(p, 0.5 * m, s.normal_stiffness, vi - vj, dt);
+      if (s.contact != 0.0) e.viscous += contact_end_viscous<F>(p, 0.5 * m, s.normal_stiffness, vi - vj, dt);
       const PairForce pf = bridge<F>(p, BridgeInput{gap, R, R, 0.0}, s);
       account_bridge<F>(e, p, pf, gap, R, R, vi - vj, spring, !had_bridge && s.bridge != 0.0, dt, 1.0);
       fi = pf.normal();
     } else {
       if (had_bridge) e.bridge += rupture_loss<F>(p, gap, (vj - vi) * dt, R, R);
-      if (s.contact != 0.0) e.viscous += contact_end_viscous(p, 0.5 * m, s.normal_stiffness, vi - vj, dt);
+      if (s.contact != 0.0) e.viscous += contact_end_viscous<F>(p, 0.5 * m, s.normal_stiffness, vi - vj, dt);
       separate(s);
       left = gap > 0.2;
     }
@@ -187,6 +190,15 @@ int main()
     std::printf("balance error dry %.3g %.3g wet %.3g %.3g\n", e1, e2, w1, w2);
     CHECK(w2 < 2e-3);
     CHECK(w1 / w2 > 3.0);
+    CHECK_NEAR(d1, d2, 0.02, 0.0);
+    // the same with the full-step damping (the pair style's default)
+    using DryFull = Features<false, true, true, MaugisRadius, true>;
+    using WetFull = Features<true, true, true, MaugisRadius, true>;
+    const double f1 = collision_balance<DryFull>(25, &d1), f2 = collision_balance<DryFull>(50, &d2);
+    const double g1 = collision_balance<WetFull>(25, &d1), g2 = collision_balance<WetFull>(50, &d2);
+    std::printf("full step: balance error dry %.3g %.3g wet %.3g %.3g\n", f1, f2, g1, g2);
+    CHECK(f2 < 2e-3 && g2 < 2e-3);
+    CHECK(f1 / f2 > 3.0 && g1 / g2 > 3.0);
     CHECK_NEAR(d1, d2, 0.02, 0.0);
   }
   return check::report("test_energy");

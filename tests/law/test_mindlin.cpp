@@ -5,6 +5,7 @@
 #include "law/mindlin.h"
 
 #include <cmath>
+#include <cstdio>
 #include <initializer_list>
 
 using namespace granular_wet;
@@ -81,6 +82,58 @@ struct Path {
 };
 
 }    // namespace
+
+// An oblique impact of two equal spheres (R 0.5, m 1, moment of inertia 0.4 m R^2), head-on
+// speed 0.1 along x and a tangential speed 0.05 along y, undamped, sticking (MU large),
+// integrated with velocity Verlet as in LAMMPS (forces from the half-step velocities).
+// Returns the tangential velocity of i's contact point relative to j's after the impact, over
+// its value before it. F: the kernel's features (first or second order in dt).
+template <class F> double tangential_restitution(double steps_per_contact)
+{
+  PairParams p;
+  p.effective_modulus = 1.0e6;
+  p.stiffness_ratio = 1.4 / 1.7;
+  p.friction = 10.0;
+  const double R = 0.5, m = 1.0, I = 0.4 * m * R * R, v0 = 0.1, w0 = 0.05;
+  const double tc = 2.87 * std::pow(0.25 / (0.25 * 1e12 * v0), 0.2);
+  const double dt = tc / steps_per_contact;
+  Vec3 xi{0, 0, 0}, xj{2 * R + 0.37 * v0 * dt, 0, 0}, vi{0.5 * v0, 0.5 * w0, 0}, vj{-0.5 * v0, -0.5 * w0, 0};
+  Vec3 oi, oj, fi, ti, tj;
+  PairState s;
+  bool touched = false;
+  auto slip = [&](Vec3 n) {    // v_t of the contact points, i relative to j
+    const Vec3 vc = vi - vj + cross(R * oi + R * oj, n);
+    return vc - dot(vc, n) * n;
+  };
+  const double before = slip(Vec3{1, 0, 0}).y;
+  for (int k = 0; k < 1000000; ++k) {
+    vi = vi + (0.5 * dt / m) * fi;
+    vj = vj - (0.5 * dt / m) * fi;
+    oi = oi + (0.5 * dt / I) * ti;
+    oj = oj + (0.5 * dt / I) * tj;
+    xi = xi + dt * vi;
+    xj = xj + dt * vj;
+    const Vec3 d = xj - xi;
+    const double r = std::sqrt(dot(d, d));
+    const Vec3 n = (1.0 / r) * d;
+    fi = ti = tj = Vec3{};
+    if (r - 2 * R <= 0.0) {
+      touched = true;
+      const ContactInput in{n, r - 2 * R, R, R, 0.5 * m, vi - vj, oi, oj, dt, 0.0};
+      const PairForce f = contact<F>(p, in, s);
+      fi = f.normal() * n + f.tangential;
+      ti = f.lever_i * cross(n, f.tangential);
+      tj = f.lever_j * cross(n, f.tangential);
+    } else if (touched) {
+      return slip(n).y / before;
+    }
+    vi = vi + (0.5 * dt / m) * fi;
+    vj = vj - (0.5 * dt / m) * fi;
+    oi = oi + (0.5 * dt / I) * ti;
+    oj = oj + (0.5 * dt / I) * tj;
+  }
+  return 0.0;
+}
 
 int main()
 {
@@ -351,5 +404,37 @@ int main()
     CHECK(norm(pn) < 1e-14);
   }
 
+  // a sticking oblique impact: the increment with K_T at the step's end is first order in dt;
+  // integrating K_T over the step, from the touch, leaves an error ten times smaller, of order
+  // 3/2 (measured 1.4-1.6): at the release F_T ~ K_T ~ overlap^(1/2) while the pair unloads
+  // sticking, and velocity Verlet's kick samples that onset once per step (the spring already
+  // integrates the half-step velocity, the midpoint of the step it advances)
+  {
+    using First = Features<false, true, false>;
+    using Second = Features<false, true, false, MaugisRadius, true>;
+    const double ref = tangential_restitution<Second>(20000);
+    CHECK_NEAR(tangential_restitution<First>(20000), ref, 0.0, 1e-4);
+    double first[3], second[3];
+    const double steps[3] = {25, 50, 100};
+    for (int k = 0; k < 3; ++k) {
+      first[k] = std::fabs(tangential_restitution<First>(steps[k]) - ref);
+      second[k] = std::fabs(tangential_restitution<Second>(steps[k]) - ref);
+    }
+    std::printf("tangential restitution %.6f; error at 25, 50, 100 steps per contact: first order %.3g "
+                "%.3g %.3g, second order %.3g %.3g %.3g\n", ref, first[0], first[1], first[2], second[0],
+                second[1], second[2]);
+    CHECK(ref > 0.3 && ref < 0.8);    // sticking: the contact points rebound part of their slip
+    for (int k = 0; k < 2; ++k) {
+      CHECK_NEAR(first[k] / first[k + 1], 2.0, 0.3, 0.0);
+      CHECK(second[k] / second[k + 1] > 2.6);    // order 1.4 and more
+    }
+    CHECK(second[1] < 0.1 * first[1] && second[2] < 0.05 * first[2]);
+    // the stiffness integral: exact for K ~ overlap^(1/2) with the overlap linear in time
+    const double k0 = 2.0, k1 = 3.0, d0 = 4.0, d1 = 9.0;    // K = sqrt(overlap)
+    CHECK_NEAR(step_stiffness_time(k1, k0, 0.5), 0.5 * (2.0 / 3.0) * (std::pow(d1, 1.5) - std::pow(d0, 1.5)) / (d1 - d0),
+               1e-14, 0.0);
+    CHECK(step_stiffness_time(k0, k1, 0.5) == 0.5 * k0);    // unloading: K_T,new time
+    CHECK_NEAR(step_stiffness_time(3.0, 0.0, 0.5), 1.0, 1e-15, 0.0);    // from the touch: (2/3) K time
+  }
   return check::report("mindlin");
 }

@@ -66,6 +66,10 @@ template <class F> void swap_symmetry(double speed)
 
   ContactInput ji{-n, -d, Rj, Ri, 0.2, -ij.relative_velocity, ij.omega_j, ij.omega_i, 2e-4, 5.0};
   PairState sji = swapped(sij);
+  // (second order only) the full-step estimate changes sign with the pair
+  ij.full_step_correction = speed * Vec3{0.01, 0.02, -0.03};
+  ji.full_step_correction = -ij.full_step_correction;
+  ij.damping_dt = ji.damping_dt = 2e-4;
 
   const PairForce f = contact<F>(p, ij, sij);
   const PairForce g = contact<F>(p, ji, sji);
@@ -125,6 +129,7 @@ int main()
     swap_symmetry<Features<false, true, true>>(speed);
     swap_symmetry<Features<true, true, false, MaugisRadius>>(speed);
     swap_symmetry<Features<false, false, true>>(speed);
+    swap_symmetry<Features<true, true, true, MaugisRadius, true>>(speed);    // second order
   }
 
   // --- bridge() is symmetric in the radii ---------------------------------------------------

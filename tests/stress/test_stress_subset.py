@@ -16,6 +16,7 @@ def work(tmp_path_factory):
     return tmp_path_factory.mktemp("stress")
 
 
+@pytest.mark.slow
 def test_ten_times_the_time_step_stops_with_a_clear_error(work):
     r = stress.run_case("shear_dt10", work)
     assert r["passed"] and r["outcome"] == "clear stop", r
@@ -30,7 +31,7 @@ def test_default_time_step_shears_with_small_overlaps(work):
 
 # 1e5 steps of the two 1e6-step runs of make stress: dry frictionless undamped grains in a fixed
 # cell, and wet, frictional, damped grains (bridges forming and breaking) sheared at fixed L_y
-@pytest.mark.parametrize("case", ["long_conservative", "long_sheared"])
+@pytest.mark.parametrize("case", ["long_conservative", pytest.param("long_sheared", marks=pytest.mark.slow)])
 def test_long_runs_keep_their_energy_balance(work, case):
     r = stress.run_case(case, work, long_steps=100_000)
     assert r["passed"] and r["outcome"] == "ok", r
