@@ -32,7 +32,7 @@ static constexpr int record_doubles = pair_state_size;
 FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), npartner(nullptr), partner(nullptr), record(nullptr), owner(nullptr), list(nullptr),
     valid(false), per_atom_current(true), nlocal_built(0), nghost_built(0), end_force(nullptr),
-    has_end_force(nullptr), resume_step(-1), half_step_velocities(false)
+    has_end_force(nullptr), resume_step(-1), half_step_velocities(false), velocity_fix(nullptr)
 {
   if (narg != 4) error->all(FLERR, "Illegal fix {} command: expected one argument (max_partners)", style);
   maxpartner = utils::inumeric(FLERR, arg[3], false, lmp);

@@ -126,6 +126,8 @@ class FixGranularWetState : public Fix {
   int *has_end_force;       // per-atom: 1 if end_force holds a record not used yet
   bigint resume_step;       // the step of the file read (-1: none pending)
   bool half_step_velocities;
+  // the pair style's half-kick fix (second-order damping), looked up at each run's setup
+  class FixGranularWetVelocity *velocity_fix;
   std::vector<double> saved_velocity;
   void grow_end_force(int nmax);
   int pack_end_force(int i, double *buf) const;

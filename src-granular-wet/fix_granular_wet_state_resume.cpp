@@ -68,17 +68,19 @@ int FixGranularWetState::pack_end_force(int i, double *buf) const
     return 1;
   }
   buf[0] = 1.0;
-  const auto *velocity = dynamic_cast<FixGranularWetVelocity *>(modify->get_fix_by_id(FixGranularWetVelocity::internal_id));
   for (int d = 0; d < 3; d++) {
     buf[1 + d] = atom->f[i][d];
     buf[4 + d] = atom->torque[i][d];
-    buf[7 + d] = velocity ? velocity->half_kick()[i][d] : 0.0;
+    buf[7 + d] = velocity_fix ? velocity_fix->half_kick()[i][d] : 0.0;
   }
   return 1 + end_record_doubles;
 }
 
 void FixGranularWetState::setup_pre_force(int /*vflag*/)
 {
+  // (the pair style creates it in its init, before this setup; restart N files written during
+  // the run take the half-kicks from it)
+  velocity_fix = dynamic_cast<FixGranularWetVelocity *>(modify->get_fix_by_id(FixGranularWetVelocity::internal_id));
   if (resume_step != update->ntimestep || update->whichflag != 1) return;
   const int nlocal = atom->nlocal;
   int mine = 0, any = 0;
@@ -108,10 +110,10 @@ void FixGranularWetState::setup_pre_force(int /*vflag*/)
   comm->forward_comm();    // the ghosts' half-step velocities
   half_step_velocities = true;
   // the half-kicks of the unbroken run, for the velocity fix's setup to keep
-  if (auto *velocity = dynamic_cast<FixGranularWetVelocity *>(modify->get_fix_by_id(FixGranularWetVelocity::internal_id))) {
+  if (velocity_fix) {
     const double zero[3] = {0.0, 0.0, 0.0};
-    for (int i = 0; i < nlocal; i++) velocity->restore_half_kick(i, has_end_force[i] ? &end_force[i][6] : zero);
-    comm->forward_comm(velocity);
+    for (int i = 0; i < nlocal; i++) velocity_fix->restore_half_kick(i, has_end_force[i] ? &end_force[i][6] : zero);
+    comm->forward_comm(velocity_fix);
   }
 }
 

@@ -963,7 +963,7 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
       default: run(Features<true, true, true, MaugisDiameter, SO>{}); break;
     }
   };
-  if (second_order && velocity) with_law(std::true_type{});
+  if (velocity) with_law(std::true_type{});    // (none at time_order 1)
   else with_law(std::false_type{});
   return pf;
 }

@@ -187,11 +187,11 @@ def test_pbc_guard_makes_flips_exact_in_free_shear(prep):
     assert not np.allclose(unguarded[:6], tilted[:6], rtol=1e-6, atol=0)
 
 
-def _positions_after(prep, commands, coeff=None):
-    """Positions (by id) after reading the prepared packing and running `commands`."""
+def _positions_after(prep, commands, coeff=None, restart=None):
+    """Positions (by id) after reading the prepared packing (or `restart`) and running `commands`."""
     lmp = new_lammps()
     lmp.command("comm_modify vel yes")
-    lmp.command(f"read_restart {prep / 'prep.restart'}")
+    lmp.command(f"read_restart {restart or prep / 'prep.restart'}")
     if coeff:
         lmp.command(f"pair_coeff * * {coeff}")
     lmp.command("fix 1 all nve/sphere")
@@ -223,17 +223,7 @@ def test_minimization_after_a_damped_run_uses_no_half_kicks(prep, tmp_path):
     minimize = ["unfix 1", "neigh_modify every 1 delay 0 check no", "min_modify dmax 0.01",
                 "minimize 0 1e-12 40 400"]
     after_run = _positions_after(prep, ["run 200", f"write_restart {mid}"] + minimize, damped)
-    lmp = new_lammps()
-    lmp.command("comm_modify vel yes")
-    lmp.command(f"read_restart {mid}")
-    lmp.command("fix 1 all nve/sphere")
-    for c in minimize:
-        lmp.command(c)
-    n = lmp.extract_setting("nlocal")
-    x = np.array(lmp.numpy.extract_atom("x"))[:n].copy()
-    ids = np.array(lmp.numpy.extract_atom("id"))[:n].copy()
-    lmp.close()
-    from_file = x[np.argsort(ids)]
+    from_file = _positions_after(prep, minimize, restart=mid)
     assert np.abs(_min_image(after_run - from_file, PREP_BOX)).max() < 1e-10
 
 

@@ -273,8 +273,9 @@ def test_fix_adapt_friction_selects_the_kernel_again(start):
 
 @pytest.mark.parametrize("order", [1, 2])
 def test_damped_scene_minimizes_and_runs_on(order):
-    """A minimisation between runs of a damped scene: the second-order damping's half-kicks
-    are zero there (no dynamics), and the run after it starts from zero half-kicks again."""
+    """A minimisation between runs of a damped pair, at either time order, gives finite forces
+    and the run goes on (that the half-kicks are zero in it is tested on a periodic packing,
+    whose ghosts carry them: test_many_grain)."""
     lmp = two_grains(WET + " damping 0.8", 0.998)
     lmp.command(f"pair_style granular/wet time_order {order}")
     lmp.command("fix 1 all nve/sphere")
