@@ -113,6 +113,11 @@ foreach(t ${LAW_TESTS})
   add_test(NAME law.${name} COMMAND ${name})
 endforeach()
 
+# --- the contact law's speed, block loop against the scalar loop (bench/contact_block_speed.cpp)
+add_executable(bench_contact_block EXCLUDE_FROM_ALL bench/contact_block_speed.cpp)
+target_include_directories(bench_contact_block PRIVATE src-granular-wet)
+target_compile_options(bench_contact_block PRIVATE -fno-math-errno ${GRANULAR_WET_ARCH_FLAGS})
+
 # --- in-tree compatibility: the style macros of a LAMMPS source build (compile only) --------
 add_library(intree_style_check OBJECT tests/intree/style_check.cpp)
 target_include_directories(intree_style_check PRIVATE src-granular-wet

@@ -46,6 +46,13 @@ VARIANTS = {
     "adaptive_held_Imax0.02": {"servo": "adaptive", "quench_when": "held", "Imax": 0.02},
     "adaptive_held_band0.5": {"servo": "adaptive", "quench_when": "held", "servo_steps": 2},
     "adaptive_held_band2": {"servo": "adaptive", "quench_when": "held", "servo_steps": 8},
+    "hybrid": {"servo": "hybrid"},
+    "hybrid_held": {"servo": "hybrid", "quench_when": "held"},
+    # (to P* 0.0316 only: two of them fit one session side by side)
+    "hybrid_Imax0.005": {"servo": "hybrid", "Imax": 0.005, "Pmax": 0.0316},
+    "hybrid_Imax0.02": {"servo": "hybrid", "Imax": 0.02, "Pmax": 0.0316},
+    "hybrid_band0.5": {"servo": "hybrid", "servo_steps": 2},
+    "hybrid_band2": {"servo": "hybrid", "servo_steps": 8},
 }
 
 

@@ -7,6 +7,8 @@ same run. Packings: random ones written once by bench/packing.in into build/benc
 the fcc lattice of the deck (--packing fcc). Variants:
   dry, wet, frictionless, undamped   granular/wet with features on or off
   dry_order1, wet_order1             dry and wet with time_order 1 (the cost of the second order)
+  dry_pair, wet_pair                 dry and wet with kernel pair (the law one pair at a time
+                                     instead of a vectorised block of contacts)
   tally                              dry plus the stress tallies on every step
   ledger                             wet plus the energy ledger (compute granular/wet/energy)
   generic                            dry with the plugin built without -march=native
@@ -31,7 +33,7 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 VENV = Path(sys.prefix)
 STYLES = ["dry", "wet", "frictionless", "undamped", "tally", "ledger", "generic", "granular", "hertz",
-          "dry_order1", "wet_order1"]
+          "dry_order1", "wet_order1", "dry_pair", "wet_pair"]
 LABELS = {
     "dry": "granular/wet dry (Hertz-Mindlin, damped)",
     "wet": "granular/wet wet (V = 1e-3 a^3, P* = 1)",
@@ -44,6 +46,8 @@ LABELS = {
     "hertz": "gran/hertz/history",
     "dry_order1": "granular/wet dry, time_order 1 (first-order damping and spring)",
     "wet_order1": "granular/wet wet, time_order 1",
+    "dry_pair": "granular/wet dry, kernel pair (law one pair at a time)",
+    "wet_pair": "granular/wet wet, kernel pair",
 }
 
 
@@ -74,14 +78,15 @@ def run(style, data, ranks, steps, warmup, n_fcc=10, plugin=None):
     """One run; returns particle-steps/s of the timed run, neighbours/atom, natoms, z_c, z_d.
     plugin: the folder to load granularwetplugin.so from (default: that of the style)."""
     deck_style = {"tally": "dry", "generic": "dry", "ledger": "wet", "dry_order1": "dry",
-                  "wet_order1": "wet"}.get(style, style)
+                  "wet_order1": "wet", "dry_pair": "dry", "wet_pair": "wet"}.get(style, style)
     cmd = [str(lammps_binary()), "-in", str(HERE / "throughput.in"), "-log", "none",
            "-var", "style", deck_style, "-var", "packing", "fcc" if data == "fcc" else "data",
            "-var", "data", str(data), "-var", "n", str(n_fcc),
            "-var", "steps", str(steps), "-var", "warmup", str(warmup),
            "-var", "tally", "yes" if style == "tally" else "no",
            "-var", "ledger", "yes" if style == "ledger" else "no",
-           "-var", "time_order", "1" if style.endswith("_order1") else "2"]
+           "-var", "time_order", "1" if style.endswith("_order1") else "2",
+           "-var", "kernel", "pair" if style.endswith("_pair") else "block"]
     if ranks > 1:
         cmd = [str(VENV / "bin" / "mpirun"), "-np", str(ranks)] + cmd
     env = dict(os.environ, OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(plugin or plugin_dir(style)),

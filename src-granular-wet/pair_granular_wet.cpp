@@ -70,7 +70,9 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     Pair(lmp), young(nullptr), poisson(nullptr), friction(nullptr), damping(nullptr),
     surface_tension(nullptr), volume(nullptr), angle(nullptr), hysteresis(nullptr), law(nullptr),
     explicit_coeff(nullptr), params(nullptr), cut_gap(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
-    second_order(true), any_wet(false), any_friction(false), any_damping(false),
+    second_order(true), block(new ContactBlock{}), pending(new Pending[block_capacity]),
+    bridges(new PendingBridge[block_capacity]),
+    block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false),
     law_in_use(LAW_RADIUS), store(nullptr), velocity(nullptr), tally_on(false), ledger_on(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_granular_wet);
@@ -150,7 +152,7 @@ void PairGranularWet::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   pair_style granular/wet [max_partners N] [max_overlap X]
+   pair_style granular/wet [max_partners N] [max_overlap X] [time_order 1|2] [kernel block|pair]
 ------------------------------------------------------------------------- */
 
 void PairGranularWet::settings(int narg, char **arg)
@@ -158,11 +160,12 @@ void PairGranularWet::settings(int narg, char **arg)
   max_partners = DEFAULT_MAX_PARTNERS;
   max_overlap = DEFAULT_MAX_OVERLAP;
   second_order = true;
+  block_limit = block_capacity;
   for (int iarg = 0; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (key != "max_partners" && key != "max_overlap" && key != "time_order")
+    if (key != "max_partners" && key != "max_overlap" && key != "time_order" && key != "kernel")
       error->all(FLERR, "Pair style granular/wet: unknown keyword '{}' (known: max_partners, "
-                 "max_overlap, time_order)", key);
+                 "max_overlap, time_order, kernel)", key);
     if (iarg + 1 >= narg)
       error->all(FLERR, "Pair style granular/wet: missing value after keyword {}", key);
     const std::string value = arg[iarg + 1];
@@ -170,6 +173,10 @@ void PairGranularWet::settings(int narg, char **arg)
       max_partners = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
     } else if (key == "max_overlap") {
       max_overlap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
+    } else if (key == "kernel") {
+      if (value != "block" && value != "pair")
+        error->all(FLERR, "Pair style granular/wet: kernel must be block or pair, got '{}'", value);
+      block_limit = value == "block" ? block_capacity : 1;
     } else {
       if (value != "1" && value != "2")
         error->all(FLERR, "Pair style granular/wet: time_order must be 1 or 2, got '{}'", value);
@@ -456,6 +463,17 @@ void PairGranularWet::select_features(bool at_init)
     }
   if (wet_law >= 0) law_in_use = wet_law;
 
+  // one set of law parameters for the whole scene: the block reads them once
+  auto same_law = [](const PairParams &a, const PairParams &b) {
+    return a.effective_modulus == b.effective_modulus && a.stiffness_ratio == b.stiffness_ratio &&
+        a.friction == b.friction && a.damping == b.damping && a.tension_cos == b.tension_cos &&
+        a.rupture_distance == b.rupture_distance;
+  };
+  bool shared = true;
+  for (int i = 1; i <= ntypes; i++)
+    for (int j = i; j <= ntypes; j++) shared = shared && same_law(params[i][j], params[1][1]);
+  shared_params = shared ? &params[1][1] : nullptr;
+
   if (any_wet) {
     if (any_friction) select_damping<true, true>();
     else select_damping<true, false>();
@@ -637,9 +655,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
 {
   double **x = atom->x;
   double **v = atom->v;
-  double **f = atom->f;
   double **omega = atom->omega;
-  double **torque = atom->torque;
   const double *radius = atom->radius;
   const double *rmass = atom->rmass;
   const int *type = atom->type;
@@ -653,10 +669,22 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
   // the energy ledger books dissipation during dynamics only (not in setup, nor in minimizer
   // iterations, whose velocities mean nothing)
   [[maybe_unused]] const double ledger_dt = advance && update->whichflag == 1 ? dt : 0.0;
-  PairState scratch, before;    // see the pair loop
+  PairState scratch;    // a copy of the record in setup, a fresh one for a stateless scene
   // second-order damping: the half-kicks dt/2 f/m of the step before (zero in a setup)
   [[maybe_unused]] double **kick = nullptr;
   if constexpr (F::full_step_damping) kick = velocity->half_kick();
+
+  // The pairs of the list in order: contacts gather into the block, whose law runs when it is
+  // full; bridges and lost pairs are handled as they come (they are cheap and branchy). Then
+  // the forces are applied in the list's order (apply_pending), so that the sums, and so the
+  // trajectory, do not depend on where a block ends.
+  ContactBlock &b = *block;
+  b.size = 0;
+  int npending = 0, nbridges = 0;
+  PairParams **const par = params;
+  const PairParams *const shared = shared_params;
+  const int limit = block_limit;
+  GrainSum grain;    // the running force and torque on the grain i of the pairs applied last
 
   const int inum = list->inum;
   const int *ilist = list->ilist;
@@ -672,8 +700,6 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
     const int jnum = numneigh[i];
     PairState *slot = nullptr;
     if constexpr (F::stateful) slot = store->slots_of(i);
-    double fxi = 0.0, fyi = 0.0, fzi = 0.0;
-    Vec3 torque_i;
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -685,9 +711,9 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
       const double delz = zi - x[j][2];
       const double rsq = delx * delx + dely * dely + delz * delz;
       const double radsum = radi + radius[j];
-      const PairParams &p = params[itype][jtype];
+      const PairParams &p = par[itype][jtype];
       double reach = radsum;
-      if constexpr (F::wet) reach += cut_gap[itype][jtype];
+      if constexpr (F::wet) reach += p.rupture_distance;
       if (rsq >= reach * reach) {
         if constexpr (F::stateful)
           if (advance && !slot[jj].empty()) {
@@ -704,8 +730,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
       const double gap = r - radsum;
       const Vec3 n{-delx * rinv, -dely * rinv, -delz * rinv};
 
-      // Advancing steps update the stored record in place; setup forces work on a copy, and a
-      // stateless scene on a fresh record (scratch lives outside the loop: no per-pair zeroing)
+      // Advancing steps update the stored record in place; setup forces work on a copy
       PairState *sp = &scratch;
       if constexpr (F::stateful) {
         if (advance) sp = &slot[jj];
@@ -730,123 +755,202 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         continue;
       }
 
-      if constexpr (F::stateful)
-        if (track_lifetimes) before = s;
-      [[maybe_unused]] bool had_bridge = false;
-      [[maybe_unused]] double spring_left = 0.0;
-      if constexpr (LEDGER) {
-        had_bridge = s.bridge != 0.0;
-        if (category == Category::Bridge && s.contact != 0.0) {
-          spring_left = stored_spring_energy(p, s);
-          if constexpr (F::damped)
-            if (ledger_dt > 0.0)
-              ledger.viscous += weight * contact_end<F>(p, s, i, j, (v[i][0] - v[j][0]) * n.x +
-                                                     (v[i][1] - v[j][1]) * n.y + (v[i][2] - v[j][2]) * n.z);
-        }
-      }
-      PairForce pf;
+      Pending &e = pending[npending++];
+      e.i = i;
+      e.j = j;
+      e.delx = delx;
+      e.dely = dely;
+      e.delz = delz;
       if (category == Category::Contact) {
-        const double smaller = radi < radius[j] ? radi : radius[j];
+        const double radj = radius[j];
+        const double smaller = radi < radj ? radi : radj;
         if (-gap > overlap_factor * smaller) overlap_too_large(i, j, -gap, 2.0 * smaller);
-        ContactInput in;
-        in.n = n;
-        in.gap = gap;
-        in.radius_i = radi;
-        in.radius_j = radius[j];
-        in.relative_velocity = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
+        const int k = b.size++;
+        e.contact = k;
+        e.record = advance ? &s : nullptr;
+        if constexpr (LEDGER) e.had_bridge = s.bridge != 0.0;
+        b.nx[k] = n.x;
+        b.ny[k] = n.y;
+        b.nz[k] = n.z;
+        b.gap[k] = gap;
+        b.radius_i[k] = radi;
+        b.radius_j[k] = radj;
+        b.vx[k] = v[i][0] - v[j][0];
+        b.vy[k] = v[i][1] - v[j][1];
+        b.vz[k] = v[i][2] - v[j][2];
         if constexpr (F::friction) {
-          in.omega_i = {omega[i][0], omega[i][1], omega[i][2]};
-          in.omega_j = {omega[j][0], omega[j][1], omega[j][2]};
+          b.wix[k] = omega[i][0];
+          b.wiy[k] = omega[i][1];
+          b.wiz[k] = omega[i][2];
+          b.wjx[k] = omega[j][0];
+          b.wjy[k] = omega[j][1];
+          b.wjz[k] = omega[j][2];
         }
-        if constexpr (F::damped) in.reduced_mass = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
+        if constexpr (F::damped) b.reduced_mass[k] = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
         if constexpr (F::full_step_damping) {
-          in.full_step_correction = {kick[i][0] - kick[j][0], kick[i][1] - kick[j][1], kick[i][2] - kick[j][2]};
-          in.damping_dt = update->dt;
+          b.cx[k] = kick[i][0] - kick[j][0];
+          b.cy[k] = kick[i][1] - kick[j][1];
+          b.cz[k] = kick[i][2] - kick[j][2];
         }
-        in.dt = dt;
-        in.time = time;
-        in.inverse_distance = rinv;
-        if constexpr (LEDGER) {
-          TangentialLosses losses;
-          pf = contact<F>(p, in, s, &losses);
-          account_contact<F>(ledger, p, pf, s, losses, gap, radi, radius[j],
-                             dot(in.relative_velocity, n), !had_bridge && s.bridge != 0.0, ledger_dt, weight,
-                             dot(in.relative_velocity + in.full_step_correction, n));
-        } else {
-          pf = contact<F>(p, in, s);
-        }
+        b.inverse_distance[k] = rinv;
+        if (!shared) b.set_params(k, p);
+        b.set_state(k, s);
       } else {
-        pf = bridge<F>(p, BridgeInput{gap, radi, radius[j], time}, s);
+        // a bridge between separated grains, at once (and what the ledger and the lifetime
+        // counts make of the contact it may just have left)
+        PendingBridge &pb = bridges[nbridges];
+        e.contact = -1 - nbridges++;
+        pb.n = n;
+        pb.gap = gap;
+        const PairState before = s;
         if constexpr (LEDGER) {
-          const bool formed = !had_bridge && s.bridge != 0.0;
+          if (s.contact != 0.0) {
+            if constexpr (F::damped)
+              if (ledger_dt > 0.0)
+                ledger.viscous += weight * contact_end<F>(p, s, i, j, (v[i][0] - v[j][0]) * n.x +
+                                                       (v[i][1] - v[j][1]) * n.y + (v[i][2] - v[j][2]) * n.z);
+          }
+        }
+        [[maybe_unused]] const double spring_left = LEDGER && s.contact != 0.0 ? stored_spring_energy(p, s) : 0.0;
+        pb.force = bridge<F>(p, BridgeInput{gap, radi, radius[j], time}, s);
+        if constexpr (LEDGER) {
+          const bool formed = before.bridge == 0.0 && s.bridge != 0.0;
           const double approach = formed ? (v[i][0] - v[j][0]) * n.x + (v[i][1] - v[j][1]) * n.y +
                   (v[i][2] - v[j][2]) * n.z : 0.0;
-          account_bridge<F>(ledger, p, pf, gap, radi, radius[j], approach, spring_left, formed, ledger_dt, weight);
+          account_bridge<F>(ledger, p, pb.force, gap, radi, radius[j], approach, spring_left, formed, ledger_dt, weight);
         }
+        if constexpr (F::stateful)
+          if (track_lifetimes && before.contact != s.contact)
+            report_endings(before, s, time, weight);
       }
-      if constexpr (F::stateful)
-        if (track_lifetimes && before.contact != s.contact)
-          report_endings(before, s, time, weight);
+      if (npending == limit || b.full()) {
+        contact_block<F, LEDGER>(b, shared, dt, update->dt, time);
+        apply_pending<F, EVFLAG, TALLY, LEDGER>(npending, grain, ledger_dt, time, track_lifetimes);
+        b.size = 0;
+        npending = nbridges = 0;
+      }
+    }
+  }
+  if (b.size) contact_block<F, LEDGER>(b, shared, dt, update->dt, time);
+  apply_pending<F, EVFLAG, TALLY, LEDGER>(npending, grain, ledger_dt, time, track_lifetimes);
+  apply_grain<F>(grain);
+}
 
-      const double fn = pf.normal();
-      const Vec3 fij = fn * n + pf.tangential;
-      fxi += fij.x;
-      fyi += fij.y;
-      fzi += fij.z;
-      Vec3 nxt;
-      if constexpr (F::friction) {
-        nxt = cross(n, pf.tangential);
-        torque_i = torque_i + pf.lever_i * nxt;
-      }
-      if (newton_pair || j < nlocal) {
-        f[j][0] -= fij.x;
-        f[j][1] -= fij.y;
-        f[j][2] -= fij.z;
-        if constexpr (F::friction) {
-          torque[j][0] += pf.lever_j * nxt.x;
-          torque[j][1] += pf.lever_j * nxt.y;
-          torque[j][2] += pf.lever_j * nxt.z;
-        }
-      }
-      if constexpr (EVFLAG) {
-        const double evdwl = eflag_either && gap < 0.0 ? elastic_normal_energy(pf.elastic, -gap) : 0.0;
-        ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fij.x, fij.y, fij.z, delx, dely, delz);
-      }
-      if constexpr (TALLY) {
-        const double w = weight;
-        auto add = [&](Part part, Vec3 fv) {
-          double *t = tallies.virial[part];
-          t[0] += w * delx * fv.x;
-          t[1] += w * dely * fv.y;
-          t[2] += w * delz * fv.z;
-          t[3] += w * delx * fv.y;
-          t[4] += w * delx * fv.z;
-          t[5] += w * dely * fv.z;
-        };
-        if (category == Category::Contact) {
-          tallies.contacts += w;
-          if constexpr (F::wet)
-            if (p.rupture_distance > 0.0) tallies.bridged_contacts += w;
-          add(NORMAL_CONTACT, -(pf.elastic + pf.viscous) * n);
-          add(CAPILLARY_CONTACT, pf.capillary * n);
-          add(TANGENTIAL, pf.tangential);
-        } else {
-          tallies.distant_bridges += w;
-          add(CAPILLARY_DISTANT, pf.capillary * n);
-        }
-      }
+// The forces of the pending pairs, in the list's order, with their tallies; the advanced
+// records of the contacts go back to the store (advancing steps only: e.record).
+template <class F, bool EVFLAG, bool TALLY, bool LEDGER>
+void PairGranularWet::apply_pending(int npending, GrainSum &grain, double ledger_dt, double time,
+                                    bool track_lifetimes)
+{
+  double **f = atom->f;
+  double **torque = atom->torque;
+  const int nlocal = atom->nlocal;
+  const int newton_pair = force->newton_pair;
+  const ContactBlock &b = *block;
+  for (int q = 0; q < npending; q++) {
+    const Pending &e = pending[q];
+    const int i = e.i, j = e.j;
+    if (i != grain.i) {
+      apply_grain<F>(grain);
+      grain = GrainSum{};
+      grain.i = i;
     }
-    // one test per grain: a NaN or inf from any pair of i (or in its inputs) stops the run here,
-    // with the grain named, instead of spreading through the integrator
-    if (!std::isfinite(fxi + fyi + fzi)) non_finite_force(i);
-    f[i][0] += fxi;
-    f[i][1] += fyi;
-    f[i][2] += fzi;
+    const double w = (newton_pair || j < nlocal) ? 1.0 : 0.5;
+    const bool in_contact = e.contact >= 0;
+    PairForce pf;
+    Vec3 n;
+    double gap;
+    if (in_contact) {
+      const int k = e.contact;
+      pf = b.force(k);
+      n = b.normal(k);
+      gap = b.gap[k];
+      if constexpr (F::stateful) {
+        if (e.record) {
+          const PairState s = b.state(k);
+          if (track_lifetimes && e.record->contact != s.contact) report_endings(*e.record, s, time, w);
+          *e.record = s;
+        }
+      }
+      if constexpr (LEDGER) {
+        const PairParams &p = params[atom->type[i]][atom->type[j]];
+        const TangentialLosses losses{b.loss_stiffness[k], b.loss_sliding[k]};
+        const PairState s = b.state(k);
+        account_contact<F>(ledger, p, pf, s, losses, gap, b.radius_i[k], b.radius_j[k],
+                           dot(b.relative_velocity(k), n), !e.had_bridge && s.bridge != 0.0, ledger_dt, w,
+                           dot(b.relative_velocity(k) + b.full_step_correction(k), n));
+      }
+    } else {
+      const PendingBridge &pb = bridges[-1 - e.contact];
+      pf = pb.force;
+      n = pb.n;
+      gap = pb.gap;
+    }
+
+    const double fn = pf.normal();
+    const Vec3 fij = fn * n + pf.tangential;
+    grain.force = grain.force + fij;
+    Vec3 nxt;
     if constexpr (F::friction) {
-      torque[i][0] += torque_i.x;
-      torque[i][1] += torque_i.y;
-      torque[i][2] += torque_i.z;
+      nxt = cross(n, pf.tangential);
+      grain.torque = grain.torque + pf.lever_i * nxt;
     }
+    if (newton_pair || j < nlocal) {
+      f[j][0] -= fij.x;
+      f[j][1] -= fij.y;
+      f[j][2] -= fij.z;
+      if constexpr (F::friction) {
+        torque[j][0] += pf.lever_j * nxt.x;
+        torque[j][1] += pf.lever_j * nxt.y;
+        torque[j][2] += pf.lever_j * nxt.z;
+      }
+    }
+    if constexpr (EVFLAG) {
+      const double evdwl = eflag_either && gap < 0.0 ? elastic_normal_energy(pf.elastic, -gap) : 0.0;
+      ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fij.x, fij.y, fij.z, e.delx, e.dely, e.delz);
+    }
+    if constexpr (TALLY) {
+      auto add = [&](Part part, Vec3 fv) {
+        double *t = tallies.virial[part];
+        t[0] += w * e.delx * fv.x;
+        t[1] += w * e.dely * fv.y;
+        t[2] += w * e.delz * fv.z;
+        t[3] += w * e.delx * fv.y;
+        t[4] += w * e.delx * fv.z;
+        t[5] += w * e.dely * fv.z;
+      };
+      if (in_contact) {
+        tallies.contacts += w;
+        if constexpr (F::wet)
+          if (params[atom->type[i]][atom->type[j]].rupture_distance > 0.0) tallies.bridged_contacts += w;
+        add(NORMAL_CONTACT, -(pf.elastic + pf.viscous) * n);
+        add(CAPILLARY_CONTACT, pf.capillary * n);
+        add(TANGENTIAL, pf.tangential);
+      } else {
+        tallies.distant_bridges += w;
+        add(CAPILLARY_DISTANT, pf.capillary * n);
+      }
+    }
+  }
+}
+
+// The summed force and torque of grain i's pairs, added once to the grain.
+template <class F> void PairGranularWet::apply_grain(const GrainSum &grain)
+{
+  const int i = grain.i;
+  if (i < 0) return;
+  // one test per grain: a NaN or inf from any pair of i (or in its inputs) stops the run here,
+  // with the grain named, instead of spreading through the integrator
+  if (!std::isfinite(grain.force.x + grain.force.y + grain.force.z)) non_finite_force(i);
+  double **f = atom->f;
+  f[i][0] += grain.force.x;
+  f[i][1] += grain.force.y;
+  f[i][2] += grain.force.z;
+  if constexpr (F::friction) {
+    double **torque = atom->torque;
+    torque[i][0] += grain.torque.x;
+    torque[i][1] += grain.torque.y;
+    torque[i][2] += grain.torque.z;
   }
 }
 

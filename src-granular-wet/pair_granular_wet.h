@@ -18,9 +18,11 @@ PairStyle(granular/wet,PairGranularWet);
 #define LMP_PAIR_GRANULAR_WET_H
 
 #include "pair.h"
+#include "law/contact_block.h"
 #include "law/energy.h"
 #include "law/kernel.h"
 
+#include <memory>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -96,6 +98,33 @@ class PairGranularWet : public Pair {
   double max_overlap;       // largest overlap allowed, as a fraction of the smaller diameter
   bool second_order;        // time_order 2 (law/kernel.h, fix_granular_wet_velocity.h)
 
+  // The contacts of the list go through the law a block at a time (law/contact_block.h); the
+  // pairs wait in `pending`, in the list's order, until their block has run. block_limit:
+  // block_capacity, or 1 (pair_style keyword kernel pair: the law one pair at a time).
+  struct Pending {
+    int i, j;
+    int contact;                          // index in the block, or -1 - index in bridges
+    granular_wet::PairState *record;      // the stored record to advance, or nullptr (setup)
+    bool had_bridge;                      // (the ledger's bridge formation)
+    double delx, dely, delz;
+  };
+  // the bridges between separated grains of the pending pairs: their force, normal and gap
+  struct PendingBridge {
+    granular_wet::PairForce force;
+    granular_wet::Vec3 n;
+    double gap;
+  };
+  struct GrainSum {
+    int i = -1;
+    granular_wet::Vec3 force, torque;
+  };
+  std::unique_ptr<granular_wet::ContactBlock> block;
+  std::unique_ptr<Pending[]> pending;
+  std::unique_ptr<PendingBridge[]> bridges;
+  int block_limit;
+  // the parameters of every type pair, when they all agree on what the law reads (else nullptr)
+  const granular_wet::PairParams *shared_params;
+
   bool any_wet, any_friction, any_damping;
   int law_in_use;
   class FixGranularWetState *store;
@@ -114,6 +143,9 @@ class PairGranularWet : public Pair {
   using Kernel = void (PairGranularWet::*)();
   Kernel kernel[2][2][2];    // [evflag][tally][ledger]
   template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void eval();
+  template <class F, bool EVFLAG, bool TALLY, bool LEDGER>
+  void apply_pending(int npending, GrainSum &grain, double ledger_dt, double time, bool track_lifetimes);
+  template <class F> void apply_grain(const GrainSum &grain);
   template <class F>
   double contact_end(const granular_wet::PairParams &, const granular_wet::PairState &, int, int,
                      double) const;

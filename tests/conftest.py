@@ -1,6 +1,5 @@
 """Shared pytest setup: make the wheel's libmpi loadable and expose the plugin/launcher paths."""
 
-import ctypes
 import os
 import sys
 from pathlib import Path
@@ -18,10 +17,10 @@ LMP = Path(os.environ.get("GRANULAR_WET_LMP") or VENV / "bin" / "lmp")
 MPIRUN = Path(os.environ.get("GRANULAR_WET_MPIRUN") or VENV / "bin" / "mpirun")
 
 # The lammps Python module (unlike the lmp launcher) does not put the mpich wheel's libmpi on
-# the loader path; load it globally before liblammps is opened.
-_libmpi = VENV / "lib" / "libmpi.so.12"
-if _libmpi.exists():
-    ctypes.CDLL(str(_libmpi), mode=ctypes.RTLD_GLOBAL)
+# the loader path: load it before any test imports lammps (granular_wet.lammps() does the same).
+from granular_wet.session import load_mpi  # noqa: E402
+
+load_mpi()
 
 
 @pytest.fixture(scope="session")

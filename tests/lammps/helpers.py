@@ -15,11 +15,9 @@ DENSITY = 6.0 / math.pi
 
 
 def new_lammps():
-    from lammps import lammps
+    import granular_wet
 
-    lmp = lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite"])
-    lmp.command(f"plugin load {PLUGIN}")
-    return lmp
+    return granular_wet.lammps()
 
 
 def two_grains(coeff, x2, d1=1.0, d2=1.0, types=(1, 1), ntypes=1, extra_coeff=(), pairs="* *"):

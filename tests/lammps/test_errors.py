@@ -238,7 +238,8 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     ("time_order", "missing value after keyword time_order"),
     ("time_order 3", "time_order must be 1 or 2, got '3'"),
     ("time_order two", "time_order must be 1 or 2, got 'two'"),
-    ("order 2", "unknown keyword 'order' (known: max_partners, max_overlap, time_order)"),
+    ("order 2", "unknown keyword 'order' (known: max_partners, max_overlap, time_order, kernel)"),
+    ("kernel vector", "kernel must be block or pair, got 'vector'"),
 ])
 def test_pair_style_values_are_checked(args, message):
     lmp = new_lammps()

@@ -68,6 +68,34 @@ def test_sheared_trajectories_agree_across_ranks(prep, nprocs, newton):
     assert gref[17] + gref[20] > 0 and gref[19] + gref[22] > 0, "pairs should end during the shear"
 
 
+def test_block_kernel_follows_the_per_pair_law_in_shear(prep):
+    """The default kernel runs the law on blocks of contacts (vectorised); `kernel pair` runs it
+    one pair at a time. Same law, same order of the force sums: a sheared wet packing stays
+    within round-off of the per-pair run (fused multiply-adds round differently)."""
+    block, gblock = _run(prep, "sh_ref", nrun=100, motion="shear")
+    pair, gpair = _run(prep, "sh_pair", nrun=100, motion="shear", kernel="pair")
+    scale = np.abs(_forces(pair)).max()
+    assert np.abs(_forces(block) - _forces(pair)).max() <= 1e-9 * scale
+    pos = lambda a: np.column_stack([a["x"], a["y"], a["z"]])
+    assert np.abs(pos(block) - pos(pair)).max() < 1e-10
+    assert gblock[6:8].tolist() == gpair[6:8].tolist()
+    assert np.allclose(gblock[:6], gpair[:6], rtol=1e-9, atol=1e-12 * np.abs(gpair[:6]).max())
+
+
+def test_block_kernel_with_per_pair_parameters(prep):
+    """Type pairs with their own friction and damping: the block reads the parameters per pair."""
+    def run(kernel):
+        return _positions_after(prep, [
+            f"pair_style granular/wet max_overlap 1 kernel {kernel}",
+            "pair_coeff * * young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3",
+            "pair_coeff 2 2 young 2e4 poisson 0.25 friction 0.6 damping 0.6 capillary 0.15 2e-3",
+            "neighbor 0.15 bin", "run 300"])
+    block, pair = run("block"), run("pair")
+    moved = np.abs(_min_image(block - _positions_after(prep, ["run 0"]), PREP_BOX)).max()
+    assert moved > 1e-4, "the grains should move"
+    assert np.abs(_min_image(block - pair, PREP_BOX)).max() < 1e-10
+
+
 def test_momentum_conserved(prep):
     a, _ = _run(prep, "still", nrun=500, motion="still")
     p = np.column_stack([a["mass"] * a[c] for c in ("vx", "vy", "vz")])

@@ -148,3 +148,26 @@ def test_pair_write_tabulates_the_first_approach_curve(tmp_path):
         c = 4e-3 / math.pi    # 2V/(pi R), R = a/2
         want = -math.pi * 0.1 * (1 - 1 / math.sqrt(1 + c / 0.05**2)) if hyst == "no" else 0.0
         assert f[1.05] == pytest.approx(want, rel=1e-9, abs=1e-15)
+
+
+def test_granular_wet_lammps_works_in_a_fresh_interpreter(tmp_path):
+    """`import granular_wet; granular_wet.lammps()` in a new Python (no test preload of
+    libmpi): the plugin's pair style is there and computes the Hertz force of two grains."""
+    code = "\n".join([
+        "import granular_wet",
+        "lmp = granular_wet.lammps()",
+        "for c in ['units lj', 'atom_style sphere', 'boundary f f f', 'region b block -2 3 -2 2 -2 2',",
+        "          'create_box 1 b', 'create_atoms 1 single 0 0 0 units box', 'create_atoms 1 single 0.99 0 0 units box',",
+        "          'set type 1 diameter 1.0 density 1.0', 'comm_modify vel yes',",
+        "          'pair_style granular/wet', 'pair_coeff * * young 1e4 poisson 0.3 friction 0.3 damping 0',",
+        "          'run 0']:",
+        "    lmp.command(c)",
+        "print('FX', lmp.numpy.extract_atom('f')[0][0])",
+    ])
+    env = {k: v for k, v in os.environ.items() if k not in ("LD_PRELOAD", "LAMMPS_PLUGIN_PATH")}
+    r = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    fx = float(r.stdout.split("FX")[-1])
+    # Hertz: F = (4/3) E* sqrt(R*) d^1.5, E* = E / (2 (1 - nu^2)), R* = 1/4, d = 0.01; on grain 1, -x
+    want = 4 / 3 * 1e4 / (2 * (1 - 0.09)) * 0.5 * 0.01 ** 1.5
+    assert fx == pytest.approx(-want, rel=1e-12)

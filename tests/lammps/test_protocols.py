@@ -96,7 +96,7 @@ def test_servo_holds_stiff_grains_at_small_pstar(compressed, tmp_path):
     common = {"in": d / "cmp.restart", "direction": "load", "Pmin": 0.0316, "Pmax": 0.0316,
               "kappa": 1.14e5, "Imax": 0.01, "tolF": 1e-3, "maxsteps": 60000, "quench": 0.05}
     status = {}
-    for servo in ["stiffness", "adaptive", "rate"]:
+    for servo in ["stiffness", "adaptive", "hybrid", "rate"]:
         r = _deck("compress.in", tmp_path, out=servo, servo=servo, **common)
         assert r.returncode == 0, r.stdout[-3000:]
         lv = read_levels(tmp_path / f"{servo}.levels")
@@ -112,10 +112,10 @@ def test_servo_holds_stiff_grains_at_small_pstar(compressed, tmp_path):
             dt = 0.02 * np.pi * np.sqrt(0.5 / K_N)
             assert step == pytest.approx(K_N * 0.01 * np.sqrt(P) * dt / P, rel=1e-3)
             assert band == pytest.approx(max(0.1, 4 * step), rel=1e-3)
-    # a rigid packing: the adaptive servo must not boost itself into the oscillation of servo rate
-    assert status == {"stiffness": "ok", "adaptive": "ok", "rate": "CAP_HIT"}
+    # a rigid packing: the boosted servos must not boost themselves into the oscillation of servo rate
+    assert status == {"stiffness": "ok", "adaptive": "ok", "hybrid": "ok", "rate": "CAP_HIT"}
     r = _deck("compress.in", tmp_path, **{**common, "servo": "pid"})
-    assert r.returncode != 0 and "-var servo must be stiffness, adaptive or rate, got pid" in r.stdout
+    assert r.returncode != 0 and "-var servo must be stiffness, adaptive, hybrid or rate, got pid" in r.stdout
 
 
 @pytest.mark.slow
@@ -129,15 +129,17 @@ def test_adaptive_servo_compacts_a_yielding_packing_faster(assembled, tmp_path):
     common = {"in": d / "asm.restart", "direction": "load", "Pmin": 0.1, "Pmax": 0.1, "kappa": 1.14e5,
               "Imax": 0.01, "quench": 0.05, "maxsteps": 30000}
     lv, out = {}, {}
-    for servo in ("stiffness", "adaptive"):
+    for servo in ("stiffness", "adaptive", "hybrid"):
         r = _deck("compress.in", tmp_path, out=servo, servo=servo, **common)
         assert r.returncode == 0, r.stdout[-3000:]
         lv[servo], out[servo] = read_levels(tmp_path / f"{servo}.levels"), r.stdout
     gain = {k: v["phi"][0] - 0.3 for k, v in lv.items()}
     # (1.95 x at P* 0.1 from the settled assembly; the loose, early-quenched one gave over 2 x)
     assert gain["adaptive"] > 1.5 * gain["stiffness"] > 0
+    # the hybrid servo is the adaptive one while the stress is far from its target
+    assert gain["hybrid"] > 1.5 * gain["stiffness"]
     stress = {k: v["sNc"][0] + v["sT"][0] + v["sd"][0] for k, v in lv.items()}
-    assert stress["adaptive"] > stress["stiffness"]
+    assert stress["adaptive"] > stress["stiffness"] and stress["hybrid"] > stress["stiffness"]
     boost = float(re.search(r"SERVO level P\* 0.1 done: largest boost ([0-9.e+]+),", out["adaptive"]).group(1))
     assert boost > 1
 

@@ -1,0 +1,45 @@
+"""A LAMMPS instance from Python with the granular/wet plugin loaded, in one call.
+
+The ``lammps`` module of the PyPI wheel opens liblammps, which needs the mpich wheel's
+``libmpi.so.12``; unlike the ``lmp`` launcher, the module does not put it on the loader path, so
+``from lammps import lammps`` alone fails with ``OSError: libmpi.so.12``. ``lammps()`` loads it
+first (from the running interpreter's prefix, i.e. the venv), then creates the instance and loads
+the plugin (``granular_wet.plugin_file()``: build/'s, or GRANULAR_WET_PLUGIN_DIR's).
+
+    >>> import granular_wet
+    >>> lmp = granular_wet.lammps()
+    >>> lmp.command("units lj")
+"""
+
+import ctypes
+import sys
+from pathlib import Path
+
+from .plugin_path import plugin_file
+
+_QUIET = ["-log", "none", "-screen", "none", "-nocite"]
+
+
+def load_mpi():
+    """Make the venv's MPI library (the mpich wheel's) loadable by liblammps; a no-op where
+    there is none (a LAMMPS built against a system MPI)."""
+    lib = Path(sys.prefix) / "lib" / "libmpi.so.12"
+    if lib.exists():
+        ctypes.CDLL(str(lib), mode=ctypes.RTLD_GLOBAL)
+
+
+def lammps(cmdargs=None, plugin=True, **kwargs):
+    """A ``lammps.lammps`` object with the plugin loaded.
+
+    cmdargs: LAMMPS command-line arguments (default: no log file, no screen output, no
+    log.cite); the other keyword arguments go to ``lammps.lammps``. plugin=False gives the bare
+    instance (e.g. to load another build with ``plugin load``)."""
+    load_mpi()
+    from lammps import lammps as _lammps
+
+    if plugin and not plugin_file().exists():
+        raise FileNotFoundError(f"{plugin_file()} is missing: run 'make build' (or set GRANULAR_WET_PLUGIN_DIR)")
+    lmp = _lammps(cmdargs=list(_QUIET if cmdargs is None else cmdargs), **kwargs)
+    if plugin:
+        lmp.command(f"plugin load {plugin_file()}")
+    return lmp

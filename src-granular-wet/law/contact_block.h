@@ -1,0 +1,161 @@
+// GRANULAR-WET: the contact law over a block of pairs at once.
+//
+// contact<F>() (kernel.h) is the law, one pair at a time. Run pair after pair inside the
+// neighbour loop it is latency-bound: each pair's chain of square roots and divisions waits on
+// the one before, between loads of the neighbour's data and stores of its forces. Here the
+// inputs and the state of up to block_capacity contacts are laid out as arrays (structure of
+// arrays), and one loop runs contact<F>() on them. The law is branch-free enough for the
+// compiler to if-convert it, so the loop runs several contacts per vector instruction.
+// The law is the same code: a block gives, pair by pair, what contact<F>() gives (tests/law).
+#pragma once
+
+#include "kernel.h"
+
+namespace granular_wet {
+
+constexpr int block_capacity = 32;
+// Each array is padded so that arrays do not start a multiple of 4 KiB apart: loads from one
+// and stores to another would then look alike to the processor's store forwarding (4K aliasing).
+constexpr int block_stride = block_capacity + 4;
+
+struct ContactBlock {
+  int size = 0;
+  // inputs (ContactInput): the unit normal, gap, radii, reduced mass, relative velocity v_i - v_j,
+  // the spins, the full-step correction and 1 / centre distance
+  double nx[block_stride], ny[block_stride], nz[block_stride];
+  double gap[block_stride], radius_i[block_stride], radius_j[block_stride];
+  double reduced_mass[block_stride];
+  double vx[block_stride], vy[block_stride], vz[block_stride];
+  double wix[block_stride], wiy[block_stride], wiz[block_stride];
+  double wjx[block_stride], wjy[block_stride], wjz[block_stride];
+  double cx[block_stride], cy[block_stride], cz[block_stride];
+  double inverse_distance[block_stride];
+  // per-pair parameters, when the pairs of a block do not all share one PairParams
+  double modulus[block_stride], stiffness_ratio[block_stride], friction[block_stride];
+  double damping[block_stride], tension_cos[block_stride], rupture_distance[block_stride];
+  // the pair state (PairState), read and advanced in place
+  double ftx[block_stride], fty[block_stride], ftz[block_stride];
+  double normal_stiffness[block_stride], bridge[block_stride], contact[block_stride];
+  double bridge_birth[block_stride], contact_birth[block_stride];
+  // outputs (PairForce) and, on request, the tangential losses (TangentialLosses)
+  double elastic[block_stride], viscous[block_stride], capillary[block_stride];
+  double tx[block_stride], ty[block_stride], tz[block_stride];
+  double lever_i[block_stride], lever_j[block_stride];
+  double loss_stiffness[block_stride], loss_sliding[block_stride];
+
+  bool full() const { return size == block_capacity; }
+
+  void set_params(int k, const PairParams &p)
+  {
+    modulus[k] = p.effective_modulus;
+    stiffness_ratio[k] = p.stiffness_ratio;
+    friction[k] = p.friction;
+    damping[k] = p.damping;
+    tension_cos[k] = p.tension_cos;
+    rupture_distance[k] = p.rupture_distance;
+  }
+  // (contact() reads no other field of PairParams)
+  PairParams params(int k) const
+  {
+    PairParams p;
+    p.effective_modulus = modulus[k];
+    p.stiffness_ratio = stiffness_ratio[k];
+    p.friction = friction[k];
+    p.damping = damping[k];
+    p.tension_cos = tension_cos[k];
+    p.rupture_distance = rupture_distance[k];
+    return p;
+  }
+  void set_state(int k, const PairState &s)
+  {
+    ftx[k] = s.tangential_force.x;
+    fty[k] = s.tangential_force.y;
+    ftz[k] = s.tangential_force.z;
+    normal_stiffness[k] = s.normal_stiffness;
+    bridge[k] = s.bridge;
+    contact[k] = s.contact;
+    bridge_birth[k] = s.bridge_birth;
+    contact_birth[k] = s.contact_birth;
+  }
+  PairState state(int k) const
+  {
+    PairState s;
+    s.tangential_force = {ftx[k], fty[k], ftz[k]};
+    s.normal_stiffness = normal_stiffness[k];
+    s.bridge = bridge[k];
+    s.contact = contact[k];
+    s.bridge_birth = bridge_birth[k];
+    s.contact_birth = contact_birth[k];
+    return s;
+  }
+  PairForce force(int k) const
+  {
+    PairForce f;
+    f.category = Category::Contact;
+    f.elastic = elastic[k];
+    f.viscous = viscous[k];
+    f.capillary = capillary[k];
+    f.tangential = {tx[k], ty[k], tz[k]};
+    f.lever_i = lever_i[k];
+    f.lever_j = lever_j[k];
+    return f;
+  }
+  Vec3 normal(int k) const { return {nx[k], ny[k], nz[k]}; }
+  Vec3 relative_velocity(int k) const { return {vx[k], vy[k], vz[k]}; }
+  Vec3 full_step_correction(int k) const { return {cx[k], cy[k], cz[k]}; }
+};
+
+// contact<F>() on contact k of the block: p its parameters, dt, damping_dt and time as in
+// ContactInput. With LossesT, loss_stiffness and loss_sliding receive TangentialLosses.
+template <class F, bool LossesT>
+inline void contact_in_block(ContactBlock &b, int k, const PairParams &p, double dt, double damping_dt,
+                             double time)
+{
+  ContactInput in;
+  in.n = b.normal(k);
+  in.gap = b.gap[k];
+  in.radius_i = b.radius_i[k];
+  in.radius_j = b.radius_j[k];
+  in.reduced_mass = b.reduced_mass[k];
+  in.relative_velocity = b.relative_velocity(k);
+  if constexpr (F::friction) {
+    in.omega_i = {b.wix[k], b.wiy[k], b.wiz[k]};
+    in.omega_j = {b.wjx[k], b.wjy[k], b.wjz[k]};
+  }
+  if constexpr (F::full_step_damping) in.full_step_correction = b.full_step_correction(k);
+  in.dt = dt;
+  in.damping_dt = damping_dt;
+  in.time = time;
+  in.inverse_distance = b.inverse_distance[k];
+  PairState s = b.state(k);
+  TangentialLosses losses;
+  const PairForce f = contact<F>(p, in, s, LossesT ? &losses : nullptr);
+  b.set_state(k, s);
+  b.elastic[k] = f.elastic;
+  b.viscous[k] = f.viscous;
+  b.capillary[k] = f.capillary;
+  b.tx[k] = f.tangential.x;
+  b.ty[k] = f.tangential.y;
+  b.tz[k] = f.tangential.z;
+  b.lever_i[k] = f.lever_i;
+  b.lever_j[k] = f.lever_j;
+  if constexpr (LossesT) {
+    b.loss_stiffness[k] = losses.stiffness;
+    b.loss_sliding[k] = losses.sliding;
+  }
+}
+
+// Runs contact<F>() on every contact of the block. shared: the parameters of every pair of the
+// block, or nullptr to read them per pair (set_params).
+template <class F, bool LossesT>
+__attribute__((flatten)) inline void contact_block(ContactBlock &b, const PairParams *shared,
+                                                   double dt, double damping_dt, double time)
+{
+  const int n = b.size;
+  const PairParams one = shared ? *shared : PairParams{};
+  const bool per_pair = shared == nullptr;
+  for (int k = 0; k < n; k++)
+    contact_in_block<F, LossesT>(b, k, per_pair ? b.params(k) : one, dt, damping_dt, time);
+}
+
+}    // namespace granular_wet

@@ -1,0 +1,175 @@
+// The block law (law/contact_block.h) against the per-pair law contact<F>() it runs: over random
+// contacts of every kind (new and old, loading and unloading, sticking and sliding, wet and dry,
+// shared and per-pair parameters), forces, levers, losses and the advanced state agree to
+// round-off. The block loop is vectorised and the per-pair one is not, so the two differ at most
+// by the rounding of fused multiply-adds.
+#include "check.h"
+#include "law/contact_block.h"
+
+#include <random>
+
+using namespace granular_wet;
+
+namespace {
+
+constexpr double rtol = 1e-12;
+
+// a random contact between grains of diameter ~1, overlaps up to 2 %, and its stored state
+struct Case {
+  PairParams p;
+  ContactInput in;
+  PairState s;
+};
+
+Case random_case(std::mt19937 &g, bool wet)
+{
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  Case c;
+  c.p.effective_modulus = 1e5 * (1.0 + pos(g));
+  c.p.stiffness_ratio = 0.8 + 0.1 * u(g);
+  c.p.friction = 0.3 * pos(g);
+  c.p.damping = 0.8 * pos(g);
+  if (wet) {
+    c.p.tension_cos = 0.3 * (1.0 + pos(g));
+    c.p.volume = 1e-3;
+    c.p.rupture_distance = 0.1;
+  }
+  Vec3 n{u(g), u(g), u(g)};
+  n = (1.0 / std::sqrt(dot(n, n))) * n;
+  c.in.n = n;
+  c.in.radius_i = 0.5 * (1.0 + 0.2 * u(g));
+  c.in.radius_j = 0.5 * (1.0 + 0.2 * u(g));
+  c.in.gap = -0.02 * pos(g) * c.in.radius_i;
+  c.in.reduced_mass = 0.25 * (1.0 + 0.2 * u(g));
+  c.in.relative_velocity = {1e-2 * u(g), 1e-2 * u(g), 1e-2 * u(g)};
+  c.in.omega_i = {1e-2 * u(g), 1e-2 * u(g), 1e-2 * u(g)};
+  c.in.omega_j = {1e-2 * u(g), 1e-2 * u(g), 1e-2 * u(g)};
+  c.in.full_step_correction = {1e-4 * u(g), 1e-4 * u(g), 1e-4 * u(g)};
+  c.in.dt = 0.05;
+  c.in.damping_dt = 0.05;
+  c.in.time = 7.0;
+  c.in.inverse_distance = 1.0 / (c.in.radius_i + c.in.radius_j + c.in.gap);
+  const double kind = pos(g);
+  if (kind > 0.2) {    // an old contact: loading or unloading, sticking or at the Coulomb bound
+    c.s.contact = 1.0;
+    c.s.contact_birth = 3.0;
+    c.s.normal_stiffness = 2.0 * c.p.effective_modulus * std::sqrt(0.25 * 0.01 * (1.0 + u(g)));
+    const double reach = kind > 0.6 ? 3.0 : 0.3;    // many slide
+    c.s.tangential_force = {reach * u(g), reach * u(g), reach * u(g)};
+  }
+  if (wet && pos(g) > 0.5) {
+    c.s.bridge = 1.0;
+    c.s.bridge_birth = 2.0;
+  }
+  return c;
+}
+
+void same(const PairForce &a, const PairForce &b, const PairState &sa, const PairState &sb)
+{
+  CHECK_NEAR(a.elastic, b.elastic, rtol, 0.0);
+  CHECK_NEAR(a.viscous, b.viscous, rtol, 1e-300);
+  CHECK_NEAR(a.capillary, b.capillary, rtol, 0.0);
+  const double scale = std::sqrt(dot(b.tangential, b.tangential)) + 1e-300;
+  CHECK_NEAR(a.tangential.x, b.tangential.x, 0.0, rtol * scale);
+  CHECK_NEAR(a.tangential.y, b.tangential.y, 0.0, rtol * scale);
+  CHECK_NEAR(a.tangential.z, b.tangential.z, 0.0, rtol * scale);
+  CHECK_NEAR(a.lever_i, b.lever_i, rtol, 0.0);
+  CHECK_NEAR(a.lever_j, b.lever_j, rtol, 0.0);
+  CHECK_NEAR(sa.tangential_force.x, sb.tangential_force.x, 0.0, rtol * scale);
+  CHECK_NEAR(sa.tangential_force.y, sb.tangential_force.y, 0.0, rtol * scale);
+  CHECK_NEAR(sa.tangential_force.z, sb.tangential_force.z, 0.0, rtol * scale);
+  CHECK_NEAR(sa.normal_stiffness, sb.normal_stiffness, rtol, 0.0);
+  CHECK(sa.bridge == sb.bridge);
+  CHECK(sa.contact == sb.contact);
+  CHECK(sa.bridge_birth == sb.bridge_birth);
+  CHECK(sa.contact_birth == sb.contact_birth);
+}
+
+// the cases of one block (all pairs share case 0's parameters when `shared`)
+template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int size)
+{
+  static ContactBlock b;
+  Case cases[block_capacity];
+  b.size = size;
+  for (int k = 0; k < size; k++) {
+    cases[k] = random_case(g, F::wet);
+    if (shared) cases[k].p = cases[0].p;
+    const Case &c = cases[k];
+    b.nx[k] = c.in.n.x, b.ny[k] = c.in.n.y, b.nz[k] = c.in.n.z;
+    b.gap[k] = c.in.gap;
+    b.radius_i[k] = c.in.radius_i, b.radius_j[k] = c.in.radius_j;
+    b.reduced_mass[k] = c.in.reduced_mass;
+    b.vx[k] = c.in.relative_velocity.x, b.vy[k] = c.in.relative_velocity.y, b.vz[k] = c.in.relative_velocity.z;
+    b.wix[k] = c.in.omega_i.x, b.wiy[k] = c.in.omega_i.y, b.wiz[k] = c.in.omega_i.z;
+    b.wjx[k] = c.in.omega_j.x, b.wjy[k] = c.in.omega_j.y, b.wjz[k] = c.in.omega_j.z;
+    b.cx[k] = c.in.full_step_correction.x, b.cy[k] = c.in.full_step_correction.y;
+    b.cz[k] = c.in.full_step_correction.z;
+    b.inverse_distance[k] = c.in.inverse_distance;
+    b.set_params(k, c.p);
+    b.set_state(k, c.s);
+  }
+  contact_block<F, Losses>(b, shared ? &cases[0].p : nullptr, cases[0].in.dt, cases[0].in.damping_dt,
+                           cases[0].in.time);
+  for (int k = 0; k < size; k++) {
+    Case &c = cases[k];
+    TangentialLosses losses;
+    const PairForce want = contact<F>(c.p, c.in, c.s, Losses ? &losses : nullptr);
+    same(b.force(k), want, b.state(k), c.s);
+    if (Losses) {
+      const double scale = std::fabs(losses.stiffness) + std::fabs(losses.sliding) + 1e-300;
+      CHECK_NEAR(b.loss_stiffness[k], losses.stiffness, 0.0, 1e-10 * scale);
+      CHECK_NEAR(b.loss_sliding[k], losses.sliding, 0.0, 1e-10 * scale);
+    }
+  }
+}
+
+template <class F> void all_kinds(std::mt19937 &g)
+{
+  for (int size : {1, 3, 17, block_capacity})
+    for (bool shared : {true, false}) {
+      compare<F, false>(g, shared, size);
+      compare<F, true>(g, shared, size);
+    }
+}
+
+}    // namespace
+
+int main()
+{
+  std::mt19937 g(20261220);
+  for (int rep = 0; rep < 20; rep++) {
+    all_kinds<Features<false, true, true, MaugisRadius, true>>(g);
+    all_kinds<Features<false, true, true, MaugisRadius, false>>(g);
+    all_kinds<Features<true, true, true, MaugisRadius, true>>(g);
+    all_kinds<Features<true, true, false, Willett, true>>(g);
+    all_kinds<Features<false, false, true, MaugisRadius, true>>(g);
+    all_kinds<Features<false, false, false, MaugisRadius, false>>(g);
+  }
+  // the block changes nothing it was not asked to: a sticking pair that did not move keeps its
+  // force exactly (no rounding from the vector path)
+  {
+    using F = Features<false, true, true, MaugisRadius, true>;
+    static ContactBlock b;
+    std::mt19937 h(3);
+    Case c = random_case(h, false);
+    c.s.contact = 1.0;
+    c.s.tangential_force = {1e-6, 0.0, 0.0};
+    c.in.relative_velocity = {};
+    c.in.omega_i = c.in.omega_j = {};
+    c.in.full_step_correction = {};
+    c.in.n = {0.0, 0.0, 1.0};
+    c.s.normal_stiffness = 2.0 * c.p.effective_modulus *
+        std::sqrt(effective_radius(c.in.radius_i, c.in.radius_j) * -c.in.gap);
+    b.size = 1;
+    b.nx[0] = 0.0, b.ny[0] = 0.0, b.nz[0] = 1.0;
+    b.gap[0] = c.in.gap, b.radius_i[0] = c.in.radius_i, b.radius_j[0] = c.in.radius_j;
+    b.reduced_mass[0] = c.in.reduced_mass;
+    b.vx[0] = b.vy[0] = b.vz[0] = b.wix[0] = b.wiy[0] = b.wiz[0] = b.wjx[0] = b.wjy[0] = b.wjz[0] = 0.0;
+    b.cx[0] = b.cy[0] = b.cz[0] = 0.0;
+    b.inverse_distance[0] = c.in.inverse_distance;
+    b.set_state(0, c.s);
+    contact_block<F, false>(b, &c.p, c.in.dt, c.in.damping_dt, c.in.time);
+    CHECK(b.ftx[0] == 1e-6 && b.fty[0] == 0.0 && b.ftz[0] == 0.0);
+  }
+  return check::report("test_contact_block");
+}
