@@ -69,7 +69,7 @@ static const char cite_granular_wet[] =
 PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     Pair(lmp), young(nullptr), poisson(nullptr), friction(nullptr), damping(nullptr),
     surface_tension(nullptr), volume(nullptr), angle(nullptr), hysteresis(nullptr), law(nullptr),
-    explicit_coeff(nullptr), params(nullptr), cut_gap(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
+    explicit_coeff(nullptr), params(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
     second_order(true), block(new ContactBlock{}), pending(new Pending[block_capacity]),
     bridges(new PendingBridge[block_capacity]),
     block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false),
@@ -112,7 +112,6 @@ PairGranularWet::~PairGranularWet()
     memory->destroy(hysteresis);
     memory->destroy(law);
     memory->destroy(explicit_coeff);
-    memory->destroy(cut_gap);
     memory->sfree(params);
   }
   if (modify->get_fix_by_id(STATE_FIX_ID)) modify->delete_fix(STATE_FIX_ID);
@@ -137,7 +136,6 @@ void PairGranularWet::allocate()
   memory->create(hysteresis, n, n, "pair:hysteresis");
   memory->create(law, n, n, "pair:law");
   memory->create(explicit_coeff, n, n, "pair:explicit_coeff");
-  memory->create(cut_gap, n, n, "pair:cut_gap");
   params = static_cast<PairParams **>(memory->smalloc(sizeof(PairParams *) * n, "pair:params"));
   params[0] = static_cast<PairParams *>(memory->smalloc(sizeof(PairParams) * n * n, "pair:params"));
   for (int i = 1; i < n; i++) params[i] = params[0] + i * n;
@@ -146,7 +144,6 @@ void PairGranularWet::allocate()
       setflag[i][j] = 0;
       explicit_coeff[i][j] = 0;
       params[i][j] = PairParams{};
-      cut_gap[i][j] = 0.0;
     }
   maxrad.assign(n, 0.0);
 }
@@ -397,13 +394,18 @@ void PairGranularWet::init_style()
                "Pair granular/wet: max_partners changed from {} to {} after the state store was "
                "created; set it in the first pair_style command",
                store->max_partners(), max_partners);
-  // The half-kicks of the second-order damping (a fix left from an earlier damped run stays,
-  // unused by an undamped kernel)
+  // The half-kicks of the second-order damping, kept only while a kernel can use them (one left
+  // from an earlier damped run would take them and send them to the ghosts every step for
+  // nothing; a run that needs them again starts from a setup, where they are zero anyway)
   velocity = dynamic_cast<FixGranularWetVelocity *>(modify->get_fix_by_id(FixGranularWetVelocity::internal_id));
-  if (second_order && (any_damping || adapted) && velocity == nullptr)
+  const bool half_kicks = second_order && (any_damping || adapted);
+  if (half_kicks && velocity == nullptr)
     velocity = dynamic_cast<FixGranularWetVelocity *>(
         modify->add_fix(fmt::format("{} all GRANULAR/WET/VELOCITY", FixGranularWetVelocity::internal_id)));
-  if (!second_order) velocity = nullptr;
+  if (!half_kicks && velocity) {
+    modify->delete_fix(FixGranularWetVelocity::internal_id);
+    velocity = nullptr;
+  }
   // A store left from an earlier, stateful run stays attached. A stateless kernel (dry and
   // frictionless) neither reads nor updates it, so its records are dropped: a bridge must not
   // come back after a dry run (a dry frictional run breaks them at the first update too).
@@ -570,13 +572,12 @@ void PairGranularWet::mix_params(int i, int j)
     p = mix(material(i, i), material(j, j), hysteresis[i][i] != 0);
   }
   params[i][j] = params[j][i] = p;
-  cut_gap[i][j] = cut_gap[j][i] = p.rupture_distance;
 }
 
 double PairGranularWet::init_one(int i, int j)
 {
   mix_params(i, j);
-  return maxrad[i] + maxrad[j] + cut_gap[i][j];
+  return maxrad[i] + maxrad[j] + params[i][j].rupture_distance;
 }
 
 // Every periodic width must exceed twice the neighbour cutoff, or a grain could meet two images
@@ -767,8 +768,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         if (-gap > overlap_factor * smaller) overlap_too_large(i, j, -gap, 2.0 * smaller);
         const int k = b.size++;
         e.contact = k;
-        e.record = advance ? &s : nullptr;
-        if constexpr (LEDGER) e.had_bridge = s.bridge != 0.0;
+        e.record = F::stateful && advance ? &s : nullptr;
         b.nx[k] = n.x;
         b.ny[k] = n.y;
         b.nz[k] = n.z;
@@ -865,19 +865,18 @@ void PairGranularWet::apply_pending(int npending, GrainSum &grain, double ledger
       pf = b.force(k);
       n = b.normal(k);
       gap = b.gap[k];
-      if constexpr (F::stateful) {
-        if (e.record) {
-          const PairState s = b.state(k);
-          if (track_lifetimes && e.record->contact != s.contact) report_endings(*e.record, s, time, w);
-          *e.record = s;
-        }
+      const PairState s = b.state(k);
+      // (until it is written back, the record holds the state before this update)
+      [[maybe_unused]] const bool had_bridge = e.record && e.record->bridge != 0.0;
+      if (e.record) {
+        if (track_lifetimes && e.record->contact != s.contact) report_endings(*e.record, s, time, w);
+        *e.record = s;
       }
       if constexpr (LEDGER) {
         const PairParams &p = params[atom->type[i]][atom->type[j]];
         const TangentialLosses losses{b.loss_stiffness[k], b.loss_sliding[k]};
-        const PairState s = b.state(k);
         account_contact<F>(ledger, p, pf, s, losses, gap, b.radius_i[k], b.radius_j[k],
-                           dot(b.relative_velocity(k), n), !e.had_bridge && s.bridge != 0.0, ledger_dt, w,
+                           dot(b.relative_velocity(k), n), !had_bridge && s.bridge != 0.0, ledger_dt, w,
                            dot(b.relative_velocity(k) + b.full_step_correction(k), n));
       }
     } else {

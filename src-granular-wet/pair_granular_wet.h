@@ -92,7 +92,6 @@ class PairGranularWet : public Pair {
   double **young, **poisson, **friction, **damping, **surface_tension, **volume, **angle;
   int **hysteresis, **law, **explicit_coeff;
   granular_wet::PairParams **params;   // mixed, per type pair
-  double **cut_gap;                    // largest gap of interest: D0 (wet) or 0 (dry)
   std::vector<double> maxrad;          // largest radius of each type at init
   int max_partners;
   double max_overlap;       // largest overlap allowed, as a fraction of the smaller diameter
@@ -104,8 +103,8 @@ class PairGranularWet : public Pair {
   struct Pending {
     int i, j;
     int contact;                          // index in the block, or -1 - index in bridges
-    granular_wet::PairState *record;      // the stored record to advance, or nullptr (setup)
-    bool had_bridge;                      // (the ledger's bridge formation)
+    granular_wet::PairState *record;      // the stored record to advance, or nullptr (setup,
+                                          // stateless scene)
     double delx, dely, delz;
   };
   // the bridges between separated grains of the pending pairs: their force, normal and gap

@@ -290,3 +290,24 @@ def test_damped_scene_minimizes_and_runs_on(order):
     x = per_atom(lmp, "x")
     assert np.all(np.isfinite(x)) and x[1, 0] - x[0, 0] > 0.99
     lmp.close()
+
+
+def test_half_kick_fix_exists_only_while_a_kernel_uses_it():
+    """The internal fix of the full-step damping takes the half-kicks and sends them to the
+    ghosts every step: it is there for a damped scene at time_order 2 only, and goes when a
+    later run is undamped or first order (and comes back with the damping)."""
+    lmp = two_grains(WET + " damping 0.8", 0.998)
+    lmp.command("fix 1 all nve/sphere")
+    has = lambda: lmp.has_id("fix", "GRANULAR_WET_VELOCITY")
+    lmp.command("run 10")
+    assert has()
+    lmp.command(f"pair_coeff * * {WET} damping 0")
+    lmp.command("run 10")
+    assert not has()
+    lmp.command(f"pair_coeff * * {WET} damping 0.8")
+    lmp.command("run 10")
+    assert has()
+    lmp.command("pair_style granular/wet time_order 1")
+    lmp.command("run 10")
+    assert not has()
+    lmp.close()
