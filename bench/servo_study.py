@@ -31,6 +31,7 @@ from granular_wet.protocols import summary_line  # noqa: E402
 from protocol_check import GLASS, run  # noqa: E402
 
 N = 1000
+FROM = "from"  # a variant that starts from another variant's final state instead of the assembly
 PMAX = 0.1
 BASE = {"Pstar": 1, "kappa": GLASS, "direction": "load", "Pmin": 1e-3, "Pmax": PMAX, "Imax": 0.01,
         "quench": 0.05, "maxsteps": 200000}
@@ -49,10 +50,18 @@ VARIANTS = {
     "hybrid": {"servo": "hybrid"},
     "hybrid_held": {"servo": "hybrid", "quench_when": "held"},
     # (to P* 0.0316 only: two of them fit one session side by side)
-    "hybrid_Imax0.005": {"servo": "hybrid", "Imax": 0.005, "Pmax": 0.0316},
     "hybrid_Imax0.02": {"servo": "hybrid", "Imax": 0.02, "Pmax": 0.0316},
-    "hybrid_band0.5": {"servo": "hybrid", "servo_steps": 2},
-    "hybrid_band2": {"servo": "hybrid", "servo_steps": 8},
+    # Regime II from one state: the hybrid servo's state at the end of P* 3.16e-3 (regime I,
+    # where every level ends ok), then P* 5.62e-3 -> 0.0316 under each variant, so that the
+    # variants differ only in the levels that yield.
+    "hybrid_regime1": {"servo": "hybrid", "Pmax": 0.00316228},
+    "hybrid_regime2": {"servo": "hybrid", "Pmin": 0.00562341, "Pmax": 0.0316, FROM: "hybrid_regime1"},
+    "hybrid_regime2_Imax0.005": {"servo": "hybrid", "Imax": 0.005, "Pmin": 0.00562341, "Pmax": 0.0316,
+                                 FROM: "hybrid_regime1"},
+    "hybrid_regime2_band0.5": {"servo": "hybrid", "servo_steps": 2, "Pmin": 0.00562341, "Pmax": 0.0316,
+                               FROM: "hybrid_regime1"},
+    "hybrid_regime2_band2": {"servo": "hybrid", "servo_steps": 8, "Pmin": 0.00562341, "Pmax": 0.0316,
+                             FROM: "hybrid_regime1"},
 }
 
 
@@ -83,7 +92,13 @@ def assembly(work, inputs):
 def levels(work, inputs, asm, name):
     from granular_wet.protocols import read_levels
 
-    folder = run(inputs, "compress.in", work / name, {**BASE, **VARIANTS[name]}, asm / "state.restart")
+    params = {**BASE, **VARIANTS[name]}
+    start = asm / "state.restart"
+    if FROM in params:
+        parent = params.pop(FROM)
+        levels(work, inputs, asm, parent)
+        start = work / parent / "state.restart"
+    folder = run(inputs, "compress.in", work / name, params, start)
     lv = read_levels(folder / "state.levels")
     return [{"variant": name, "Pstar": float(lv["Pstar"][k]), "phi": float(lv["phi"][k]),
              "e": float(lv["e"][k]), "z_c": float(lv["z_c"][k]), "steps": int(lv["steps"][k]),

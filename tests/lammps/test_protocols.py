@@ -396,6 +396,27 @@ def test_cycle_in_chained_pieces(assembled, tmp_path):
     assert r.returncode != 0 and "-var dry yes needs -var direction unload" in r.stdout
 
 
+def test_boosted_servo_starts_between_chunk_multiples(assembled, tmp_path):
+    """The boosted servos (here hybrid) read chunk means that fix ave/time gives on multiples of the
+    chunk. From a restart written between two multiples, compress.in first runs up to the next
+    one and then whole chunks: the level's steps bring the run back onto the multiples."""
+    d, _ = assembled
+    level = {"direction": "load", "Pmin": 0.1, "Pmax": 0.1, "tolF": 1e-9}
+    r = _deck("compress.in", tmp_path, **{"in": d / "asm.restart", "out": "odd", "servo": "stiffness",
+                                          "chunk": 300, "maxsteps": 300, **level})
+    assert r.returncode == 0, r.stdout[-3000:]
+    start = int(r.stdout.split("Current step  :")[-1].split()[0]) + 300
+    assert start % 1000 != 0
+    r = _deck("compress.in", tmp_path, **{"in": "odd.restart", "out": "hyb", "servo": "hybrid",
+                                          "maxsteps": 3000, **level})
+    assert r.returncode == 0, r.stdout[-3000:]
+    lv = read_levels(tmp_path / "hyb.levels")
+    assert lv["status"][0] == "CAP_HIT"        # (tolF 1e-9: every chunk runs)
+    steps = int(lv["steps"][0])
+    assert (start + steps) % 1000 == 0 and steps >= 3000 and steps - 3000 < 1000
+    assert re.search(r"SERVO level P\* 0.1 done: largest boost [0-9.e+]+,", r.stdout)
+
+
 def test_si_variant_is_the_same_dimensionless_run(tmp_path):
     """assemble.in, then compress.in and shear.in from its state, in units si (glass beads in
     water) against units lj with the same kappa: the same run in other units."""
