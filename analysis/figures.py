@@ -1,5 +1,6 @@
 """Figures from a campaign results table (one function per figure, PNG and SVG)."""
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -179,19 +180,55 @@ def figure_lifetimes(ages, path, tau=None, title=None):
     return _save(fig, path)
 
 
-def figure_compression_coordination(levels, path):
-    """z_c and z_d along an isotropic compression cycle (loading and unloading)."""
+def figure_compression_coordination(curves, path, phases=("load", "unload", "unload_dry")):
+    """z_c and z_d (per grain, left axis) and the bridged proportion (a fraction, right axis)
+    along isotropic compression cycles.
+
+    curves: a read_levels() table, or a dict label -> such table (columns Pstar, phase, z_c,
+    and where present z_d, bridged_proportion and status). One line per curve, quantity and
+    phase; a curve without liquid (z_d all zero) draws z_c only. Levels whose status is not
+    ``ok`` are open markers: they ended at the step cap, out of equilibrium."""
+    if "Pstar" in curves:
+        curves = {"": curves}
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(5, 4))
-    for phase, style in [("load", "-"), ("unload", "--"), ("unload_dry", ":")]:
-        sel = levels["phase"] == phase
-        if sel.any():
-            lp = np.log10(levels["Pstar"][sel])
-            ax.plot(lp, levels["z_c"][sel], "o" + style, label=f"$z_c$ {phase}")
-            ax.plot(lp, levels["z_d"][sel], "^" + style, label=f"$z_d$ {phase}")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    right = None
+    # one colour cycle over both axes
+    colours = itertools.cycle(plt.rcParams["axes.prop_cycle"].by_key()["color"])
+    styles = {"load": "-", "unload": "--", "unload_dry": ":"}
+    any_capped = False
+    for label, lv in curves.items():
+        wet = "z_d" in lv and np.any(np.asarray(lv["z_d"]) > 0)
+        quantities = [("z_c", "o", "$z_c$", ax)]
+        if wet:
+            quantities += [("z_d", "^", "$z_d$", ax)]
+            if "bridged_proportion" in lv:
+                right = right or ax.twinx()
+                quantities += [("bridged_proportion", "s", "bridged proportion", right)]
+        for phase in phases:
+            sel = np.asarray(lv["phase"]) == phase
+            if not sel.any():
+                continue
+            lp = np.log10(np.asarray(lv["Pstar"], float)[sel])
+            ok = (np.asarray(lv["status"])[sel] == "ok") if "status" in lv else np.ones(sel.sum(), bool)
+            any_capped |= not ok.all()
+            tag = f"{label} {phase}".strip()
+            for column, marker, name, axis in quantities:
+                y = np.asarray(lv[column], float)[sel]
+                line, = axis.plot(lp, y, styles.get(phase, "-"), lw=1, color=next(colours), label=f"{name} {tag}")
+                axis.plot(lp[ok], y[ok], marker, color=line.get_color(), ms=3.5)
+                axis.plot(lp[~ok], y[~ok], marker, color=line.get_color(), ms=3.5, mfc="none")
+    if any_capped:
+        ax.plot([], [], "ko", mfc="none", ms=3.5, label="open: step cap (not in equilibrium)")
     ax.set_xlabel(r"$\log_{10} P^*$")
-    ax.set_ylabel("per grain")
-    ax.legend(fontsize=8)
+    ax.set_ylabel("contacts and distant bridges per grain")
+    handles, labels = ax.get_legend_handles_labels()
+    if right is not None:
+        right.set_ylabel("bridged proportion (fraction of distant pairs)")
+        h2, l2 = right.get_legend_handles_labels()
+        handles, labels = handles + h2, labels + l2
+    if handles:
+        ax.legend(handles, labels, fontsize=6)
     return _save(fig, path)
 
 

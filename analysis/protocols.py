@@ -3,6 +3,7 @@
 * ``read_levels(path)``: the ``.levels`` file of ``compress.in`` (one row per pressure level).
 * ``read_series(path)``: the ``.series`` file of ``shear.in`` (``fix ave/time`` rows).
 * ``read_assembly_series(path)``: the ``.series`` file of ``assemble.in``.
+* ``read_ages(path)``: the ``.ages`` file of ``shear.in`` (lifetime and age histograms).
 * ``summary_line(text, tag)``: the ``ASSEMBLED ...``/``SHEARED ...`` line a deck prints at its end.
 * ``plot_compression(levels, path)``, ``plot_shear(series, path)``: one figure each.
 """
@@ -18,14 +19,17 @@ SERIES_COLUMNS = ["step", "strain", "mu", "syy", "phi", "z_c", "z_d", "bridged_w
                   "sxyNc", "sxyT", "sxyd", "sxyNe", "sxycap", "syyNc", "syyT", "syyd", "syyNe",
                   "syycap", "sxy", "bridged_proportion"]
 ASSEMBLY_COLUMNS = ["time", "phi", "z_c", "z_d", "clusters", "maxF", "maxT", "ke"]
+AGES_COLUMNS = ["age", "bridges_broken", "contacts_ended", "bridges_existing", "contacts_existing"]
 _TEXT_COLUMNS = ("phase", "status")
 # the names the decks' header lines use (now or in older files) for our column names
 _ALIASES = {"mu*": "mu", "syy/P": "syy", "sxy/P": "sxy", "bridged": "bridged_with_contacts",
             "bridged_fraction": "bridged_with_contacts", "sNc/P": "sNc", "sT/P": "sT",
             "sd/P": "sd", "sNe/P": "sNe", "scap/P": "scap", "maxF/F0": "maxF", "maxT/(aF0)": "maxT",
-            "maxF/F1": "force_residual", "maxT/(aF1)": "torque_residual", "maxdev/P": "stress_residual"}
+            "maxF/F1": "force_residual", "maxT/(aF1)": "torque_residual", "maxdev/P": "stress_residual",
+            "lifetime_or_age_bin_centre(strain)": "age", "lifetime_bin_centre(strain)": "age"}
 # columns that files of older decks lack: NaN there
-_ADDED_LATER = ("bridged_proportion", "force_residual", "torque_residual", "stress_residual")
+_ADDED_LATER = ("bridged_proportion", "force_residual", "torque_residual", "stress_residual",
+                "bridges_existing", "contacts_existing")
 
 
 def summary_line(text, tag):
@@ -58,32 +62,34 @@ def read_model(path):
 
 
 def _read_table(path, columns, first):
-    """A deck output whose column names are on its last comment line starting with `first`
-    (e.g. '# Pstar phase ...'), mapped to `columns`: a dict of arrays (strings for the text
-    columns). Errors name the file and the line."""
+    """A deck output whose column names are on its last comment line starting with the column
+    `first` (e.g. '# Pstar phase ...', names as in `columns` or their _ALIASES), mapped to
+    `columns`: a dict of arrays (strings for the text columns). Errors name the file and the line."""
     try:
         lines = Path(path).read_text().splitlines()
     except UnicodeDecodeError:
         raise ValueError(f"{path}: not a text file") from None
     names, rows = None, []
+    # the header's first name as the decks write it today (for the messages)
+    shown = ([a for a, c in _ALIASES.items() if c == first] or [first])[0]
     for k, line in enumerate(lines, start=1):
         tokens = line.split()
         if not tokens:
             continue
         if tokens[0] == "#":
-            if len(tokens) > 1 and tokens[1] == first:
+            if len(tokens) > 1 and _ALIASES.get(tokens[1], tokens[1]) == first:
                 names = [_ALIASES.get(t, t) for t in tokens[1:]]
             continue
         if tokens[0].startswith("#"):
             continue
         if names is None:
-            raise ValueError(f"{path}, line {k}: data before the header line '# {first} ...'")
+            raise ValueError(f"{path}, line {k}: data before the header line '# {shown} ...'")
         if len(tokens) != len(names):
             raise ValueError(f"{path}, line {k}: expected {len(names)} columns, got {len(tokens)} "
                              f"(truncated or damaged file?): {line[:80]!r}")
         rows.append((k, tokens))
     if names is None:
-        raise ValueError(f"{path}: no header line '# {first} ...'")
+        raise ValueError(f"{path}: no header line '# {shown} ...'")
     if not rows:
         raise ValueError(f"{path}: no data rows")
     missing = [c for c in columns if c not in names and c not in _ADDED_LATER]
@@ -134,6 +140,23 @@ def read_assembly_series(path):
     keep = np.ones(len(out["time"]), bool)
     keep[1:] = np.diff(out["time"]) != 0
     return {k: v[keep] for k, v in out.items()}
+
+
+def read_ages(path):
+    """A shear.in ``.ages`` file: (table, born_before). table: one row per bin, the columns of
+    AGES_COLUMNS that the file has, in that order: bin centre (strain), bridges broken and
+    contacts ended with that lifetime, and (decks with compute granular/wet/ages) the mean
+    numbers of existing bridges and contacts of that age per snapshot. born_before: the comment
+    line's counts of the pairs born before the shear (dict), or None for files of older decks,
+    whose histograms also hold those pairs."""
+    t = _read_table(path, AGES_COLUMNS, "age")
+    before = None
+    for line in Path(path).read_text().splitlines():
+        if line.startswith("# born before the shear (not in the histograms): "):
+            words = line.split(": ", 1)[1].split()
+            before = {k: float(v) for k, v in zip(words[::2], words[1::2])}
+    present = [c for c in AGES_COLUMNS if not (c in _ADDED_LATER and np.isnan(t[c]).all())]
+    return np.column_stack([t[c] for c in present]), before
 
 
 def plot_compression(levels, path, title=None, dry=None):

@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from . import campaign
-from .protocols import read_levels, summary_line
+from .protocols import read_ages, read_levels, summary_line
 from .results import continues, summarize_shear, write_table
 from .results import shear_points as _shear_points
 
@@ -334,29 +334,15 @@ def figure_compression(levels, path):
 
 
 def figure_compression_coordination(levels, path):
-    from .figures import _plt, _save
+    """The seed-1 primary and dry cycles of the campaign's levels (figures.figure_compression_coordination)."""
+    from .figures import figure_compression_coordination as draw
 
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    curves = {}
     for (curve, seed), rows in _curves(levels):
-        if curve not in ("primary", "dry") or seed != 1:
-            continue
-        for phase, style in (("load", "-"), ("unload", "--")):
-            sel = [r for r in rows if r["phase"] == phase]
-            if not sel:
-                continue
-            lp = np.log10([r["Pstar"] for r in sel])
-            tag = f"{curve} {phase}"
-            ax.plot(lp, [r["z_c"] for r in sel], "o" + style, ms=3, label=f"$z_c$ {tag}")
-            if curve == "primary":
-                ax.plot(lp, [r["z_d"] for r in sel], "^" + style, ms=3, label=f"$z_d$ {tag}")
-                ax.plot(lp, [r["bridged_proportion"] for r in sel], "." + style, ms=3,
-                        label=f"bridged proportion {tag}")
-    ax.set_xlabel(r"$\log_{10} P^*$")
-    ax.set_ylabel("per grain / fraction")
-    if ax.lines:
-        ax.legend(fontsize=6)
-    return _save(fig, path)
+        if curve in ("primary", "dry") and seed == 1:
+            curves[curve] = {k: np.array([r[k] for r in rows])
+                             for k in ("Pstar", "phase", "z_c", "z_d", "bridged_proportion", "status")}
+    return draw(curves, path, phases=("load", "unload"))
 
 
 # ---------------------------------------------------------------- shear
@@ -573,21 +559,6 @@ def figure_velocity_profiles(done, path, stages=SHEAR_STAGES):
         ax.legend(fontsize=7)
     axes[0].set_ylabel(r"$(v_x - \langle v_x \rangle) / (\dot\gamma L_y)$")
     return _save(fig, path)
-
-
-def read_ages(path):
-    """A shear.in ``.ages`` file: (table, born_before).  Table columns: bin centre (strain),
-    bridges broken, contacts ended and, from the decks with compute granular/wet/ages, the mean
-    numbers of existing bridges and contacts per snapshot.  born_before: the comment line's
-    counts of the pairs born before the shear (dict), or None for files of the older decks,
-    whose histograms also hold those pairs."""
-    text = Path(path).read_text()
-    m = re.search(r"^# born before the shear \(not in the histograms\): (.*)$", text, re.M)
-    before = None
-    if m:
-        words = m.group(1).split()
-        before = {k: float(v) for k, v in zip(words[::2], words[1::2])}
-    return np.loadtxt(path, comments="#", ndmin=2), before
 
 
 def chain_ages(chain):

@@ -67,7 +67,6 @@ void ComputeGranularWetAges::count()
   int valid_here = store->slots_valid() ? 1 : 0, valid_all = 0;
   MPI_Allreduce(&valid_here, &valid_all, 1, MPI_INT, MPI_MIN, world);
   if (!valid_all) error->all(FLERR, "Compute granular/wet/ages can only be invoked during a run");
-  NeighList *list = pair->neighbor_list();
   const tagint *tag = atom->tag;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
@@ -80,18 +79,11 @@ void ComputeGranularWetAges::count()
     else
       local[2 * bins.bin(time - birth) + column] += 1.0;
   };
-  for (int ii = 0; ii < list->inum; ii++) {
-    const int i = list->ilist[ii];
-    const int *jlist = list->firstneigh[i];
-    const PairState *slot = store->slots_of(i);
-    for (int jj = 0; jj < list->numneigh[i]; jj++) {
-      const int j = jlist[jj] & NEIGHMASK;
-      if (!newton_pair && j >= nlocal && tag[i] > tag[j]) continue;    // the other rank has it
-      const PairState &s = slot[jj];
-      if (s.bridge != 0.0) tally(s.bridge_birth, 0);
-      if (s.contact != 0.0) tally(s.contact_birth, 1);
-    }
-  }
+  store->for_each_slot([&](int i, int j, const PairState &s) {
+    if (!newton_pair && j >= nlocal && tag[i] > tag[j]) return;    // the other rank has it
+    if (s.bridge != 0.0) tally(s.bridge_birth, 0);
+    if (s.contact != 0.0) tally(s.contact_birth, 1);
+  });
   MPI_Allreduce(local.data(), global.data(), 2 * nbins + 2, MPI_DOUBLE, MPI_SUM, world);
   for (int b = 0; b < nbins; b++) {
     table[b][0] = bins.centre(b);

@@ -7,7 +7,7 @@
        kernel reads and writes its record by index with no search;
      - at every reneighbouring (and at the end of a run) the non-empty slots are handed to the
        atoms: both grains of a pair keep a copy keyed by the partner's tag (the partner's copy
-       multiplied by pair_state_swap_factor; ghost copies reach their owners by reverse
+       is swapped(record), law/pair_state.h; ghost copies reach their owners by reverse
        communication when newton_pair is on). These per-atom lists migrate with the atoms, go
        into restart files, and are read back into the slots once the new list exists.
    Only pairs holding a bridge or a contact are kept, so the per-atom list length is the number
@@ -87,18 +87,25 @@ class FixGranularWetState : public Fix {
   template <class Fn> void for_each_record(Fn fn) const
   {
     if (valid) {
-      for (int ii = 0; ii < list->inum; ii++) {
-        const int i = list->ilist[ii];
-        const int *jlist = list->firstneigh[i];
-        const granular_wet::PairState *s = slots.data() + first_slot[i];
-        for (int jj = 0; jj < list->numneigh[i]; jj++)
-          if (!s[jj].empty()) fn(i, atom->tag[jlist[jj] & NEIGHMASK], s[jj]);
-      }
+      const tagint *tag = atom->tag;
+      for_each_slot([&](int i, int j, const granular_wet::PairState &s) { fn(i, tag[j], s); });
     } else {
       for (int i = 0; i < atom->nlocal; i++)
         for (int k = 0; k < npartner[i]; k++)
           fn(i, partner[i][k],
              *reinterpret_cast<const granular_wet::PairState *>(&record[i][k * granular_wet::pair_state_size]));
+    }
+  }
+  // Calls fn(i, j, state) for every non-empty slot: local grain i and its neighbour j (local
+  // or ghost), each listed pair once on this rank. During a run only (slots_valid()).
+  template <class Fn> void for_each_slot(Fn fn) const
+  {
+    for (int ii = 0; ii < list->inum; ii++) {
+      const int i = list->ilist[ii];
+      const int *jlist = list->firstneigh[i];
+      const granular_wet::PairState *s = slots.data() + first_slot[i];
+      for (int jj = 0; jj < list->numneigh[i]; jj++)
+        if (!s[jj].empty()) fn(i, jlist[jj] & NEIGHMASK, s[jj]);
     }
   }
   // Number of stored pair records on this rank (each pair counted once per owned grain).

@@ -44,8 +44,6 @@ static constexpr int RESTART_VERSION = 3;
 static constexpr int RESTART_VERSION_WITHOUT_TIME_ORDER = 2;
 // Default fraction of critical damping; see doc/pair_granular_wet.md for the restitution.
 static constexpr double DEFAULT_DAMPING = 0.8;
-enum { LAW_PAPER = 0, LAW_RADIUS = 1, LAW_WILLETT = 2, NLAWS = 3 };
-static const char *const law_names[] = {"paper", "radius", "willett"};
 
 /* ---------------------------------------------------------------------- */
 
@@ -73,7 +71,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     second_order(true), block(new ContactBlock{}), pending(new Pending[block_capacity]),
     bridges(new PendingBridge[block_capacity]),
     block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false),
-    law_in_use(LAW_RADIUS), store(nullptr), velocity(nullptr), tally_on(false), ledger_on(false)
+    law_in_use(granular_wet::default_bridge_law), store(nullptr), velocity(nullptr), tally_on(false), ledger_on(false)
 {
   if (lmp->citeme) lmp->citeme->add(cite_granular_wet);
   single_enable = 1;
@@ -212,9 +210,10 @@ void PairGranularWet::check_coeffs(const char *where, double E, double nu, doubl
     error->all(FLERR, "{}: angle must be in [0, 90) degrees, got {}", where, theta);
   if (theta > 0.0 && vol == 0.0) error->all(FLERR, "{}: keyword 'angle' needs 'capillary GAMMA VOLUME'", where);
   if (hyst != 0 && hyst != 1) error->all(FLERR, "{}: hysteresis must be yes or no, got {}", where, hyst);
-  if (lawid < 0 || lawid >= NLAWS)
-    error->all(FLERR, "{}: capillary law index {} is not one of the {} laws of this build", where, lawid,
-               static_cast<int>(NLAWS));
+  BridgeLaw known;
+  if (!bridge_law_from_number(lawid, known))
+    error->all(FLERR, "{}: capillary law number {} is not one of this build's ({})", where, lawid,
+               bridge_law_choices());
 }
 
 // The cutoffs come from the largest radius of each type at the start of the run: a grain that
@@ -272,7 +271,7 @@ void PairGranularWet::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
   double E = -1, nu = -2, mu = -1, zeta = DEFAULT_DAMPING, gamma = 0.0, vol = 0.0, theta = 0.0;
-  int hyst = 1, lawid = LAW_RADIUS;
+  int hyst = 1, lawid = static_cast<int>(granular_wet::default_bridge_law);
   bool have_young = false, have_poisson = false, have_friction = false;
 
   auto value = [&](int iarg, const char *key) -> const char * {
@@ -313,10 +312,10 @@ void PairGranularWet::coeff(int narg, char **arg)
       iarg += 2;
     } else if (strcmp(key, "law") == 0) {
       const std::string name = value(iarg + 1, key);
-      if (name == "paper") lawid = LAW_PAPER;
-      else if (name == "radius") lawid = LAW_RADIUS;
-      else if (name == "willett") lawid = LAW_WILLETT;
-      else error->all(FLERR, "Pair coeff granular/wet: unknown law '{}' (paper, radius or willett)", name);
+      BridgeLaw named;
+      if (!bridge_law_from_name(name, named))
+        error->all(FLERR, "Pair coeff granular/wet: unknown law '{}' ({})", name, bridge_law_choices());
+      lawid = static_cast<int>(named);
       iarg += 2;
     } else {
       error->all(FLERR,
@@ -451,7 +450,7 @@ void PairGranularWet::select_features(bool at_init)
           error->all(FLERR,
                      "Pair granular/wet: all wet type pairs must use the same capillary law "
                      "(found '{}' and '{}')",
-                     law_names[wet_law], law_names[l]);
+                     granular_wet::bridge_law_name(BridgeLaw(wet_law)), granular_wet::bridge_law_name(BridgeLaw(l)));
         wet_law = l;
         if (at_init && comm->me == 0 && maxrad[i] > 0.0 && maxrad[j] > 0.0) {
           const double astar = 4.0 * effective_radius(maxrad[i], maxrad[j]);
@@ -463,7 +462,7 @@ void PairGranularWet::select_features(bool at_init)
         }
       }
     }
-  if (wet_law >= 0) law_in_use = wet_law;
+  if (wet_law >= 0) law_in_use = BridgeLaw(wet_law);
 
   // one set of law parameters for the whole scene: the block reads them once
   auto same_law = [](const PairParams &a, const PairParams &b) {
@@ -499,13 +498,9 @@ template <bool W, bool Fr> void PairGranularWet::select_damping()
 template <bool W, bool Fr, bool D, bool SO> void PairGranularWet::select_law()
 {
   if constexpr (!W) {
-    select_ev_tally<Features<W, Fr, D, MaugisRadius, SO>>();
+    select_ev_tally<Features<W, Fr, D, MaugisRadius, SO>>();    // (a dry scene has no bridge)
   } else {
-    switch (law_in_use) {
-      case LAW_RADIUS: select_ev_tally<Features<W, Fr, D, MaugisRadius, SO>>(); break;
-      case LAW_WILLETT: select_ev_tally<Features<W, Fr, D, Willett, SO>>(); break;
-      default: select_ev_tally<Features<W, Fr, D, MaugisDiameter, SO>>(); break;
-    }
+    with_bridge_law(law_in_use, [this](auto law) { select_ev_tally<Features<W, Fr, D, decltype(law), SO>>(); });
   }
 }
 
@@ -538,7 +533,7 @@ PairGranularWet *PairGranularWet::in_use(LAMMPS *lmp, const char *who)
 
 const char *PairGranularWet::bridge_law_name() const
 {
-  return law_names[law_in_use];
+  return granular_wet::bridge_law_name(law_in_use);
 }
 
 /* ----------------------------------------------------------------------
@@ -993,11 +988,9 @@ double PairGranularWet::single(int i, int j, int itype, int jtype, double rsq, d
       } else {
         PairState fresh;
         const BridgeInput in{gap, radi, radj, 0.0};
-        switch (law_in_use) {
-          case LAW_RADIUS: pf = bridge<Features<true, true, true, MaugisRadius>>(p, in, fresh); break;
-          case LAW_WILLETT: pf = bridge<Features<true, true, true, Willett>>(p, in, fresh); break;
-          default: pf = bridge<Features<true, true, true, MaugisDiameter>>(p, in, fresh); break;
-        }
+        pf = with_bridge_law(law_in_use, [&](auto law) {
+          return bridge<Features<true, true, true, decltype(law)>>(p, in, fresh);
+        });
       }
     }
   }
@@ -1060,11 +1053,7 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
   // the force the kernel applied: at the time order it used
   auto with_law = [&](auto order) {
     constexpr bool SO = decltype(order)::value;
-    switch (law_in_use) {
-      case LAW_RADIUS: run(Features<true, true, true, MaugisRadius, SO>{}); break;
-      case LAW_WILLETT: run(Features<true, true, true, Willett, SO>{}); break;
-      default: run(Features<true, true, true, MaugisDiameter, SO>{}); break;
-    }
+    with_bridge_law(law_in_use, [&](auto law) { run(Features<true, true, true, decltype(law), SO>{}); });
   };
   if (velocity) with_law(std::true_type{});    // (none at time_order 1)
   else with_law(std::false_type{});

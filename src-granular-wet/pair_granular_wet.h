@@ -18,6 +18,7 @@ PairStyle(granular/wet,PairGranularWet);
 #define LMP_PAIR_GRANULAR_WET_H
 
 #include "pair.h"
+#include "law/bridge_laws.h"
 #include "law/contact_block.h"
 #include "law/energy.h"
 #include "law/kernel.h"
@@ -125,7 +126,7 @@ class PairGranularWet : public Pair {
   const granular_wet::PairParams *shared_params;
 
   bool any_wet, any_friction, any_damping;
-  int law_in_use;
+  granular_wet::BridgeLaw law_in_use;    // the law of every wet type pair (one per scene)
   class FixGranularWetState *store;
   class FixGranularWetVelocity *velocity;    // the half-kicks of the full-step damping, or nullptr
   bool tally_on, ledger_on;

@@ -1,8 +1,7 @@
 // GRANULAR-WET: the state one grain pair carries from step to step.
 //
 // Stored from the point of view of the pair (i, j): vectors are forces ON i. When the record is
-// handed to the partner j it is multiplied, entry by entry, by swap_factor (vectors flip,
-// scalars and flags do not). The record is all-double and trivially copyable so the LAMMPS
+// handed to the partner j it becomes swapped(record): vectors flip, scalars and flags do not. The record is all-double and trivially copyable so the LAMMPS
 // adapter can move it through communication buffers as plain doubles.
 #pragma once
 
@@ -28,11 +27,8 @@ static_assert(sizeof(PairState) % sizeof(double) == 0, "PairState must be all-do
 
 constexpr int pair_state_size = sizeof(PairState) / sizeof(double);
 
-// Per-entry factor applied when the record changes owner from i to j.
-constexpr double pair_state_swap_factor[] = {-1, -1, -1, 1, 1, 1, 1, 1};
-static_assert(sizeof(pair_state_swap_factor) / sizeof(double) == pair_state_size,
-              "one swap factor per PairState entry");
-
+// The record as the partner j sees it (the one swap rule: fix_granular_wet_state hands records
+// over with it)
 inline PairState swapped(const PairState &s)
 {
   PairState out = s;

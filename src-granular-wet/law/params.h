@@ -15,9 +15,6 @@ namespace granular_wet {
 
 constexpr double pi = 3.14159265358979323846;
 
-// Which length enters the decay term of the Maugis bridge force (docs/model.md, section 6).
-enum class BridgeLaw { Paper, Radius, Willett };
-
 // What one grain type says about itself in a pair_coeff line.
 struct Material {
   double young = 0.0;          // E

@@ -776,3 +776,23 @@ def test_summary_line_of_a_deck(tmp_path):
     # a tag must be the whole first word, and a missing line names the file
     with pytest.raises(ValueError, match="stdout.txt: no SHEAR line"):
         summary_line(f, "SHEAR")
+
+
+def test_read_ages_by_its_header(runs, tmp_path):
+    """protocols.read_ages: the columns of shear.in's .ages by the header's names, the pre-shear
+    counts from the comment line; files of older decks (three columns, pre-shear pairs in the
+    histograms) read too; a damaged row is an error naming the file and the line."""
+    from granular_wet.protocols import read_ages
+
+    path = runs / "proto" / "sh.ages"
+    table, before = read_ages(path)
+    assert np.array_equal(table, np.loadtxt(path, comments="#", ndmin=2))
+    assert table.shape[1] == 5 and set(before) == {"bridges_broken", "contacts_ended",
+                                                    "bridges_existing", "contacts_existing"}
+    old = tmp_path / "old.ages"
+    old.write_text("# lifetime_bin_centre(strain) bridges_broken contacts_ended\n0.1 3 4\n0.3 1 2\n")
+    table, before = read_ages(old)
+    assert before is None and np.array_equal(table, [[0.1, 3, 4], [0.3, 1, 2]])
+    old.write_text("# lifetime_bin_centre(strain) bridges_broken contacts_ended\n0.1 3 4\n0.3 1\n")
+    with pytest.raises(ValueError, match=r"old.ages, line 3: expected 3 columns, got 2"):
+        read_ages(old)

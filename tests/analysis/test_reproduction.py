@@ -129,7 +129,7 @@ def archive(tmp_path):
                 slow = np.round(2e4 * np.exp(-centres / 0.4) * (1 - np.exp(-0.04 / 0.4)) * (S - centres))
                 hump = slow + np.where((centres > 1.3) & (centres < 1.8), 300.0, 0.0)
                 hump[-1] = 5000
-                (r.archive / "state.ages").write_text("# lifetime bridges contacts\n" + "\n".join(
+                (r.archive / "state.ages").write_text("# lifetime_bin_centre(strain) bridges_broken contacts_ended\n" + "\n".join(
                     f"{c} {n} {n}" for c, n in zip(centres, hump)) + "\n")
             else:
                 # compute granular/wet/ages: those pairs apart, and the ages of the existing ones

@@ -425,8 +425,8 @@ def test_ages_of_a_stateless_pair_style_is_an_error():
     ("young", float("nan"), "restart file, type pair 1 1: young must be finite and > 0, got nan"),
     ("friction", -1.0, "restart file, type pair 1 1: friction must be finite and >= 0"),
     ("max_overlap", float("nan"), "Pair granular/wet restart file: max_overlap must be in (0, 1]"),
-    ("law", 7, "capillary law index 7 is not one of the 3 laws of this build"),
-    ("law", -1, "capillary law index -1 is not one of the 3 laws of this build"),
+    ("law", 7, "capillary law number 7 is not one of this build's (paper, radius or willett)"),
+    ("law", -1, "capillary law number -1 is not one of this build's (paper, radius or willett)"),
     ("hysteresis", 5, "hysteresis must be yes or no, got 5"),
     ("time_order", 3, "time_order must be 1 or 2, got 3"),
 ])

@@ -28,16 +28,6 @@ PairParams params()
   return p;
 }
 
-PairState swapped_by_factors(const PairState &s)
-{
-  double raw[pair_state_size];
-  std::memcpy(raw, &s, sizeof raw);
-  for (int k = 0; k < pair_state_size; ++k) raw[k] *= pair_state_swap_factor[k];
-  PairState out;
-  std::memcpy(&out, raw, sizeof raw);
-  return out;
-}
-
 void check_same_state(const PairState &a, const PairState &b, double atol)
 {
   CHECK_NEAR(a.tangential_force.x, b.tangential_force.x, 0.0, atol);
@@ -103,7 +93,7 @@ template <class F> void swap_symmetry(double speed)
 
 int main()
 {
-  // --- swapped() and the per-entry factors -------------------------------------------------
+  // --- swapped(): the tangential force flips, nothing else --------------------------------------------------
   {
     PairState s;
     s.tangential_force = {1.5, -2.5, 3.5};
@@ -117,7 +107,6 @@ int main()
           w.tangential_force.z == -3.5);
     CHECK(w.normal_stiffness == 4.5 && w.bridge == 1 && w.contact == 1);
     CHECK(w.bridge_birth == 6.5 && w.contact_birth == 7.5);
-    check_same_state(swapped_by_factors(s), w, 0.0);
     check_same_state(swapped(w), s, 0.0);    // an involution
     CHECK(pair_state_size == 8);
     CHECK(!s.empty() && PairState{}.empty());
