@@ -202,7 +202,7 @@ def figure_compression_coordination(curves, path, phases=("load", "unload", "unl
         quantities = [("z_c", "o", "$z_c$", ax)]
         if wet:
             quantities += [("z_d", "^", "$z_d$", ax)]
-            if "bridged_proportion" in lv:
+            if "bridged_proportion" in lv and np.isfinite(np.asarray(lv["bridged_proportion"], float)).any():
                 right = right or ax.twinx()
                 quantities += [("bridged_proportion", "s", "bridged proportion", right)]
         for phase in phases:
@@ -236,7 +236,8 @@ def figure_e0_vs_eiso(e0, levels, path):
     """Critical-state void ratio e0(P*) (from the shear fits, e0 = 1/Phi0 - 1) against the
     isotropic loading curve e_iso(P*) of a compression cycle.
 
-    e0: dict P* -> (e0, err), P* = inf (dry) drawn as a horizontal line; levels: read_levels()
+    e0: dict P* -> (e0, err), P* = inf (dry) drawn as a horizontal line; a failed fit (error not
+    finite or above half the value) is left out and named in the legend. levels: read_levels()
     of a compression run (with a ``status`` column, the levels that did not reach equilibrium
     are marked)."""
     plt = _plt()
@@ -248,9 +249,15 @@ def figure_e0_vs_eiso(e0, levels, path):
         if capped.any():
             ax.plot(np.log10(levels["Pstar"][capped]), levels["e"][capped], "kx", ms=7,
                     label="level at the step cap (not in equilibrium)")
+    # a fit that failed (no finite error, or one larger than half the value) is left out and
+    # named: its error bar would flatten the others
     p = np.array(sorted(k for k in e0 if np.isfinite(k)))
-    ax.errorbar(np.log10(p), [e0[k][0] for k in p], yerr=[e0[k][1] for k in p], fmt="s",
+    failed = np.array([not (np.isfinite(e0[k][1]) and e0[k][1] <= 0.5 * abs(e0[k][0])) for k in p], bool)
+    good = p[~failed]
+    ax.errorbar(np.log10(good), [e0[k][0] for k in good], yerr=[e0[k][1] for k in good], fmt="s",
                 capsize=3, label=r"$e_0$ (critical state, shear)")
+    if failed.any():
+        ax.plot([], [], " ", label="left out, fit failed: P* " + ", ".join(f"{k:g}" for k in p[failed]))
     dry = [v for k, v in e0.items() if not np.isfinite(k)]
     if dry:
         ax.axhline(dry[0][0], color="gray", ls="--", lw=1, label=r"$e_0$ dry ($P^* = \infty$)")

@@ -3,6 +3,7 @@
 from pathlib import Path
 
 from .figures import make_all
+from .formatting import value_with_error
 
 COLUMNS = [("Pstar", "P*"), ("I", "I"), ("mu", "μ*"), ("phi", "Φ"), ("z_c", "z_c"), ("z_d", "z_d"),
            ("beta", "β"), ("band_index", "band index")]
@@ -10,11 +11,9 @@ COLUMNS = [("Pstar", "P*"), ("I", "I"), ("mu", "μ*"), ("phi", "Φ"), ("z_c", "z
 
 def _cell(row, key):
     v = row.get(key, "")
-    err = row.get(key + "_err")
-    if isinstance(v, float) and isinstance(err, float):
-        return f"{v:.4g} ± {err:.2g}"
     if isinstance(v, float):
-        return f"{v:.4g}"
+        err = row.get(key + "_err")
+        return value_with_error(v, err if isinstance(err, float) else None)
     return str(v)
 
 
@@ -53,8 +52,8 @@ def write_report(rows, out_dir, title="GRANULAR-WET campaign report"):
         lines += ["Fits per P* of mu* = mu0* + C I^alpha (three or more inertial numbers):", "",
                   "| P* | μ0* | C | α |", "|---|---|---|---|"]
         for p, f in fits.items():
-            lines.append(f"| {p} | {f['mu0']:.4g} ± {f['mu0_err']:.2g} | {f['C']:.3g} ± "
-                         f"{f['C_err']:.2g} | {f['alpha']:.3g} ± {f['alpha_err']:.2g} |")
+            lines.append(f"| {p} | {value_with_error(f['mu0'], f['mu0_err'])} | "
+                         f"{value_with_error(f['C'], f['C_err'])} | {value_with_error(f['alpha'], f['alpha_err'])} |")
         lines.append("")
     for name, png in figs.items():
         lines += [f"![{name}]({png.name})", ""]

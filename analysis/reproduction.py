@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from . import campaign
+from .formatting import value_with_error
 from .protocols import read_ages, read_levels, summary_line
 from .results import continues, summarize_shear, write_table
 from .results import shear_points as _shear_points
@@ -55,12 +56,7 @@ NOT_RUN_REASON = ("not reached within the compute budget of the sessions so far 
 
 
 def _fmt(v, err=None, digits=4):
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return "–"
-    v = v + 0.0    # no "-0"
-    if err is None or not math.isfinite(err):
-        return f"{v:.{digits}g}"
-    return f"{v:.{digits}g} ± {err:.2g}"
+    return value_with_error(v, err, digits)
 
 
 def _pstar_key(p):

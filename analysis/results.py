@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .protocols import read_series, summary_line
+from .protocols import read_model, read_series, summary_line
 
 QUANTITIES = ["sxy", "syy", "phi", "z_c", "z_d", "bridged_with_contacts", "bridged_proportion", "sxyNc", "sxyT", "sxyd", "sxyNe", "sxycap",
               "syyNc", "syyT", "syyd", "syyNe", "syycap"]
@@ -24,28 +24,55 @@ def pieces(folders):
     return [Path(folders)] if isinstance(folders, (str, Path)) else [Path(f) for f in folders]
 
 
-def late_velocity_profiles(folders):
+def output_prefix(folder, prefix=None):
+    """The ``-var out`` prefix of the shear.in run in `folder`: `prefix` if given, else
+    ``state`` (the campaign runner's), else the one prefix with a ``.series`` file there.
+    Raises ValueError naming the folder when there is none, or several to choose from."""
+    folder = Path(folder)
+    if prefix is not None:
+        if not (folder / f"{prefix}.series").exists():
+            raise ValueError(f"{folder}: no {prefix}.series (shear.in -var out {prefix})")
+        return prefix
+    if (folder / "state.series").exists():
+        return "state"
+    found = sorted(f.stem for f in folder.glob("*.series"))
+    if len(found) == 1:
+        return found[0]
+    if not found:
+        raise ValueError(f"{folder}: no .series file (not a shear.in run folder?)")
+    raise ValueError(f"{folder}: several shear.in outputs ({', '.join(found)}): say which with prefix=")
+
+
+def screen_output(folder):
+    """The file holding a run's screen output: the campaign's stdout.txt, else log.lammps."""
+    for name in ("stdout.txt", "log.lammps"):
+        if (Path(folder) / name).exists():
+            return Path(folder) / name
+    raise ValueError(f"{folder}: neither stdout.txt nor log.lammps (the SHEARED line is there)")
+
+
+def late_velocity_profiles(folders, prefix=None):
     """The velocity profiles of a shear.in run (one folder, or the pieces of a restart chain in
     order) over the last half of its snapshots: (y / L_y of the bins, v_x per snapshot and bin,
     the Lees-Edwards velocity jump gamma_dot L_y at the end)."""
     from .readers import read_ave_chunk
 
     folders = pieces(folders)
-    profiles = [read_ave_chunk(f / "state.profile") for f in folders]
+    profiles = [read_ave_chunk(f / f"{output_prefix(f, prefix)}.profile") for f in folders]
     cols = profiles[0].columns
     blocks = np.concatenate([p.data for p in profiles])
     late = blocks[len(blocks) // 2:]
     y = late[0][:, cols.index("Coord1")]    # reduced units: the period is 1
-    info = summary_line(folders[-1] / "stdout.txt", "SHEARED")
+    info = summary_line(screen_output(folders[-1]), "SHEARED")
     return y, late[:, :, cols.index("vx")], float(info["gdot"]) * float(info["ly"])
 
 
-def joined_series(folders):
-    """The state.series of a shear run's pieces as one series (the strain of a continued piece
-    goes on from its predecessor's); raises ValueError if a piece does not continue the one
-    before it."""
+def joined_series(folders, prefix=None):
+    """The .series of a shear run's pieces as one series (the strain of a continued piece goes
+    on from its predecessor's); raises ValueError if a piece does not continue the one before
+    it."""
     folders = pieces(folders)
-    parts = [read_series(f / "state.series") for f in folders]
+    parts = [read_series(f / f"{output_prefix(f, prefix)}.series") for f in folders]
     for prev, cur, f in zip(parts, parts[1:], folders[1:]):
         if not cur["strain"][0] > prev["strain"][-1]:
             raise ValueError(f"{f}: its strain starts at {cur['strain'][0]:.4g}, not after the "
@@ -55,15 +82,29 @@ def joined_series(folders):
     return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
 
 
-def summarize_shear(folders):
+def _run_record(folder, prefix):
+    """What the campaign runner's done.json says of a run; for a run made by hand (no
+    done.json), its parameters from the outputs: the ``# model`` line of its series and the
+    rate of its SHEARED line, with no wall time."""
+    folder = Path(folder)
+    if (folder / "done.json").exists():
+        return json.loads((folder / "done.json").read_text())
+    params = read_model(folder / f"{prefix}.series")
+    params["I"] = summary_line(screen_output(folder), "SHEARED")["I"]
+    return {"params": params, "wall_seconds": float("nan"), "versions": {}}
+
+
+def summarize_shear(folders, prefix=None):
     """Steady-state summary of one shear run (files written by inputs/shear.in): a folder, or
     the folders of a restart chain's pieces in order (parameters from the first; wall time the
-    sum; ``pieces`` their number)."""
+    sum; ``pieces`` their number). prefix: the run's ``-var out`` (default: ``state``, or the
+    one prefix with a .series file in the folder). A folder without the campaign runner's
+    done.json takes its parameters from the outputs themselves."""
     from .stats import steady_mean
 
     folders = pieces(folders)
-    series = joined_series(folders)
-    dones = [json.loads((f / "done.json").read_text()) for f in folders]
+    series = joined_series(folders, prefix)
+    dones = [_run_record(f, output_prefix(f, prefix)) for f in folders]
     done = dones[0]
     row = {"run": folders[0].name, **{k: v for k, v in done["params"].items() if k != "continue"}}
     strain = series["strain"]
@@ -97,7 +138,7 @@ def summarize_shear(folders):
     try:
         from .fits import periodic_boundary_shear_rate, shear_band_index, uniform_shear_band_index
 
-        y, late, jump = late_velocity_profiles(folders)
+        y, late, jump = late_velocity_profiles(folders, prefix)
         row["band_index"] = float(shear_band_index(y, late.mean(axis=0), period=1.0, jump=jump))
         # error: the scatter of the index over four consecutive quarters of the averaged half
         parts = [shear_band_index(y, q.mean(axis=0), period=1.0, jump=jump)

@@ -127,3 +127,9 @@ def test_unconverged_points_are_marked_and_named_in_the_legend(tmp_path, monkeyp
                   "1 load 0.5 1.0 4.5 0.5 0.9 1 0 0 1.5 -0.5 100 ok\n")
     texts = _legend_of(monkeypatch, lambda: plot_compression(read_levels(lv), tmp_path / "d.png"))
     assert "open: CAP_HIT (not in equilibrium)" in texts
+    texts = _legend_of(monkeypatch, lambda: figures.figure_compression_coordination(read_levels(lv), tmp_path / "zc"))
+    assert "open: step cap (not in equilibrium)" in texts
+    # a failed fit (P* 0.1, error 3000) is left out, and the legend names it
+    texts = _legend_of(monkeypatch, lambda: figures.figure_e0_vs_eiso(
+        {0.1: (0.9, 3000.0), 1.0: (0.7, 0.01), 10.0: (0.6, 0.01)}, read_levels(lv), tmp_path / "e0f"))
+    assert "left out, fit failed: P* 0.1" in texts

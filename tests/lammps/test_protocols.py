@@ -311,6 +311,25 @@ def test_campaign_summary_of_a_shear_run(sheared, tmp_path):
     assert 0 < row["band_index_err"] < 0.1
     assert row["syy"] == pytest.approx(1.0, abs=0.1) and row["mu"] > 0.1
 
+    # a run made by hand (shear.in -var out sh, no campaign runner): the same numbers, the
+    # parameters from its outputs, its prefix found
+    by_hand = tmp_path / "by_hand"
+    by_hand.mkdir()
+    for ext in ("series", "profile"):
+        shutil.copy(d / f"sh.{ext}", by_hand / f"sh.{ext}")
+    (by_hand / "log.lammps").write_text(stdout)
+    again = summarize_shear(by_hand)
+    assert again["I"] == "0.1" and again["Pstar"] == "1" and again["law"] == "radius"
+    for k in ("mu", "mu_err", "syy", "phi", "z_c", "band_index"):
+        assert again[k] == row[k], k
+    with pytest.raises(ValueError, match="several shear.in outputs"):
+        shutil.copy(d / "sh.series", by_hand / "other.series")
+        summarize_shear(by_hand)
+    assert summarize_shear(by_hand, prefix="sh")["mu"] == row["mu"]
+    with pytest.raises(ValueError, match=r"empty: no \.series file"):
+        (tmp_path / "empty").mkdir()
+        summarize_shear(tmp_path / "empty")
+
 
 @pytest.mark.parametrize("deck", ["compress.in", "shear.in"])
 def test_decks_need_their_input_state(tmp_path, deck):
