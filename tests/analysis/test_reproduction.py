@@ -179,7 +179,7 @@ def test_known_laws_come_back_out(archive):
     reruns = np.genfromtxt(res["tables"]["reruns"], delimiter=",", names=True, dtype=None, encoding=None)
     assert reruns.size == 2 and np.all(np.abs(reruns["z_mu"].astype(float)) < 5)
     assert np.allclose(reruns["mu_rerun"].astype(float), reruns["mu"].astype(float), rtol=0.02)
-    assert "### Reruns: a second trajectory" in doc and re.search(r"\| mu \| 2 \| [0-9.]+ ± 1 \|", doc)
+    assert "### Reruns: a second trajectory" in doc and re.search(r"\| mu \| 2 \| [0-9.]+ ± 1\.0 \|", doc)
     new = ages["pre_shear"] == "apart"
     assert 0 < new.sum() < new.size
     for what in ("contact", "bridge"):
