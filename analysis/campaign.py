@@ -62,6 +62,7 @@ import os
 import platform
 import shutil
 import signal
+import statistics
 import subprocess
 import sys
 import time
@@ -652,6 +653,38 @@ def restore(run, out=sys.stdout):
     tmp.rename(run.folder)
     print(f"[restore] {run.label}: from its archive and kept restart file", file=out, flush=True)
     return True
+
+
+def costs(settings, runs, out=sys.stdout):
+    """What the finished runs cost, from their done.json: one line per run (wall time; for
+    shear.in also minutes per unit strain, and that times I, which is about constant for one
+    N: the steps per strain go as 1/I), then per stage the median. Returns the rows."""
+    rows = []
+    for r in runs:
+        if not r.complete:
+            continue
+        folder = r.folder if r.done else r.archive
+        record = json.loads((folder / "done.json").read_text())
+        row = {"stage": r.stage, "run": r.label, "deck": r.deck, "minutes": record["wall_seconds"] / 60,
+               "N": r.params.get("N", "")}
+        if r.deck == "shear.in" and "I" in r.params:
+            per_strain = row["minutes"] / float(r.params.get("strain", 2.0))
+            row.update(I=float(r.params["I"]), per_strain=per_strain, per_strain_times_I=per_strain * float(r.params["I"]))
+        rows.append(row)
+    print(f"{'run':58s} {'min':>7s} {'min/strain':>10s} {'x I':>7s}", file=out)
+    for row in rows:
+        extra = (f" {row['per_strain']:10.2f} {row['per_strain_times_I']:7.3f}" if "per_strain" in row else "")
+        print(f"{row['run']:58s} {row['minutes']:7.1f}{extra}", file=out)
+    print("\nper stage (median over its finished runs):", file=out)
+    for stage in dict.fromkeys(r["stage"] for r in rows):
+        sel = [r for r in rows if r["stage"] == stage]
+        med = statistics.median(r["minutes"] for r in sel)
+        line = f"  {stage:24s} {len(sel):3d} runs, {med:7.1f} min"
+        if all("per_strain" in r for r in sel):
+            x = statistics.median(r["per_strain_times_I"] for r in sel)
+            line += f", {x:.3f} min per unit strain x I"
+        print(line, file=out)
+    return rows
 
 
 def status(settings, runs, out=sys.stdout):

@@ -9,6 +9,9 @@ def _campaign(args):
     from . import campaign
 
     settings, runs = campaign.load(args.file)
+    if args.action == "costs":
+        campaign.costs(settings, runs)
+        return 0
     if args.action == "status":
         done, total = campaign.status(settings, runs)
         print(f"{done}/{total} runs done")
@@ -69,7 +72,8 @@ def main(argv=None):
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("campaign", help="run, resume, inspect or collect a sweep described in a TOML file",
                        description="Run (and resume) a campaign file, show its status, or collect its results.")
-    c.add_argument("action", choices=["run", "status", "collect"])
+    c.add_argument("action", choices=["run", "status", "collect", "costs"],
+                   help="costs: the wall time of each finished run, and per stage")
     c.add_argument("file", type=Path, help="campaign TOML file (see granular_wet.campaign)")
     c.add_argument("--jobs", type=int, help="runs at a time (default: the file's 'jobs')")
     c.set_defaults(func=_campaign)

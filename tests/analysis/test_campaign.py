@@ -1,5 +1,6 @@
 """The campaign runner: dependency order, resume after an interruption, each run exactly once."""
 
+import io
 import json
 import os
 import signal
@@ -410,3 +411,22 @@ def test_the_eta_scales_with_strain_over_i():
     assert campaign.cost(r) == pytest.approx(400.0)
     assert campaign.cost(campaign.Run("s", "shear.in", {"I": 0.1, "strain": 2.0}, Path("y"))) == pytest.approx(20.0)
     assert campaign.cost(campaign.Run("a", "assemble.in", {}, Path("z"))) == 1.0
+
+
+def test_costs_come_from_the_finished_runs(sweep):
+    spec, _, _ = sweep
+    settings, runs = campaign.load(spec)
+    for r, seconds in zip(runs, (300, 330, 120, 240)):    # 2 assemblies, 2 of the 4 shears
+        r.folder.mkdir(parents=True)
+        (r.folder / "done.json").write_text(json.dumps({"wall_seconds": seconds}))
+    out = io.StringIO()
+    rows = campaign.costs(settings, runs, out)
+    assert [r["run"] for r in rows] == [r.label for r in runs[:4]]
+    shear = rows[2]
+    # strain 2 (shear.in's default), I 0.1: 2 min is 1 min per unit strain, 0.1 times I
+    assert shear["minutes"] == pytest.approx(2.0) and shear["per_strain"] == pytest.approx(1.0)
+    assert shear["per_strain_times_I"] == pytest.approx(0.1)
+    assert "per_strain" not in rows[0]
+    text = out.getvalue()
+    assert "assemble                   2 runs,     5.2 min" in text
+    assert "shear                      2 runs,     3.0 min, 0.150 min per unit strain x I" in text
