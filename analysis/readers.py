@@ -7,8 +7,10 @@
 * ``read_dump_local(path)``  -> ``list[(timestep, LocalEntries)]``: a ``dump local`` text file.
 * ``read_dump_atoms(path)``  -> ``list[dict]``: a ``dump custom`` atom file, read by MDAnalysis.
 
-The protocol files of ``inputs/*.in`` (``.levels``, ``.series``) are read by
-:mod:`granular_wet.protocols`.
+The protocol files of ``inputs/*.in`` (``.levels``, ``.series``, ``.ages``) are read by
+:mod:`granular_wet.protocols`. The wheel's ``lammps.formats.LogFile`` is not used for logs: it
+drops a thermo row holding ``nan`` and a run without its ``Loop time`` line without a word
+(tests/analysis/test_readers.py, ``test_why_not_lammps_formats_logfile``).
 
 All readers are strict: a malformed file raises ``ValueError("<path>:<line>: <what>: <text>")``
 (1-based line numbers); nothing is skipped silently. LAMMPS ends every line it writes with a

@@ -796,3 +796,23 @@ def test_read_ages_by_its_header(runs, tmp_path):
     old.write_text("# lifetime_bin_centre(strain) bridges_broken contacts_ended\n0.1 3 4\n0.3 1\n")
     with pytest.raises(ValueError, match=r"old.ages, line 3: expected 3 columns, got 2"):
         read_ages(old)
+
+
+def test_why_not_lammps_formats_logfile(tmp_path):
+    """The wheel's lammps.formats.LogFile would do the job of read_thermo_log, but not strictly
+    enough: on a log with a NaN row and an unfinished last run (a crash), it drops both
+    silently. Ours keeps the row (NaN) and the unfinished run (flagged incomplete). If LogFile
+    ever reads these right, switch to it."""
+    from lammps.formats import LogFile
+
+    log = tmp_path / "log.lammps"
+    log.write_text("LAMMPS (22 Jul 2025)\nStep Temp E_pair\n       0   0   -1.5\n      10   0.5   -1.4\n"
+                   "      20   nan   -1.3\n      30   0.7   -1.25\n"
+                   "Loop time of 0.1 on 1 procs for 30 steps with 10 atoms\n"
+                   "Step Temp E_pair\n      30   0.7   -1.2\n      40   0.8   -1.1\n")
+    theirs = LogFile(str(log)).runs
+    assert len(theirs) == 1 and theirs[0]["Step"] == [0.0, 10.0, 30.0]     # row 20 and run 2 gone
+    ours = R.read_thermo_log(log)
+    assert len(ours) == 2 and ours[0].complete and not ours[1].complete
+    assert np.array_equal(ours[0]["Step"], [0, 10, 20, 30]) and np.isnan(ours[0]["Temp"][2])
+    assert np.array_equal(ours[1]["E_pair"], [-1.2, -1.1])
