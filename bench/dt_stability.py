@@ -25,9 +25,9 @@ DT = [0.00025, 0.0005, 0.0006, 0.0007, 0.0008, 0.0009, 0.0011, 0.0013, 0.0016]
 
 def state_after(data, style, dt, order, time=0.3):
     """(z_c, z_d) at `time`, or None if the run failed; the deck is throughput.in with dt."""
-    deck = (HERE / "throughput.in").read_text().replace("timestep 0.001\n", f"timestep {dt}\n")
-    if f"timestep {dt}\n" not in deck:
-        raise RuntimeError("bench/throughput.in no longer sets 'timestep 0.001'")
+    deck, n = re.subn(r"^timestep \S+$", f"timestep {dt}", (HERE / "throughput.in").read_text(), flags=re.M)
+    if n != 1:
+        raise RuntimeError("bench/throughput.in should set its time step in one 'timestep' line")
     work = REPO / "build" / "bench" / "dt_stability"
     work.mkdir(parents=True, exist_ok=True)
     (work / "in.dt").write_text(deck)
