@@ -1,8 +1,9 @@
 // GRANULAR-WET: the state one grain pair carries from step to step.
 //
 // Stored from the point of view of the pair (i, j): vectors are forces ON i. When the record is
-// handed to the partner j it becomes swapped(record): vectors flip, scalars and flags do not. The record is all-double and trivially copyable so the LAMMPS
-// adapter can move it through communication buffers as plain doubles.
+// handed to the partner j it becomes swapped(record): vectors flip, scalars and flags do not.
+// The record is all-double and trivially copyable so the LAMMPS adapter can move it through
+// communication buffers as plain doubles.
 #pragma once
 
 #include "vec3.h"

@@ -21,29 +21,12 @@ import pytest
 from conftest import LMP, REPO
 from granular_wet import readers as R
 from granular_wet.protocols import read_levels, read_series
+from scenes import WET_FCC_PACKING
 
 # --------------------------------------------------------------------------------------------
 # decks
 
-SHEARED = """
-units lj
-atom_style sphere
-atom_modify map array
-comm_modify vel yes
-boundary p p p
-lattice fcc 1.47
-region box prism 0 3 0 3 0 3 0 0 0 units lattice
-create_box 1 box
-create_atoms 1 box
-set type 1 diameter 1.0 density 1.909859
-displace_atoms all random 0.03 0.03 0.03 4928 units box
-velocity all create 0.0005 4928 mom yes rot no dist gaussian
-pair_style granular/wet
-pair_coeff * * young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3
-neighbor 0.15 bin
-neigh_modify every 1 delay 0 check yes
-timestep 0.001
-fix 1 all nve/sphere
+SHEARED = WET_FCC_PACKING + """fix 1 all nve/sphere
 fix guard all granular/wet/pbc
 fix 2 all deform 1 xy erate 0.5 remap v flip yes
 compute pp all granular/wet/pairs
