@@ -1,4 +1,4 @@
-"""The reproduction campaign (issue 7): tables, figures and docs/reproduction.md from the archive.
+"""The reproduction campaign: tables, figures and docs/reproduction.md from the archive.
 
 ``campaigns/reproduction.toml`` archives every finished run's small outputs in
 ``results/reproduction/runs/STAGE/RUN/``. This module reads that archive (or a run's own folder
@@ -199,8 +199,8 @@ def compression_levels(done):
             continue
         lv = read_levels(folder / "state.levels")
         curve = curve_of(r)
-        # before 2026-12-16 compute granular/wet/coordination counted every contact as bridged,
-        # so the packings without liquid archived with that plugin say 1: there it is 0
+        # the round-1 plugin's coordination compute counted every contact as bridged, so the
+        # packings without liquid archived with it say 1: there it is 0
         dry_run = str(r.params.get("Pstar")) == "inf"
         no_liquid = dry_run | np.isin(lv["phase"], ["dry", "unload_dry"])
         for k in ("bridged_with_contacts", "bridged_proportion"):

@@ -1,4 +1,4 @@
-"""Which compression servo brings the levels of a glass-stiffness cycle to equilibrium?
+"""Which compression servo brings the levels of a compression to equilibrium?
 
 From one rigid assembly at glass stiffness (N = 1000, kappa 1.14e5 at P* = 1, seed 1), load
 P* 1e-3 -> PMAX with compress.in under each servo variant below, and print one row per level:
@@ -6,6 +6,9 @@ void ratio, steps, status and the three residuals of the deck's equilibrium test
 end (max force / F1, max torque / (a F1), max |sigma_aa / P - 1|), which say what a CAP_HIT
 missed. Where levels yield (regime II), the variants that halve and double Imax and the servo
 band show whether the state a level reaches depends on the servo: compare Phi at the level's end.
+The variants named k8400_* start from an assembly at kappa 8400 instead (the stiffness of the
+shear preparations and of the protocol tests) and load to P* = 1: they decide the deck's
+default servo.
 
   .venv/bin/python bench/servo_study.py [--work runs/servo_study] [--variants a,b] [--csv F]
       [--figure PREFIX]
@@ -31,6 +34,7 @@ from granular_wet.protocols import summary_line  # noqa: E402
 from protocol_check import GLASS, run  # noqa: E402
 
 N = 1000
+SOFT = 8400
 FROM = "from"  # a variant that starts from another variant's final state instead of the assembly
 PMAX = 0.1
 BASE = {"Pstar": 1, "kappa": GLASS, "direction": "load", "Pmin": 1e-3, "Pmax": PMAX, "Imax": 0.01,
@@ -62,6 +66,9 @@ VARIANTS = {
                                FROM: "hybrid_regime1"},
     "hybrid_regime2_band2": {"servo": "hybrid", "servo_steps": 8, "Pmin": 0.00562341, "Pmax": 0.0316,
                              FROM: "hybrid_regime1"},
+    # kappa 8400 (the shear preparations' and the protocol tests' stiffness), P* 1e-3 -> 1
+    "k8400_stiffness": {"kappa": SOFT, "servo": "stiffness", "Pmax": 1},
+    "k8400_hybrid": {"kappa": SOFT, "servo": "hybrid", "Pmax": 1},
 }
 
 
@@ -84,19 +91,24 @@ def frozen_plugin(work):
     return out
 
 
-def assembly(work, inputs):
-    folder = run(inputs, "assemble.in", work / "assemble", {"N": N, "seed": 1, "kappa": GLASS})
-    return folder, summary_line(folder / "stdout.txt", "ASSEMBLED")
+def assembly(work, inputs, kappa=GLASS):
+    """The assembly the variants at this kappa start from (seed 1)."""
+    name = "assemble" if kappa == GLASS else f"assemble_k{kappa:g}"
+    folder = run(inputs, "assemble.in", work / name, {"N": N, "seed": 1, "kappa": kappa})
+    s = summary_line(folder / "stdout.txt", "ASSEMBLED")
+    print(f"assembly at kappa {kappa:g}: z_c {s['z_c']}, steps {s['steps']}, drag from "
+          f"{s.get('quench_reason', '?')}", flush=True)
+    return folder
 
 
-def levels(work, inputs, asm, name):
+def levels(work, inputs, name):
     from granular_wet.protocols import read_levels
 
     params = {**BASE, **VARIANTS[name]}
-    start = asm / "state.restart"
+    start = assembly(work, inputs, params["kappa"]) / "state.restart"
     if FROM in params:
         parent = params.pop(FROM)
-        levels(work, inputs, asm, parent)
+        levels(work, inputs, parent)
         start = work / parent / "state.restart"
     folder = run(inputs, "compress.in", work / name, params, start)
     lv = read_levels(folder / "state.levels")
@@ -125,7 +137,7 @@ def plot_levels(rows, path):
     ax.set_xscale("log")
     ax.set_xlabel(r"$P^* = a^2 P / F_0$")
     ax.set_ylabel(r"void ratio $e$")
-    ax.set_title(f"compress.in servos, N = {N}, glass stiffness")
+    ax.set_title(f"compress.in servos, N = {N}")
     ax.legend(fontsize=7)
     return _save(fig, path)
 
@@ -145,11 +157,9 @@ def main(argv=None):
     work.mkdir(parents=True, exist_ok=True)
     inputs = frozen_inputs(work)
     frozen_plugin(work)
-    asm, s = assembly(work, inputs)
-    print(f"assembly: z_c {s['z_c']}, steps {s['steps']}, drag from {s.get('quench_reason', '?')}", flush=True)
     rows = []
     for name in names:
-        rows += levels(work, inputs, asm, name)
+        rows += levels(work, inputs, name)
         keys = list(rows[0])
         print("  ".join(f"{k:>10}" for k in keys))
         for r in (r for r in rows if r["variant"] == name):

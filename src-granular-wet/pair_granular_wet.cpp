@@ -65,9 +65,7 @@ static const char cite_granular_wet[] =
     "}\n\n";
 
 PairGranularWet::PairGranularWet(LAMMPS *lmp) :
-    Pair(lmp), young(nullptr), poisson(nullptr), friction(nullptr), damping(nullptr),
-    surface_tension(nullptr), volume(nullptr), angle(nullptr), hysteresis(nullptr), law(nullptr),
-    explicit_coeff(nullptr), params(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
+    Pair(lmp), params(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
     second_order(true), block(new ContactBlock{}), pending(new Pending[block_capacity]),
     bridges(new PendingBridge[block_capacity]),
     block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false),
@@ -100,16 +98,6 @@ PairGranularWet::~PairGranularWet()
   if (allocated) {
     memory->destroy(setflag);
     memory->destroy(cutsq);
-    memory->destroy(young);
-    memory->destroy(poisson);
-    memory->destroy(friction);
-    memory->destroy(damping);
-    memory->destroy(surface_tension);
-    memory->destroy(volume);
-    memory->destroy(angle);
-    memory->destroy(hysteresis);
-    memory->destroy(law);
-    memory->destroy(explicit_coeff);
     memory->sfree(params);
   }
   if (modify->get_fix_by_id(STATE_FIX_ID)) modify->delete_fix(STATE_FIX_ID);
@@ -124,23 +112,13 @@ void PairGranularWet::allocate()
   const int n = atom->ntypes + 1;
   memory->create(setflag, n, n, "pair:setflag");
   memory->create(cutsq, n, n, "pair:cutsq");
-  memory->create(young, n, n, "pair:young");
-  memory->create(poisson, n, n, "pair:poisson");
-  memory->create(friction, n, n, "pair:friction");
-  memory->create(damping, n, n, "pair:damping");
-  memory->create(surface_tension, n, n, "pair:surface_tension");
-  memory->create(volume, n, n, "pair:volume");
-  memory->create(angle, n, n, "pair:angle");
-  memory->create(hysteresis, n, n, "pair:hysteresis");
-  memory->create(law, n, n, "pair:law");
-  memory->create(explicit_coeff, n, n, "pair:explicit_coeff");
+  coeffs.allocate(atom->ntypes);
   params = static_cast<PairParams **>(memory->smalloc(sizeof(PairParams *) * n, "pair:params"));
   params[0] = static_cast<PairParams *>(memory->smalloc(sizeof(PairParams) * n * n, "pair:params"));
   for (int i = 1; i < n; i++) params[i] = params[0] + i * n;
   for (int i = 0; i < n; i++)
     for (int j = 0; j < n; j++) {
       setflag[i][j] = 0;
-      explicit_coeff[i][j] = 0;
       params[i][j] = PairParams{};
     }
   maxrad.assign(n, 0.0);
@@ -191,28 +169,33 @@ void PairGranularWet::check_settings(const char *where) const
                where, max_overlap);
 }
 
-// The checks of every pair_coeff value, for the command and for a restart file alike; theta in
-// degrees.
-void PairGranularWet::check_coeffs(const char *where, double E, double nu, double mu, double zeta,
-                                   double gamma, double vol, double theta, int hyst, int lawid) const
+// The checks of every pair_coeff value, for the command and for a restart file alike (the
+// contact angle is stored in radians and named in degrees).
+void PairGranularWet::check_coeffs(const char *where, const TypePairCoefficients &c) const
 {
-  if (!(E > 0.0) || !std::isfinite(E)) error->all(FLERR, "{}: young must be finite and > 0, got {}", where, E);
-  if (!(nu > -1.0 && nu < 0.5)) error->all(FLERR, "{}: poisson must be in (-1, 0.5), got {}", where, nu);
-  if (!(mu >= 0.0) || !std::isfinite(mu))
-    error->all(FLERR, "{}: friction must be finite and >= 0, got {}", where, mu);
-  if (!(zeta >= 0.0) || !std::isfinite(zeta))
-    error->all(FLERR, "{}: damping must be finite and >= 0, got {}", where, zeta);
-  if (!(gamma >= 0.0) || !std::isfinite(gamma))
-    error->all(FLERR, "{}: capillary surface tension must be finite and >= 0, got {}", where, gamma);
-  if (!(vol >= 0.0) || !std::isfinite(vol))
-    error->all(FLERR, "{}: capillary volume must be finite and > 0, got {}", where, vol);
-  if (!(theta >= 0.0 && theta < 90.0))
-    error->all(FLERR, "{}: angle must be in [0, 90) degrees, got {}", where, theta);
-  if (theta > 0.0 && vol == 0.0) error->all(FLERR, "{}: keyword 'angle' needs 'capillary GAMMA VOLUME'", where);
-  if (hyst != 0 && hyst != 1) error->all(FLERR, "{}: hysteresis must be yes or no, got {}", where, hyst);
+  const Material &m = c.material;
+  if (!(m.young > 0.0) || !std::isfinite(m.young))
+    error->all(FLERR, "{}: young must be finite and > 0, got {}", where, m.young);
+  if (!(m.poisson > -1.0 && m.poisson < 0.5))
+    error->all(FLERR, "{}: poisson must be in (-1, 0.5), got {}", where, m.poisson);
+  if (!(m.friction >= 0.0) || !std::isfinite(m.friction))
+    error->all(FLERR, "{}: friction must be finite and >= 0, got {}", where, m.friction);
+  if (!(m.damping >= 0.0) || !std::isfinite(m.damping))
+    error->all(FLERR, "{}: damping must be finite and >= 0, got {}", where, m.damping);
+  if (!(m.surface_tension >= 0.0) || !std::isfinite(m.surface_tension))
+    error->all(FLERR, "{}: capillary surface tension must be finite and >= 0, got {}", where, m.surface_tension);
+  if (!(m.volume >= 0.0) || !std::isfinite(m.volume))
+    error->all(FLERR, "{}: capillary volume must be finite and > 0, got {}", where, m.volume);
+  if (!(m.contact_angle >= 0.0 && m.contact_angle < 0.5 * pi))
+    error->all(FLERR, "{}: angle must be in [0, 90) degrees, got {:.10g}", where,
+               m.contact_angle * 180.0 / pi);
+  if (m.contact_angle > 0.0 && m.volume == 0.0)
+    error->all(FLERR, "{}: keyword 'angle' needs 'capillary GAMMA VOLUME'", where);
+  if (c.hysteresis != 0 && c.hysteresis != 1)
+    error->all(FLERR, "{}: hysteresis must be yes or no, got {}", where, c.hysteresis);
   BridgeLaw known;
-  if (!bridge_law_from_number(lawid, known))
-    error->all(FLERR, "{}: capillary law number {} is not one of this build's ({})", where, lawid,
+  if (!bridge_law_from_number(c.law, known))
+    error->all(FLERR, "{}: capillary law number {} is not one of this build's ({})", where, c.law,
                bridge_law_choices());
 }
 
@@ -270,8 +253,9 @@ void PairGranularWet::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[0], 1, atom->ntypes, ilo, ihi, error);
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
-  double E = -1, nu = -2, mu = -1, zeta = DEFAULT_DAMPING, gamma = 0.0, vol = 0.0, theta = 0.0;
-  int hyst = 1, lawid = static_cast<int>(granular_wet::default_bridge_law);
+  TypePairCoefficients c;
+  Material &m = c.material;
+  m.damping = DEFAULT_DAMPING;
   bool have_young = false, have_poisson = false, have_friction = false;
 
   auto value = [&](int iarg, const char *key) -> const char * {
@@ -284,38 +268,38 @@ void PairGranularWet::coeff(int narg, char **arg)
   while (iarg < narg) {
     const char *key = arg[iarg];
     if (strcmp(key, "young") == 0) {
-      E = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      m.young = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
       have_young = true;
       iarg += 2;
     } else if (strcmp(key, "poisson") == 0) {
-      nu = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      m.poisson = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
       have_poisson = true;
       iarg += 2;
     } else if (strcmp(key, "friction") == 0) {
-      mu = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      m.friction = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
       have_friction = true;
       iarg += 2;
     } else if (strcmp(key, "damping") == 0) {
-      zeta = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      m.damping = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
       iarg += 2;
     } else if (strcmp(key, "capillary") == 0) {
-      gamma = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
-      vol = utils::numeric(FLERR, value(iarg + 2, key), false, lmp);
-      if (!(vol > 0.0))
-        error->all(FLERR, "Pair coeff granular/wet: capillary volume must be finite and > 0, got {}", vol);
+      m.surface_tension = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      m.volume = utils::numeric(FLERR, value(iarg + 2, key), false, lmp);
+      if (!(m.volume > 0.0))
+        error->all(FLERR, "Pair coeff granular/wet: capillary volume must be finite and > 0, got {}", m.volume);
       iarg += 3;
     } else if (strcmp(key, "angle") == 0) {
-      theta = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      m.contact_angle = utils::numeric(FLERR, value(iarg + 1, key), false, lmp) * pi / 180.0;
       iarg += 2;
     } else if (strcmp(key, "hysteresis") == 0) {
-      hyst = utils::logical(FLERR, value(iarg + 1, key), false, lmp);
+      c.hysteresis = utils::logical(FLERR, value(iarg + 1, key), false, lmp);
       iarg += 2;
     } else if (strcmp(key, "law") == 0) {
       const std::string name = value(iarg + 1, key);
       BridgeLaw named;
       if (!bridge_law_from_name(name, named))
         error->all(FLERR, "Pair coeff granular/wet: unknown law '{}' ({})", name, bridge_law_choices());
-      lawid = static_cast<int>(named);
+      c.law = static_cast<int>(named);
       iarg += 2;
     } else {
       error->all(FLERR,
@@ -327,21 +311,12 @@ void PairGranularWet::coeff(int narg, char **arg)
   if (!have_young) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'young'");
   if (!have_poisson) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'poisson'");
   if (!have_friction) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'friction'");
-  check_coeffs("Pair coeff granular/wet", E, nu, mu, zeta, gamma, vol, theta, hyst, lawid);
+  check_coeffs("Pair coeff granular/wet", c);
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
     for (int j = std::max(jlo, i); j <= jhi; j++) {
-      young[i][j] = E;
-      poisson[i][j] = nu;
-      friction[i][j] = mu;
-      damping[i][j] = zeta;
-      surface_tension[i][j] = gamma;
-      volume[i][j] = vol;
-      angle[i][j] = theta * pi / 180.0;
-      hysteresis[i][j] = hyst;
-      law[i][j] = lawid;
-      explicit_coeff[i][j] = 1;
+      coeffs.set(i, j, c, true);
       setflag[i][j] = 1;
       count++;
     }
@@ -445,7 +420,7 @@ void PairGranularWet::select_features(bool at_init)
       any_damping |= p.damping > 0.0;
       if (p.wet()) {
         any_wet = true;
-        const int l = explicit_coeff[i][j] ? law[i][j] : law[i][i];
+        const int l = coeffs.get(i, coeffs.is_explicit(i, j) ? j : i).law;
         if (wet_law >= 0 && l != wet_law)
           error->all(FLERR,
                      "Pair granular/wet: all wet type pairs must use the same capillary law "
@@ -544,27 +519,17 @@ const char *PairGranularWet::bridge_law_name() const
 
 void PairGranularWet::mix_params(int i, int j)
 {
-  auto material = [&](int a, int b) {
-    Material m;
-    m.young = young[a][b];
-    m.poisson = poisson[a][b];
-    m.friction = friction[a][b];
-    m.damping = damping[a][b];
-    m.surface_tension = surface_tension[a][b];
-    m.volume = volume[a][b];
-    m.contact_angle = angle[a][b];
-    return m;
-  };
   PairParams p;
-  if (explicit_coeff[i][j]) {
-    const Material m = material(i, j);
-    p = mix(m, m, hysteresis[i][j] != 0);
+  if (coeffs.is_explicit(i, j)) {
+    const TypePairCoefficients c = coeffs.get(i, j);
+    p = mix(c.material, c.material, c.hysteresis != 0);
   } else {
     if (!setflag[i][i] || !setflag[j][j])
       error->all(FLERR, "Pair granular/wet: coefficients for types {} {} need pair_coeff {} {} and {} {}", i, j, i, i, j, j);
-    if (hysteresis[i][i] != hysteresis[j][j])
+    const TypePairCoefficients ci = coeffs.get(i, i), cj = coeffs.get(j, j);
+    if (ci.hysteresis != cj.hysteresis)
       error->all(FLERR, "Pair granular/wet: types {} and {} differ in 'hysteresis': give pair_coeff {} {} explicitly", i, j, i, j);
-    p = mix(material(i, i), material(j, j), hysteresis[i][i] != 0);
+    p = mix(ci.material, cj.material, ci.hysteresis != 0);
   }
   params[i][j] = params[j][i] = p;
 }
@@ -1090,8 +1055,8 @@ void PairGranularWet::find_clients()
 void *PairGranularWet::extract(const char *str, int &dim)
 {
   dim = 2;
-  if (strcmp(str, "surface_tension") == 0) return (void *) surface_tension;
-  if (strcmp(str, "friction") == 0) return (void *) friction;
+  // (fix adapt changes these in place, then reinit() mixes again)
+  if (strcmp(str, "surface_tension") == 0 || strcmp(str, "friction") == 0) return (void *) coeffs.field(str);
   dim = 0;
   return nullptr;
 }
@@ -1099,7 +1064,7 @@ void *PairGranularWet::extract(const char *str, int &dim)
 double PairGranularWet::memory_usage()
 {
   const double n = atom->ntypes + 1;
-  return n * n * (12 * sizeof(double) + sizeof(PairParams));
+  return n * n * (2 * sizeof(double) + sizeof(PairParams)) + coeffs.bytes();
 }
 
 /* ----------------------------------------------------------------------
@@ -1113,11 +1078,11 @@ void PairGranularWet::write_restart(FILE *fp)
     for (int j = i; j <= atom->ntypes; j++) {
       fwrite(&setflag[i][j], sizeof(int), 1, fp);
       if (!setflag[i][j]) continue;
-      const double d[7] = {young[i][j], poisson[i][j], friction[i][j], damping[i][j],
-                           surface_tension[i][j], volume[i][j], angle[i][j]};
-      const int k[3] = {hysteresis[i][j], law[i][j], explicit_coeff[i][j]};
-      fwrite(d, sizeof(double), 7, fp);
-      fwrite(k, sizeof(int), 3, fp);
+      double d[CoefficientTable::nreal];
+      int k[CoefficientTable::nint];
+      coeffs.record(i, j, d, k);
+      fwrite(d, sizeof(double), CoefficientTable::nreal, fp);
+      fwrite(k, sizeof(int), CoefficientTable::nint, fp);
     }
 }
 
@@ -1131,27 +1096,19 @@ void PairGranularWet::read_restart(FILE *fp)
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (!setflag[i][j]) continue;
-      double d[7];
-      int k[3];
+      constexpr int nreal = CoefficientTable::nreal, nint = CoefficientTable::nint;
+      double d[nreal];
+      int k[nint];
       if (me == 0) {
-        utils::sfread(FLERR, d, sizeof(double), 7, fp, nullptr, error);
-        utils::sfread(FLERR, k, sizeof(int), 3, fp, nullptr, error);
+        utils::sfread(FLERR, d, sizeof(double), nreal, fp, nullptr, error);
+        utils::sfread(FLERR, k, sizeof(int), nint, fp, nullptr, error);
       }
-      MPI_Bcast(d, 7, MPI_DOUBLE, 0, world);
-      MPI_Bcast(k, 3, MPI_INT, 0, world);
-      young[i][j] = d[0];
-      poisson[i][j] = d[1];
-      friction[i][j] = d[2];
-      damping[i][j] = d[3];
-      surface_tension[i][j] = d[4];
-      volume[i][j] = d[5];
-      angle[i][j] = d[6];
-      hysteresis[i][j] = k[0];
-      law[i][j] = k[1];
-      explicit_coeff[i][j] = k[2];
+      MPI_Bcast(d, nreal, MPI_DOUBLE, 0, world);
+      MPI_Bcast(k, nint, MPI_INT, 0, world);
+      coeffs.set_record(i, j, d, k);
       // a restart file is input too: the same checks as pair_coeff
       const std::string where = fmt::format("Pair granular/wet restart file, type pair {} {}", i, j);
-      check_coeffs(where.c_str(), d[0], d[1], d[2], d[3], d[4], d[5], d[6] * 180.0 / pi, k[0], k[1]);
+      check_coeffs(where.c_str(), coeffs.get(i, j));
       if (k[2] != 0 && k[2] != 1)
         error->all(FLERR, "{}: corrupt record (explicit flag {})", where, k[2]);
     }

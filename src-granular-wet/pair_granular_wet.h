@@ -22,6 +22,7 @@ PairStyle(granular/wet,PairGranularWet);
 #include "law/contact_block.h"
 #include "law/energy.h"
 #include "law/kernel.h"
+#include "type_pair_coefficients.h"
 
 #include <memory>
 #include <vector>
@@ -89,9 +90,7 @@ class PairGranularWet : public Pair {
   class FixGranularWetState *state_store() const { return store; }
 
  protected:
-  // coefficients as given (per type pair, [i][j] with i <= j mirrored)
-  double **young, **poisson, **friction, **damping, **surface_tension, **volume, **angle;
-  int **hysteresis, **law, **explicit_coeff;
+  granular_wet::CoefficientTable coeffs;    // pair_coeff as given, per type pair (i <= j)
   granular_wet::PairParams **params;   // mixed, per type pair
   std::vector<double> maxrad;          // largest radius of each type at init
   int max_partners;
@@ -160,8 +159,7 @@ class PairGranularWet : public Pair {
   void mix_params(int, int);
   void select_features(bool at_init);
   void check_settings(const char *where) const;
-  void check_coeffs(const char *where, double E, double nu, double mu, double zeta, double gamma,
-                    double vol, double theta_degrees, int hyst, int lawid) const;
+  void check_coeffs(const char *where, const granular_wet::TypePairCoefficients &c) const;
 };
 
 }    // namespace LAMMPS_NS

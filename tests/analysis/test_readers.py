@@ -310,7 +310,10 @@ def test_protocol_deck_outputs(runs):
     # once although the shear runs in chunks; mu* is the ratio of the row's mean stresses
     text = (d / "sh.series").read_text().splitlines()
     assert text[0].startswith("# model law radius hysteresis yes")
-    assert text[1].split()[1:5] == ["step", "strain", "mu*", "syy/P"]
+    assert text[1].split()[1:5] == ["step", "strain", "mu", "syy"]
+    # the generic reader of LAMMPS's 2-header-line files names the columns as read_series does
+    generic = R.read_ave_time(d / "sh.series")
+    assert set(generic) == set(read_series(d / "sh.series"))
     raw = np.loadtxt(d / "sh.series")
     series = read_series(d / "sh.series")
     assert raw.shape == (len(series["step"]), len(text[1].split()) - 1)

@@ -455,9 +455,9 @@ def test_si_variant_is_the_same_dimensionless_run(tmp_path):
     assert np.allclose(si[:, 5:7], lj[:, 5:7], rtol=1e-3, atol=1e-9)  # force/torque ratios
     assert np.allclose(si[:, 7] / (F0 * a), lj[:, 7], rtol=1e-3)    # kinetic energy
 
-    # two compression levels (P* 1 and 1.78) from each state, then a short shear: before
-    # 2026-12-16 compress.in took P* F0 for the pressure (no a^2), both decks took the strain
-    # rate as I sqrt(P) (no a/m) and a neighbour skin of 0.02 length units (0.02 m in si)
+    # two compression levels (P* 1 and 1.78) from each state, then a short shear: the pressure
+    # must be P* F0 / a^2, the strain rate I sqrt(P a / m) and the skin a multiple of a, or
+    # the two units differ
     levels, series, shear = {}, {}, {}
     for units in ("lj", "si"):
         r = _deck("compress.in", tmp_path, units=units, kappa=kappa, **{"in": f"u{units}.restart"},

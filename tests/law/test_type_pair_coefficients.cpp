@@ -1,0 +1,86 @@
+// The pair_coeff table of pair style granular/wet (type_pair_coefficients.h): what is set is
+// what is read back, field by field; the restart record keeps the byte order of the files
+// written before the table existed (7 reals in the order young, poisson, friction, damping,
+// surface tension, volume, angle; then hysteresis, law, explicit); and the arrays fix adapt
+// writes through are the table's own storage.
+#include "check.h"
+#include "type_pair_coefficients.h"
+
+#include <cstring>
+
+using namespace granular_wet;
+
+namespace {
+
+TypePairCoefficients sample(double scale)
+{
+  TypePairCoefficients c;
+  c.material.young = 1e4 * scale;
+  c.material.poisson = 0.3 * scale;
+  c.material.friction = 0.4 * scale;
+  c.material.damping = 0.8 * scale;
+  c.material.surface_tension = 0.07 * scale;
+  c.material.volume = 1e-3 * scale;
+  c.material.contact_angle = 0.2 * scale;
+  c.hysteresis = 0;
+  c.law = static_cast<int>(BridgeLaw::Willett);
+  return c;
+}
+
+bool same(const TypePairCoefficients &a, const TypePairCoefficients &b)
+{
+  const Material &m = a.material, &n = b.material;
+  return m.young == n.young && m.poisson == n.poisson && m.friction == n.friction &&
+      m.damping == n.damping && m.surface_tension == n.surface_tension && m.volume == n.volume &&
+      m.contact_angle == n.contact_angle && a.hysteresis == b.hysteresis && a.law == b.law;
+}
+
+}    // namespace
+
+int main()
+{
+  CoefficientTable t;
+  CHECK(!t.allocated());
+  CHECK(t.field("friction") == nullptr);
+  t.allocate(3);
+  CHECK(t.allocated());
+
+  // defaults of an unset cell: hysteresis on, the default law, not explicit
+  const TypePairCoefficients unset = t.get(2, 3);
+  CHECK(unset.hysteresis == 1 && unset.law == static_cast<int>(default_bridge_law));
+  CHECK(!t.is_explicit(2, 3));
+
+  const TypePairCoefficients a = sample(1.0), b = sample(2.0);
+  t.set(1, 2, a, true);
+  t.set(3, 3, b, false);
+  CHECK(same(t.get(1, 2), a));
+  CHECK(same(t.get(3, 3), b));
+  CHECK(t.is_explicit(1, 2) && !t.is_explicit(3, 3));
+  CHECK(!same(t.get(2, 1), a));    // (the table does not mirror: the pair style mixes [i][j], i <= j)
+
+  // the restart record: the old layout, and it round-trips
+  double d[CoefficientTable::nreal];
+  int k[CoefficientTable::nint];
+  t.record(1, 2, d, k);
+  const double want[7] = {1e4, 0.3, 0.4, 0.8, 0.07, 1e-3, 0.2};
+  for (int f = 0; f < 7; f++) CHECK_NEAR(d[f], want[f], 0.0, 0.0);
+  CHECK(k[0] == 0 && k[1] == static_cast<int>(BridgeLaw::Willett) && k[2] == 1);
+  CHECK(CoefficientTable::nreal == 7 && CoefficientTable::nint == 3);
+  CoefficientTable u;
+  u.allocate(3);
+  u.set_record(2, 2, d, k);
+  CHECK(same(u.get(2, 2), a) && u.is_explicit(2, 2));
+
+  // fix adapt's view: every named field is the storage get() reads
+  for (const char *name : CoefficientTable::real_names) {
+    double **view = t.field(name);
+    CHECK(view != nullptr);
+    view[1][3] = 42.0;
+  }
+  const Material m = t.get(1, 3).material;
+  CHECK(m.young == 42.0 && m.poisson == 42.0 && m.friction == 42.0 && m.damping == 42.0 &&
+        m.surface_tension == 42.0 && m.volume == 42.0 && m.contact_angle == 42.0);
+  CHECK(t.field("hysteresis") == nullptr && t.field("") == nullptr);
+  CHECK(t.bytes() > 0);
+  return check::report("test_type_pair_coefficients");
+}
