@@ -11,7 +11,10 @@ shear preparations and of the protocol tests) and load to P* = 1: they decide th
 default servo.
 
   .venv/bin/python bench/servo_study.py [--work runs/servo_study] [--variants a,b] [--csv F]
-      [--figure PREFIX]
+      [--figure PREFIX] [--existing]
+
+--existing runs nothing and reports the levels the work folder has, those of a variant stopped
+part-way included (its last level may be missing).
 
 The decks and the plugin (build/granularwetplugin.so) are copied into the work folder on the
 first call, and every run uses those copies: a later edit of inputs/ or rebuild of the plugin
@@ -69,6 +72,11 @@ VARIANTS = {
     # kappa 8400 (the shear preparations' and the protocol tests' stiffness), P* 1e-3 -> 1
     "k8400_stiffness": {"kappa": SOFT, "servo": "stiffness", "Pmax": 1},
     "k8400_hybrid": {"kappa": SOFT, "servo": "hybrid", "Pmax": 1},
+    # the default servo's own rate and band halved and doubled, through the yielding levels
+    "k8400_stiffness_Imax0.005": {"kappa": SOFT, "servo": "stiffness", "Imax": 0.005, "Pmax": 0.178},
+    "k8400_stiffness_Imax0.02": {"kappa": SOFT, "servo": "stiffness", "Imax": 0.02, "Pmax": 0.178},
+    "k8400_stiffness_band0.5": {"kappa": SOFT, "servo": "stiffness", "servo_steps": 2, "Pmax": 0.178},
+    "k8400_stiffness_band2": {"kappa": SOFT, "servo": "stiffness", "servo_steps": 8, "Pmax": 0.178},
 }
 
 
@@ -101,16 +109,23 @@ def assembly(work, inputs, kappa=GLASS):
     return folder
 
 
-def levels(work, inputs, name):
+def levels(work, inputs, name, existing=False):
+    """The level rows of a variant, run first unless done; existing: only the levels its folder
+    has (a variant stopped part-way included), running nothing."""
     from granular_wet.protocols import read_levels
 
-    params = {**BASE, **VARIANTS[name]}
-    start = assembly(work, inputs, params["kappa"]) / "state.restart"
-    if FROM in params:
-        parent = params.pop(FROM)
-        levels(work, inputs, parent)
-        start = work / parent / "state.restart"
-    folder = run(inputs, "compress.in", work / name, params, start)
+    folder = work / name
+    if existing:
+        if not (folder / "state.levels").exists():
+            return []
+    else:
+        params = {**BASE, **VARIANTS[name]}
+        start = assembly(work, inputs, params["kappa"]) / "state.restart"
+        if FROM in params:
+            parent = params.pop(FROM)
+            levels(work, inputs, parent)
+            start = work / parent / "state.restart"
+        run(inputs, "compress.in", folder, params, start)
     lv = read_levels(folder / "state.levels")
     return [{"variant": name, "Pstar": float(lv["Pstar"][k]), "phi": float(lv["phi"][k]),
              "e": float(lv["e"][k]), "z_c": float(lv["z_c"][k]), "steps": int(lv["steps"][k]),
@@ -148,6 +163,8 @@ def main(argv=None):
     p.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated, of: " + ", ".join(VARIANTS))
     p.add_argument("--csv", type=Path, help="write the rows here too")
     p.add_argument("--figure", type=Path, help="write the e(P*) figure here (PNG and SVG)")
+    p.add_argument("--existing", action="store_true",
+                   help="run nothing: tables and figure from the levels the work folder has")
     a = p.parse_args(argv)
     names = a.variants.split(",")
     unknown = [n for n in names if n not in VARIANTS]
@@ -159,7 +176,9 @@ def main(argv=None):
     frozen_plugin(work)
     rows = []
     for name in names:
-        rows += levels(work, inputs, name)
+        rows += levels(work, inputs, name, a.existing)
+        if not rows:
+            continue
         keys = list(rows[0])
         print("  ".join(f"{k:>10}" for k in keys))
         for r in (r for r in rows if r["variant"] == name):
