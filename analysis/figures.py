@@ -15,6 +15,15 @@ def _plt():
     return plt
 
 
+def _log_x(ax):
+    """A log x axis labelled at its major ticks only: over a range of about a decade matplotlib
+    also labels the minor ticks, and their labels run into each other."""
+    from matplotlib.ticker import NullFormatter
+
+    ax.set_xscale("log")
+    ax.xaxis.set_minor_formatter(NullFormatter())
+
+
 def _by_pstar(rows):
     groups = {}
     for r in rows:
@@ -59,7 +68,7 @@ def _against_I(rows, path, key, ylabel, marker, xlabel=r"inertial number $I$"):
                     color=line[0].get_color(), zorder=3)
     if any_unsteady:
         ax.plot([], [], marker, ls="none", mfc="white", color="k", label=UNSTEADY_LABEL)
-    ax.set_xscale("log")
+    _log_x(ax)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.legend()
@@ -88,7 +97,7 @@ def figure_coordination(rows, path):
         if p != "inf":
             ax.errorbar(I, [r["z_d"] for r in rs], yerr=[r["z_d_err"] for r in rs], marker="^",
                         ls="--", capsize=3, color=line[0].get_color(), label=rf"$z_d$, $P^*={p}$")
-    ax.set_xscale("log")
+    _log_x(ax)
     ax.set_xlabel(r"inertial number $I$")
     ax.set_ylabel("per grain")
     ax.legend(fontsize=8)

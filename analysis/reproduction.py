@@ -450,7 +450,7 @@ def figure_shear(shear, path, fits=()):
     """mu*, Phi, z_c and z_d, beta against I per P*; the fitted mu*(I) = mu0* + C I^alpha as
     lines (where the fit found a power law); beta on a log axis (it spans two decades). Points
     whose steady-state test failed are crossed."""
-    from .figures import _plt, _save, steady
+    from .figures import _log_x, _plt, _save, steady
 
     plt = _plt()
     fig, axes = plt.subplots(2, 2, figsize=(10, 8))
@@ -480,7 +480,7 @@ def figure_shear(shear, path, fits=()):
                     ax.plot(x, fit["mu0"] + fit["C"] * x ** fit["alpha"], "-", lw=1, color=colour)
                 else:
                     ax.plot(I, [r[key] for r in rows], ":", lw=1, color=colour)
-        ax.set_xscale("log")
+        _log_x(ax)
         ax.set_xlabel("inertial number $I$")
         ax.set_ylabel(label)
     axes[1, 1].set_yscale("log")
