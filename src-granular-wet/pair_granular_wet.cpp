@@ -185,7 +185,7 @@ void PairGranularWet::check_coeffs(const char *where, const TypePairCoefficients
   if (!(m.surface_tension >= 0.0) || !std::isfinite(m.surface_tension))
     error->all(FLERR, "{}: capillary surface tension must be finite and >= 0, got {}", where, m.surface_tension);
   if (!(m.volume >= 0.0) || !std::isfinite(m.volume))
-    error->all(FLERR, "{}: capillary volume must be finite and > 0, got {}", where, m.volume);
+    error->all(FLERR, "{}: capillary volume must be finite and >= 0, got {}", where, m.volume);
   if (!(m.contact_angle >= 0.0 && m.contact_angle < 0.5 * pi))
     error->all(FLERR, "{}: angle must be in [0, 90) degrees, got {:.10g}", where,
                m.contact_angle * 180.0 / pi);

@@ -45,7 +45,6 @@ class CoefficientTable {
     law.assign(static_cast<std::size_t>(n) * n, static_cast<int>(default_bridge_law));
     explicit_pair.assign(static_cast<std::size_t>(n) * n, 0);
   }
-  bool allocated() const { return n > 0; }
 
   // pair_coeff I J (i <= j): explicit = the values are the pair's own, not mixed from I I and J J
   void set(int i, int j, const TypePairCoefficients &c, bool is_explicit)

@@ -40,10 +40,9 @@ bool same(const TypePairCoefficients &a, const TypePairCoefficients &b)
 int main()
 {
   CoefficientTable t;
-  CHECK(!t.allocated());
-  CHECK(t.field("friction") == nullptr);
+  CHECK(t.field("friction") == nullptr);    // nothing to view before allocate()
   t.allocate(3);
-  CHECK(t.allocated());
+  CHECK(t.field("friction") != nullptr);
 
   // defaults of an unset cell: hysteresis on, the default law, not explicit
   const TypePairCoefficients unset = t.get(2, 3);
@@ -81,6 +80,8 @@ int main()
   CHECK(m.young == 42.0 && m.poisson == 42.0 && m.friction == 42.0 && m.damping == 42.0 &&
         m.surface_tension == 42.0 && m.volume == 42.0 && m.contact_angle == 42.0);
   CHECK(t.field("hysteresis") == nullptr && t.field("") == nullptr);
-  CHECK(t.bytes() > 0);
+  CoefficientTable one;
+  one.allocate(1);
+  CHECK(t.bytes() > one.bytes() && one.bytes() > 0);    // grows with the number of types
   return check::report("test_type_pair_coefficients");
 }
