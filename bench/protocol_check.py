@@ -9,12 +9,14 @@ again), and prints one table:
   the volume, K/K_aff), and when the drag started;
 * compression from the glass assembly of seed 1, loading P* 1e-3 -> 0.1: e and status per level,
   for the old protocol and for the new assembly with each servo variant given;
+* compression_k8400: the old protocol's row of bench/servo_study.py's kappa 8400 compression
+  (its assembly of seed 1, loading P* 1e-3 -> 1, the same compress.in variables);
 * shear at kappa 8400 (seed 1, one level prepared at P*): mu* = <sigma12>/<sigma22> and Phi
   (steady means, granular_wet.results.summarize_shear) at I = 0.01, and the shear rate across
   the periodic boundary over the imposed one at I = 0.1.
 
   .venv/bin/python bench/protocol_check.py --work runs/protocol_check [--old REF] [--csv FILE]
-      [--only assembly,compression,shear]
+      [--only assembly,compression,compression_k8400,shear]
 
 The old decks come from `git archive OLD inputs`; both use the current plugin (the decks pass
 the law explicitly: the old ones used 'paper', the new ones use 'radius').
@@ -120,6 +122,19 @@ def compressions(work, old, new, rows):
                          "status": str(lv["status"][k])})
 
 
+def compressions_k8400(work, old, new, rows):
+    from granular_wet.protocols import read_levels
+
+    asm = run(old, "assemble.in", work / "old" / "assemble_k8400_s1", {"N": N, "seed": 1, "kappa": 8400})
+    f = run(old, "compress.in", work / "compress" / "old_k8400", {**COMPRESS, "kappa": 8400, "Pmax": 1},
+            asm / "state.restart")
+    lv = read_levels(f / "state.levels")
+    for k in range(len(lv["Pstar"])):
+        rows.append({"part": "compression", "protocol": "old, kappa 8400", "Pstar": float(lv["Pstar"][k]),
+                     "e": float(lv["e"][k]), "phi": float(lv["phi"][k]), "z_c": float(lv["z_c"][k]),
+                     "steps": int(lv["steps"][k]), "status": str(lv["status"][k])})
+
+
 def shears(work, old, new, rows):
     from granular_wet.results import summarize_shear
 
@@ -158,14 +173,16 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--work", type=Path, default=REPO / "runs" / "protocol_check")
     p.add_argument("--old", default="a01bf92", help="git reference of the old decks (default a01bf92)")
-    p.add_argument("--only", default="assembly,compression,shear", help="parts to run, comma-separated")
+    p.add_argument("--only", default="assembly,compression,shear",
+                   help="parts to run, comma-separated, of assembly, compression, compression_k8400, shear")
     p.add_argument("--csv", type=Path, help="write the rows here too")
     a = p.parse_args(argv)
     a.work = a.work.resolve()
     a.work.mkdir(parents=True, exist_ok=True)
     old, new = decks(a.work, a.old), decks(a.work, None)
     rows = []
-    parts = {"assembly": assemblies, "compression": compressions, "shear": shears}
+    parts = {"assembly": assemblies, "compression": compressions, "compression_k8400": compressions_k8400,
+             "shear": shears}
     for name in a.only.split(","):
         print(f"[{name}]", flush=True)
         parts[name](a.work, old, new, rows)
