@@ -80,14 +80,15 @@ stress: build
 cluster-check: build
 	.ci/cluster-check
 
-# The reproduction campaign (round 2; many hours on 2 cores, resumable, skips what
-# results/reproduction/runs/ already holds), then its tables, figures and docs/reproduction.md
-ROUND1 := reproduction_round1_paper_law_early_quench
-REPRO_ROUND2 := $(PY) -m granular_wet reproduction --cost-reference campaigns/$(ROUND1).toml
-REPRO_ROUND1 := $(PY) -m granular_wet reproduction --campaign campaigns/$(ROUND1).toml \
-	--out results/$(ROUND1) --docs docs/$(ROUND1).md --figures docs/figures/$(ROUND1)
+# The reproduction study (studies/reproduction/): its campaign (round 2; many hours on 2 cores,
+# resumable, skips what the study's archive/ already holds), then its tables, figures and
+# report.md. Round 1 (printed law, quench at percolation) is archived in its round1_* folder.
+STUDY := studies/reproduction
+ROUND1 := $(STUDY)/round1_paper_law_early_quench
+REPRO_ROUND2 := $(PY) $(STUDY)/reproduction.py --cost-reference $(ROUND1)/campaign.toml
+REPRO_ROUND1 := $(PY) $(STUDY)/reproduction.py --campaign $(ROUND1)/campaign.toml
 campaign: build
-	$(PY) -m granular_wet campaign run campaigns/reproduction.toml
+	$(PY) -m granular_wet campaign run $(STUDY)/campaign.toml
 	$(REPRO_ROUND2)
 
 # tables, figures and the reports of both rounds again from the committed archives (seconds)

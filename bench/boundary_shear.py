@@ -4,7 +4,7 @@ shear.in holds sigma_22 = P with fix granular/wet/servo, which rescales every gr
 L_y. Its earlier servo (fix deform ... y variable ... remap v) did not move the grains, so every
 change of L_y happened at the periodic boundary y = 0 = L_y, and at I >= 0.1 the first
 reproduction runs sheared 8-30 % faster across that boundary than the imposed rate
-(results/reproduction_round1_paper_law_early_quench/shear.csv, column boundary_rate). This check shears one state at one I
+(studies/reproduction/round1_paper_law_early_quench/tables/shear.csv, column boundary_rate). This check shears one state at one I
 until it is steady, then continues it twice from the same restart file for the same strain
 (shear.in -var continue yes): once with the servo (the deck's own ymax), once with L_y fixed
 (ymax 0). If the boundary excess comes from the servo's dilation at the boundary, it goes away
@@ -16,7 +16,7 @@ the means of sigma_22/P and Phi. Wall times: one run each on a shared machine.
       [--warmup 3] [--strain 2] [--ymax 1] [--csv results/bench/boundary_shear.csv]
 
 Without --state it uses the campaign's prepared state at that P* (runs/reproduction/prepare/,
-or its kept restart file in campaigns/restarts/reproduction/prepare/).
+or its kept restart file in studies/reproduction/restarts/prepare/).
 """
 
 import argparse
@@ -45,7 +45,7 @@ def _state(pstar):
     here = REPO / "runs" / "reproduction" / "prepare" / tag / "state.restart"
     if here.exists():
         return here
-    kept = REPO / "campaigns" / "restarts" / "reproduction" / "prepare" / tag / "state.restart.gz"
+    kept = REPO / "studies" / "reproduction" / "restarts" / "prepare" / tag / "state.restart.gz"
     if not kept.exists():
         sys.exit(f"no prepared state for P* {pstar}: neither {here} nor {kept}; give --state")
     out = Path(tempfile.mkdtemp(prefix="boundary_shear_")) / "prepared.restart"

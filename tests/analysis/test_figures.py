@@ -70,7 +70,7 @@ def test_other_figures(tmp_path):
     assert figures.figure_compression_coordination(read_levels(lv), tmp_path / "zc").exists()
     assert figures.figure_e0_vs_eiso({1.0: (0.7, 0.01), 10.0: (0.6, 0.01)}, read_levels(lv),
                                      tmp_path / "e0").exists()
-    from granular_wet.protocols import plot_compression
+    from granular_wet.figures import plot_compression
 
     plot_compression(read_levels(lv), tmp_path / "cc.png", dry=read_levels(lv))
     assert (tmp_path / "cc.svg").exists()
@@ -112,15 +112,12 @@ def _legend_of(monkeypatch, draw):
 
 
 def test_unconverged_points_are_marked_and_named_in_the_legend(tmp_path, monkeypatch):
-    from granular_wet.protocols import plot_compression
-    from granular_wet.reproduction import figure_shear
+    from granular_wet.figures import plot_compression
 
     rows = _rows()
     assert not any("drifting" in t for t in _legend_of(monkeypatch, lambda: figures.figure_mu_of_I(rows, tmp_path / "a")))
     rows[1]["steady"] = False
     assert figures.UNSTEADY_LABEL in _legend_of(monkeypatch, lambda: figures.figure_mu_of_I(rows, tmp_path / "b"))
-    shear = [{**r, "Pstar": float(r["Pstar"]), "z_d": 1.0, "z_d_err": 0.1} for r in rows]
-    assert any("still drifting" in t for t in _legend_of(monkeypatch, lambda: figure_shear(shear, tmp_path / "c")))
     lv = tmp_path / "c.levels"
     lv.write_text("# Pstar phase phi e z_c z_d bridged_with_contacts sNc/P sT/P sd/P sNe/P scap/P steps "
                   "status\n0.1 load 0.4 1.5 4 0.1 0.9 1 0 0 2 -1 200000 CAP_HIT\n"
