@@ -11,10 +11,12 @@ shear preparations and of the protocol tests) and load to P* = 1: they decide th
 default servo.
 
   .venv/bin/python bench/servo_study.py [--work runs/servo_study] [--variants a,b] [--csv F]
-      [--figure PREFIX] [--existing]
+      [--figure PREFIX] [--existing] [--include-csv OLD.csv]
 
 --existing runs nothing and reports the levels the work folder has, those of a variant stopped
-part-way included (its last level may be missing).
+part-way included (its last level may be missing). --include-csv adds the rows of an earlier
+--csv (variants run in another work folder, e.g. on another machine) to the table and figure,
+ahead of this call's variants.
 
 The decks and the plugin (build/granularwetplugin.so) are copied into the work folder on the
 first call, and every run uses those copies: a later edit of inputs/ or rebuild of the plugin
@@ -134,6 +136,14 @@ def levels(work, inputs, name, existing=False):
             for k in range(len(lv["Pstar"]))]
 
 
+def read_rows(path):
+    """The rows of an earlier --csv, with the types levels() gives."""
+    kinds = {"Pstar": float, "phi": float, "e": float, "z_c": float, "steps": int, "maxF": float,
+             "maxT": float, "maxdev": float}
+    with open(path, newline="") as f:
+        return [{k: kinds.get(k, str)(v) for k, v in r.items()} for r in csv.DictReader(f)]
+
+
 def plot_levels(rows, path):
     """Void ratio against P* for each variant; open markers: the level ended CAP_HIT."""
     import numpy as np
@@ -165,6 +175,7 @@ def main(argv=None):
     p.add_argument("--figure", type=Path, help="write the e(P*) figure here (PNG and SVG)")
     p.add_argument("--existing", action="store_true",
                    help="run nothing: tables and figure from the levels the work folder has")
+    p.add_argument("--include-csv", type=Path, help="rows of an earlier --csv to report too")
     a = p.parse_args(argv)
     names = a.variants.split(",")
     unknown = [n for n in names if n not in VARIANTS]
@@ -174,7 +185,7 @@ def main(argv=None):
     work.mkdir(parents=True, exist_ok=True)
     inputs = frozen_inputs(work)
     frozen_plugin(work)
-    rows = []
+    rows = read_rows(a.include_csv) if a.include_csv else []
     for name in names:
         rows += levels(work, inputs, name, a.existing)
         if not rows:

@@ -5,7 +5,7 @@
   (vector mode): a ``fix ave/time ... file`` output.
 * ``read_ave_chunk(path)``   -> ``AveChunkBlocks``: a ``fix ave/chunk ... file`` output.
 * ``read_dump_local(path)``  -> ``list[(timestep, LocalEntries)]``: a ``dump local`` text file.
-* ``read_dump_atoms(path)``  -> ``list[dict]``: a ``dump custom`` atom file, read by MDAnalysis.
+* ``read_dump_atoms(path)``  -> ``list[dict]``: a ``dump custom`` atom file (the files MDAnalysis reads alike).
 
 The protocol files of ``inputs/*.in`` (``.levels``, ``.series``, ``.ages``) are read by
 :mod:`granular_wet.protocols`. The wheel's ``lammps.formats.LogFile`` is not used for logs: it
@@ -29,7 +29,6 @@ the structure (a count, an index, a header, a truncated or garbled number) raise
 
 import functools
 import re
-import warnings
 from pathlib import Path
 from typing import NamedTuple
 
@@ -58,6 +57,15 @@ _INT_RE = re.compile(r"[-+]?\d+")
 def _row_re(patterns):
     """Regex matching a whole line made of one token per pattern, blank-separated."""
     return re.compile(r"[ \t]*" + r"[ \t]+".join(f"(?:{p})" for p in patterns) + r"[ \t\r]*")
+
+
+@functools.lru_cache(maxsize=64)
+def _block_re(row_pattern):
+    """Regex matching lines joined by newlines, each a whole match of row_pattern: one C-level
+    match checks a block of rows. Each row is an atomic group: a number such as 123 matches
+    the row pattern in several ways (\\d+ then \\d*), and without the group a failing block
+    would try every combination of them across its rows."""
+    return re.compile(f"(?:(?>{row_pattern})\n)*+(?>{row_pattern})")
 
 
 def _num_row_re(ncol):
@@ -602,8 +610,6 @@ def read_dump_local(path, ids=ID_COLUMNS):
 
 _POSITION_SETS = (("x", "y", "z"), ("xu", "yu", "zu"))
 _STRING_COLUMNS = ("type", "element")
-_MDA_WARNINGS = ("Reader has no dt information", "Set all atom types to 1",
-                 "Guessed all Masses to 1.0")
 
 
 def _cell_dimensions(lo, hi, tilt):
@@ -619,9 +625,20 @@ def _cell_dimensions(lo, hi, tilt):
     return np.array([a, b, c, angle(B, C, b, c), angle(A, C, a, c), angle(A, B, a, b)])
 
 
+def _frame_tokens(path, lines, s, cols, row_rx, block_rx):
+    """The tokens of a frame's rows, after one regex over the whole block has checked every row
+    (the per-row search runs only to name the line of an error)."""
+    rows = lines[s.first:s.first + s.count]
+    text = "\n".join(rows)
+    if not block_rx.fullmatch(text):
+        for k, line in enumerate(rows, start=s.first):
+            if not row_rx.fullmatch(line):
+                raise _err(path, k + 1, f"expected {len(cols)} values ({' '.join(cols)})", line)
+    return text.split()
+
+
 def read_dump_atoms(path):
-    """Frames of a ``dump custom`` atom file, read with MDAnalysis (``Universe(path,
-    format="LAMMPSDUMP")``): a list with one dict per frame,
+    """Frames of a ``dump custom`` atom file: a list with one dict per frame,
 
     ``step``        int, the timestep;
     ``ids``         int64 (N,) atom ids, ascending (every array below is in this order);
@@ -635,25 +652,20 @@ def read_dump_atoms(path):
     ``dimensions``  float64 (6,) [a, b, c, alpha, beta, gamma] (degrees), the MDAnalysis cell
                     convention, computed in double precision from the header.
 
-    MDAnalysis 2.11 reads ``ITEM: BOX BOUNDS xy xz yz pp pp pp`` (triclinic) correctly, but:
+    Every value is the file's, in float64 (positions in LAMMPS coordinates at the precision
+    written, ``format float %.17g``). The file is checked whole before anything is returned:
+    each row must hold one number per column (``type`` and ``element`` may be labels), ids
+    must be integers, unique in a frame and the same in every frame, and a truncated last
+    frame or a garbled value is an error (ValueError naming the line).
 
-    * its ``Timestep.positions`` / ``velocities`` / ``forces`` / ``dimensions`` are float32
-      and the positions are shifted by the box corner lo. We read the same columns through
-      its ``additional_columns`` option instead (float64, the values of the file), so
-      positions are in LAMMPS coordinates at the precision written (``format float %.17g``).
-    * scaled coordinates (``xs ys zs``, ``xsu ysu zsu``) come out shifted by -lo when the box
-      does not start at the origin: they are refused. Our decks must write ``id`` and
-      ``x y z`` (or ``xu yu zu``); ``type`` and ``mass`` are optional.
-    * it silently drops a truncated last frame, assumes 9 header lines per frame (so
-      ``dump_modify time yes`` / ``units yes`` files are misread: refused), cannot change the
-      number of atoms between frames and would pair the atoms of a frame with a different
-      id set wrongly: all refused with a ValueError after a full check of the file, which
-      also rejects any garbled value (including columns MDAnalysis does not parse).
-
-    Our decks produce nothing MDAnalysis cannot read this way, so there is no fallback reader.
+    The accepted files are those that MDAnalysis 2.11 reads the same way (``Universe(path,
+    format="LAMMPSDUMP")``, docs/visualisation.md): ``dump_modify time/units yes`` (MDAnalysis
+    assumes 9 header lines per frame), scaled coordinates (it shifts them by -lo), a changing
+    number of atoms and missing ``id`` columns are refused. The values do not come through
+    MDAnalysis: its positions are float32 and shifted by lo, and it silently drops a
+    truncated frame (tests/analysis/test_readers.py shows each); the check above has the
+    tokens of every row already, so they are converted once, here.
     """
-    import MDAnalysis
-
     lines, terminated = _read_lines(path)
     snaps = _scan_dump(path, lines, terminated, "ATOMS")
     first = snaps[0]
@@ -673,30 +685,37 @@ def read_dump_atoms(path):
     if pos is None:
         raise _err(path, first.first, "dump needs unscaled positions 'x y z' (or 'xu yu zu'): "
                    "MDAnalysis 2.11 shifts scaled coordinates by -lo")
-    patterns = tuple(_WORD if c in _STRING_COLUMNS else _NUM for c in cols)
-    rx = _row_re(patterns)
+    row_rx = _row_re(tuple(_WORD if c in _STRING_COLUMNS else _NUM for c in cols))
+    block_rx = _block_re(row_rx.pattern)
+    ints_rx = _block_re(_INT_RE.pattern)
+    ncol = len(cols)
     jid = cols.index("id")
     jtype = cols.index("type") if "type" in cols else None
     numeric_type = None            # types are all numbers or all labels (dump_modify types)
     ref_ids = None
+    frames = []
     for s in snaps:
-        ids = np.empty(s.count, dtype=np.int64)
-        for i, k in enumerate(range(s.first, s.first + s.count)):
-            line = lines[k]
-            if not rx.fullmatch(line):
-                raise _err(path, k + 1, f"expected {len(cols)} values ({' '.join(cols)})", line)
-            tokens = line.split()
-            if not _INT_RE.fullmatch(tokens[jid]):
-                raise _err(path, k + 1, "atom id is not an integer", line)
-            ids[i] = int(tokens[jid])
-            if jtype is not None:
-                is_num = bool(_INT_RE.fullmatch(tokens[jtype]))
-                if numeric_type is None:
-                    numeric_type = is_num
-                elif is_num != numeric_type:
-                    raise _err(path, k + 1, "atom type is a number in some rows and a label in "
-                               "others", line)
-        ids.sort()
+        tokens = _frame_tokens(path, lines, s, cols, row_rx, block_rx)
+        id_tokens = tokens[jid::ncol]
+        if not ints_rx.fullmatch("\n".join(id_tokens)):
+            k = next(q for q, t in enumerate(id_tokens) if not _INT_RE.fullmatch(t))
+            raise _err(path, s.first + k + 1, "atom id is not an integer", lines[s.first + k])
+        ids = np.array(id_tokens, dtype=np.int64)
+        if jtype is not None:
+            type_tokens = tokens[jtype::ncol]
+            all_num = bool(ints_rx.fullmatch("\n".join(type_tokens)))
+            if not all_num:
+                k = next((q for q, t in enumerate(type_tokens) if _INT_RE.fullmatch(t)), None)
+                if k is not None:
+                    raise _err(path, s.first + k + 1, "atom type is a number in some rows and a "
+                               "label in others", lines[s.first + k])
+            if numeric_type is None:
+                numeric_type = all_num
+            elif all_num != numeric_type:
+                raise _err(path, s.first + 1, "atom type is a number in some rows and a label in "
+                           "others", lines[s.first])
+        order = np.argsort(ids, kind="stable")
+        ids = ids[order]
         dup = np.flatnonzero(np.diff(ids) == 0)
         if dup.size:
             raise _err(path, s.line, f"atom id {ids[dup[0]]} appears twice in the frame of step "
@@ -706,32 +725,15 @@ def read_dump_atoms(path):
         elif not np.array_equal(ids, ref_ids):
             raise _err(path, s.line, f"the frame of step {s.step} holds other atoms than the "
                        f"first frame (MDAnalysis needs the same atoms in every frame)")
-
-    extra = [c for c in cols if c != "id" and c != "element" and (c != "type" or numeric_type)]
-    with warnings.catch_warnings():
-        for msg in _MDA_WARNINGS:
-            warnings.filterwarnings("ignore", message=msg)
-        u = MDAnalysis.Universe(str(path), format="LAMMPSDUMP", additional_columns=extra)
-        if len(u.trajectory) != len(snaps):
-            raise ValueError(f"{path}: MDAnalysis found {len(u.trajectory)} frames, the file has "
-                             f"{len(snaps)}")
-        ids = np.asarray(u.atoms.ids, dtype=np.int64)
-        if not np.array_equal(ids, ref_ids):
-            raise ValueError(f"{path}: MDAnalysis atom ids differ from the file's")
-        frames = []
-        for ts, s in zip(u.trajectory, snaps):
-            if ts.data["step"] != s.step:
-                raise ValueError(f"{path}:{s.line}: MDAnalysis read step {ts.data['step']} for "
-                                 f"the frame of step {s.step}")
-            values = {c: np.array(ts.data[c], dtype=np.float64) for c in extra}
-            frame = {"step": s.step, "ids": ids.copy(),
-                     "positions": np.column_stack([values.pop(c) for c in pos])}
-            for key, names in (("velocities", ("vx", "vy", "vz")), ("forces", ("fx", "fy", "fz"))):
-                if all(c in values for c in names):
-                    frame[key] = np.column_stack([values.pop(c) for c in names])
-            frame["columns"] = values
-            box = s.box
-            frame.update(lo=box["lo"], hi=box["hi"], tilt=box["tilt"], boundary=box["boundary"],
-                         dimensions=_cell_dimensions(box["lo"], box["hi"], box["tilt"]))
-            frames.append(frame)
+        values = {c: np.array(tokens[j::ncol], dtype=np.float64)[order] for j, c in enumerate(cols)
+                  if c not in ("id", "element") and (c != "type" or numeric_type)}
+        frame = {"step": s.step, "ids": ids, "positions": np.column_stack([values.pop(c) for c in pos])}
+        for key, names in (("velocities", ("vx", "vy", "vz")), ("forces", ("fx", "fy", "fz"))):
+            if all(c in values for c in names):
+                frame[key] = np.column_stack([values.pop(c) for c in names])
+        frame["columns"] = values
+        box = s.box
+        frame.update(lo=box["lo"], hi=box["hi"], tilt=box["tilt"], boundary=box["boundary"],
+                     dimensions=_cell_dimensions(box["lo"], box["hi"], box["tilt"]))
+        frames.append(frame)
     return frames

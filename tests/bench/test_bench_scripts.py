@@ -60,7 +60,8 @@ def test_collision_converges_to_the_exact_contact_law(tmp_path):
 
 
 def test_pareto_scaling_ab_and_profile_scripts_explain_their_use():
-    for script in ("pareto.py", "scaling.py", "ab.py", "profile.py", "servo_collapse.py", "boundary_shear.py"):
+    for script in ("pareto.py", "scaling.py", "ab.py", "profile.py", "servo_collapse.py", "boundary_shear.py",
+                   "read_dump.py"):
         r = subprocess.run([PY, str(REPO / "bench" / script), "--help"], capture_output=True, text=True)
         assert r.returncode == 0 and "usage" in r.stdout
 

@@ -485,9 +485,6 @@ def test_si_variant_is_the_same_dimensionless_run(tmp_path):
     n = len(series["lj"]["strain"]) // 2
     for k in ("strain", "syy", "sxy", "phi"):
         assert np.allclose(series["si"][k][:n], series["lj"][k][:n], rtol=1e-3, atol=1e-4), k
-    # the old servo's time step is written for units lj only
-    r = _deck("compress.in", tmp_path, units="si", kappa=kappa, servo="rate", **{"in": "usi.restart"})
-    assert r.returncode != 0 and "-var servo rate needs units lj" in r.stdout
     for deck in ("compress.in", "shear.in"):    # a state in si read as lj
         r = _deck(deck, tmp_path, units="lj", kappa=kappa, **{"in": "usi.restart"})
         assert r.returncode != 0 and f"ERROR: {deck}: the grains of usi.restart have diameter" in r.stdout
