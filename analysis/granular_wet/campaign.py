@@ -416,7 +416,10 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
     """Run every unfinished run, at most `jobs` at a time, dependencies first.
 
     Returns the number of runs that failed. max_runs (for tests) stops after starting that many.
+    The log lines go to `out`; when `out` is a terminal, a progress bar (tqdm) below them shows
+    the runs done and the ETA.
     """
+    from tqdm import tqdm
     cores = os.cpu_count() or 1
     jobs = max(1, min(int(settings["jobs"]), cores // max(1, int(settings["nprocs"]))))
     for r in runs:    # finished before the campaign had an archive, or kept restart files
@@ -432,8 +435,17 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
             wanted.add(r.after)
     todo = [r for r in runs if r in wanted]
     total, finished = len(runs), sum(r.complete and r not in wanted for r in runs)
-    print(f"[campaign {settings['name']}] {total} runs, {finished} already done, "
-          f"{jobs} at a time x {settings['nprocs']} rank(s)", file=out, flush=True)
+    bar = tqdm(total=total, initial=finished, unit="run", desc=settings["name"], file=out,
+               dynamic_ncols=True, disable=not (hasattr(out, "isatty") and out.isatty()))
+
+    def say(line):
+        if bar.disable:
+            print(line, file=out, flush=True)
+        else:
+            bar.write(line, file=out)
+
+    say(f"[campaign {settings['name']}] {total} runs, {finished} already done, "
+        f"{jobs} at a time x {settings['nprocs']} rank(s)")
     running, durations, failed, started = {}, {}, 0, 0
     failed_here = set()    # runs that failed in this call: their children cannot start
     versions = _versions()
@@ -464,8 +476,10 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
         left = [r for r in todo if not r.done and r not in running]
         per_unit = {deck: sum(d) / len(d) for deck, d in durations.items()}
         eta = sum(per_unit.get(r.deck, wall / cost(run)) * cost(r) for r in left) / jobs
-        print(f"[{finished}/{total}] {run.label} {state} in {_fmt(wall)}; "
-              f"{len(running)} running, ETA {_fmt(eta)}", file=out, flush=True)
+        bar.update(1 if proc.returncode == 0 else 0)
+        bar.set_postfix_str(f"ETA {_fmt(eta)}", refresh=False)
+        say(f"[{finished}/{total}] {run.label} {state} in {_fmt(wall)}; "
+            f"{len(running)} running, ETA {_fmt(eta)}")
 
     # a SIGTERM (kill, a batch system's time limit) stops the runs like Ctrl-C does, instead of
     # leaving them running without a runner
@@ -491,7 +505,7 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
             for r in blocked:
                 todo.remove(r)
                 failed += 1
-                print(f"[skip] {r.label}: its input run {r.after.label} failed", file=out, flush=True)
+                say(f"[skip] {r.label}: its input run {r.after.label} failed")
             while ready and len(running) < jobs and (max_runs is None or started < max_runs):
                 run = ready.pop(0)
                 todo.remove(run)
@@ -499,12 +513,12 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
                 if why and run.require_converged:
                     failed += 1
                     failed_here.add(run)
-                    print(f"[refuse] {run.label}: its input run {run.after.label} ended out of "
-                          f"equilibrium ({why}); the stage has require_converged = true", file=out, flush=True)
+                    say(f"[refuse] {run.label}: its input run {run.after.label} ended out of "
+                        f"equilibrium ({why}); the stage has require_converged = true")
                     continue
                 if why:
-                    print(f"[warn] {run.label} starts from {run.after.label}, which ended out of "
-                          f"equilibrium ({why})", file=out, flush=True)
+                    say(f"[warn] {run.label} starts from {run.after.label}, which ended out of "
+                        f"equilibrium ({why})")
                 run.folder.mkdir(parents=True, exist_ok=True)
                 if not _claim(run, out):
                     failed += 1
@@ -518,7 +532,7 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
                 _lock(run, proc)
                 running[run] = (proc, time.time())
                 started += 1
-                print(f"[start] {run.label}", file=out, flush=True)
+                say(f"[start] {run.label}")
             if max_runs is not None and started >= max_runs and not running:
                 break
             if not ready and not running and todo:
@@ -538,10 +552,10 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
             except subprocess.TimeoutExpired:
                 os.killpg(proc.pid, signal.SIGKILL)
             _unlock(run)
-        print(f"[campaign] interrupted: {len(running)} run(s) stopped; rerun to resume",
-              file=out, flush=True)
+        say(f"[campaign] interrupted: {len(running)} run(s) stopped; rerun to resume")
         raise
     finally:
+        bar.close()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     return failed

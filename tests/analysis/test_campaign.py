@@ -85,6 +85,26 @@ def test_dependency_order_and_each_run_once(sweep, monkeypatch, capsys):
     assert len(_starts(log)) == 6
 
 
+def test_a_terminal_gets_a_progress_bar_and_a_log_file_plain_lines(sweep, monkeypatch):
+    import io
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    spec, log, env = sweep
+    for k, v in env.items():
+        monkeypatch.setenv(k, v)
+    settings, runs = campaign.load(spec)
+    tty, plain = Terminal(), io.StringIO()
+    assert campaign.execute(settings, runs[:3], out=tty) == 0
+    text = tty.getvalue()
+    assert "[start] " in text and "\r" in text and "3/3" in text and "ETA" in text
+    assert campaign.execute(settings, runs, out=plain) == 0     # the other three, to a file
+    lines = plain.getvalue().splitlines()
+    assert "\r" not in plain.getvalue() and lines[-1].startswith("[6/6] ")
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
 def test_interrupt_and_resume_runs_each_case_once(sweep, sig):
     spec, log, env = sweep
@@ -156,7 +176,10 @@ def test_campaign_file_mistakes_are_one_error_naming_the_key(tmp_path, stage, me
 
 
 def test_every_campaign_file_of_the_repository_loads():
-    for f in list((REPO / "campaigns").glob("*.toml")) + list((REPO / "bench").glob("*.toml")):
+    files = [*(REPO / "campaigns").glob("*.toml"), *(REPO / "bench").glob("*.toml"),
+             *(REPO / "studies").glob("**/campaign.toml")]
+    assert len(files) >= 4
+    for f in files:
         settings, runs = campaign.load(f)
         assert runs, f
 
