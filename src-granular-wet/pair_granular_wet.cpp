@@ -31,6 +31,8 @@
 using namespace LAMMPS_NS;
 using namespace granular_wet;
 
+#include "pair_granular_wet_bookkeeping.h"
+
 static constexpr char STATE_FIX_ID[] = "GRANULAR_WET_STATE";
 static constexpr char PLACEHOLDER_FIX_ID[] = "GRANULAR_WET_STATE_PLACEHOLDER";
 static constexpr int DEFAULT_MAX_PARTNERS = 32;
@@ -71,6 +73,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false),
     law_in_use(granular_wet::default_bridge_law), store(nullptr), velocity(nullptr), tally_on(false), ledger_on(false)
 {
+  single_block = std::make_unique<ContactBlock>();
   if (lmp->citeme) lmp->citeme->add(cite_granular_wet);
   single_enable = 1;
   restartinfo = 1;
@@ -580,45 +583,53 @@ void PairGranularWet::compute(int eflag, int vflag)
   if (vflag_fdotr) virial_fdotr_compute();
 }
 
-// Energy ledger of a pair whose record is cleared at this (advancing) step: the spring it held,
-// and a bridge that broke (law/energy.h). del = x_i - x_j.
-template <class F>
-void PairGranularWet::account_pair_lost(const granular_wet::PairParams &p,
-                                        const granular_wet::PairState &s, int i, int j,
-                                        double delx, double dely, double delz, double weight)
+double PairGranularWet::approach_speed(int i, int j, const Vec3 &n) const
 {
-  ledger.stiffness += weight * stored_spring_energy(p, s);
   double **v = atom->v;
-  const double r = std::sqrt(delx * delx + dely * dely + delz * delz);
-  // separation speed along n (from i to j): (v_j - v_i).n with n = -del / r
-  const double separating = ((v[i][0] - v[j][0]) * delx + (v[i][1] - v[j][1]) * dely +
-                             (v[i][2] - v[j][2]) * delz) / r;
-  if constexpr (F::damped)
-    if (s.contact != 0.0) ledger.viscous += weight * contact_end<F>(p, s, i, j, -separating);
-  if constexpr (F::wet) {
-    if (s.bridge != 0.0) {
-      const double gap = r - atom->radius[i] - atom->radius[j];
-      ledger.bridge += weight * rupture_loss<F>(p, gap, separating * update->dt, atom->radius[i], atom->radius[j]);
-    }
-  }
+  return (v[i][0] - v[j][0]) * n.x + (v[i][1] - v[j][1]) * n.y + (v[i][2] - v[j][2]) * n.z;
 }
 
-template <class F>
-double PairGranularWet::contact_end(const granular_wet::PairParams &p, const granular_wet::PairState &s,
-                                    int i, int j, double approach) const
+PairGranularWet::GrainArrays PairGranularWet::grain_arrays() const
 {
-  const double *rmass = atom->rmass;
-  return contact_end_viscous<F>(p, rmass[i] * rmass[j] / (rmass[i] + rmass[j]), s.normal_stiffness,
-                                approach, update->dt);
+  return {atom->v, atom->omega, atom->radius, atom->rmass, velocity ? velocity->half_kick() : nullptr};
+}
+
+// (always inlined: as a call from eval's loop, GCC keeps it out of line and the dry kernel
+// runs 13 % slower, bench/ab.py)
+template <class F>
+__attribute__((always_inline)) inline void PairGranularWet::gather_contact(ContactBlock &b, int k, const GrainArrays &g, int i, int j, const Vec3 &n,
+                                     double gap, double inverse_distance)
+{
+  b.nx[k] = n.x;
+  b.ny[k] = n.y;
+  b.nz[k] = n.z;
+  b.gap[k] = gap;
+  b.radius_i[k] = g.radius[i];
+  b.radius_j[k] = g.radius[j];
+  b.vx[k] = g.v[i][0] - g.v[j][0];
+  b.vy[k] = g.v[i][1] - g.v[j][1];
+  b.vz[k] = g.v[i][2] - g.v[j][2];
+  if constexpr (F::friction) {
+    b.wix[k] = g.omega[i][0];
+    b.wiy[k] = g.omega[i][1];
+    b.wiz[k] = g.omega[i][2];
+    b.wjx[k] = g.omega[j][0];
+    b.wjy[k] = g.omega[j][1];
+    b.wjz[k] = g.omega[j][2];
+  }
+  if constexpr (F::damped) b.reduced_mass[k] = g.rmass[i] * g.rmass[j] / (g.rmass[i] + g.rmass[j]);
+  if constexpr (F::full_step_damping) {
+    b.cx[k] = g.kick[i][0] - g.kick[j][0];
+    b.cy[k] = g.kick[i][1] - g.kick[j][1];
+    b.cz[k] = g.kick[i][2] - g.kick[j][2];
+  }
+  b.inverse_distance[k] = inverse_distance;
 }
 
 template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::eval()
 {
   double **x = atom->x;
-  double **v = atom->v;
-  double **omega = atom->omega;
   const double *radius = atom->radius;
-  const double *rmass = atom->rmass;
   const int *type = atom->type;
   const int nlocal = atom->nlocal;
   const int newton_pair = force->newton_pair;
@@ -631,9 +642,8 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
   // iterations, whose velocities mean nothing)
   [[maybe_unused]] const double ledger_dt = advance && update->whichflag == 1 ? dt : 0.0;
   PairState scratch;    // a copy of the record in setup, a fresh one for a stateless scene
-  // second-order damping: the half-kicks dt/2 f/m of the step before (zero in a setup)
-  [[maybe_unused]] double **kick = nullptr;
-  if constexpr (F::full_step_damping) kick = velocity->half_kick();
+  // (with the second-order damping, the half-kicks dt/2 f/m of the step before; zero in a setup)
+  const GrainArrays grains = grain_arrays();
 
   // The pairs of the list in order: contacts gather into the block, whose law runs when it is
   // full; bridges and lost pairs are handled as they come (they are cheap and branchy). Then
@@ -677,13 +687,8 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
       if constexpr (F::wet) reach += p.rupture_distance;
       if (rsq >= reach * reach) {
         if constexpr (F::stateful)
-          if (advance && !slot[jj].empty()) {
-            if constexpr (LEDGER)
-              if (ledger_dt > 0.0) account_pair_lost<F>(p, slot[jj], i, j, delx, dely, delz, weight);
-            if (!lifetime_sinks.empty())
-              report_endings(slot[jj], PairState{}, time, weight);
-            separate(slot[jj]);
-          }
+          if (advance && !slot[jj].empty())
+            lose_pair<F, LEDGER>(p, slot[jj], i, j, delx, dely, delz, weight, ledger_dt, time);
         continue;
       }
       const double r = std::sqrt(rsq);
@@ -706,13 +711,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
           tallies.bridge_candidates += weight;
       if (category == Category::None) {
         if constexpr (F::stateful)
-          if (advance && !s.empty()) {
-            if constexpr (LEDGER)
-              if (ledger_dt > 0.0) account_pair_lost<F>(p, s, i, j, delx, dely, delz, weight);
-            if (!lifetime_sinks.empty())
-              report_endings(s, PairState{}, time, weight);
-            separate(s);
-          }
+          if (advance && !s.empty()) lose_pair<F, LEDGER>(p, s, i, j, delx, dely, delz, weight, ledger_dt, time);
         continue;
       }
 
@@ -729,59 +728,15 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         const int k = b.size++;
         e.contact = k;
         e.record = F::stateful && advance ? &s : nullptr;
-        b.nx[k] = n.x;
-        b.ny[k] = n.y;
-        b.nz[k] = n.z;
-        b.gap[k] = gap;
-        b.radius_i[k] = radi;
-        b.radius_j[k] = radj;
-        b.vx[k] = v[i][0] - v[j][0];
-        b.vy[k] = v[i][1] - v[j][1];
-        b.vz[k] = v[i][2] - v[j][2];
-        if constexpr (F::friction) {
-          b.wix[k] = omega[i][0];
-          b.wiy[k] = omega[i][1];
-          b.wiz[k] = omega[i][2];
-          b.wjx[k] = omega[j][0];
-          b.wjy[k] = omega[j][1];
-          b.wjz[k] = omega[j][2];
-        }
-        if constexpr (F::damped) b.reduced_mass[k] = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
-        if constexpr (F::full_step_damping) {
-          b.cx[k] = kick[i][0] - kick[j][0];
-          b.cy[k] = kick[i][1] - kick[j][1];
-          b.cz[k] = kick[i][2] - kick[j][2];
-        }
-        b.inverse_distance[k] = rinv;
+        gather_contact<F>(b, k, grains, i, j, n, gap, rinv);
         if (!shared) b.set_params(k, p);
         b.set_state(k, s);
       } else {
-        // a bridge between separated grains, at once (and what the ledger and the lifetime
-        // counts make of the contact it may just have left)
         PendingBridge &pb = bridges[nbridges];
         e.contact = -1 - nbridges++;
         pb.n = n;
         pb.gap = gap;
-        const PairState before = s;
-        if constexpr (LEDGER) {
-          if (s.contact != 0.0) {
-            if constexpr (F::damped)
-              if (ledger_dt > 0.0)
-                ledger.viscous += weight * contact_end<F>(p, s, i, j, (v[i][0] - v[j][0]) * n.x +
-                                                       (v[i][1] - v[j][1]) * n.y + (v[i][2] - v[j][2]) * n.z);
-          }
-        }
-        [[maybe_unused]] const double spring_left = LEDGER && s.contact != 0.0 ? stored_spring_energy(p, s) : 0.0;
-        pb.force = bridge<F>(p, BridgeInput{gap, radi, radius[j], time}, s);
-        if constexpr (LEDGER) {
-          const bool formed = before.bridge == 0.0 && s.bridge != 0.0;
-          const double approach = formed ? (v[i][0] - v[j][0]) * n.x + (v[i][1] - v[j][1]) * n.y +
-                  (v[i][2] - v[j][2]) * n.z : 0.0;
-          account_bridge<F>(ledger, p, pb.force, gap, radi, radius[j], approach, spring_left, formed, ledger_dt, weight);
-        }
-        if constexpr (F::stateful)
-          if (track_lifetimes && before.contact != s.contact)
-            report_endings(before, s, time, weight);
+        pb.force = distant_bridge<F, LEDGER>(p, s, i, j, n, gap, weight, ledger_dt, time, track_lifetimes);
       }
       if (npending == limit || b.full()) {
         contact_block<F, LEDGER>(b, shared, dt, update->dt, time);
@@ -825,20 +780,7 @@ void PairGranularWet::apply_pending(int npending, GrainSum &grain, double ledger
       pf = b.force(k);
       n = b.normal(k);
       gap = b.gap[k];
-      const PairState s = b.state(k);
-      // (until it is written back, the record holds the state before this update)
-      [[maybe_unused]] const bool had_bridge = e.record && e.record->bridge != 0.0;
-      if (e.record) {
-        if (track_lifetimes && e.record->contact != s.contact) report_endings(*e.record, s, time, w);
-        *e.record = s;
-      }
-      if constexpr (LEDGER) {
-        const PairParams &p = params[atom->type[i]][atom->type[j]];
-        const TangentialLosses losses{b.loss_stiffness[k], b.loss_sliding[k]};
-        account_contact<F>(ledger, p, pf, s, losses, gap, b.radius_i[k], b.radius_j[k],
-                           dot(b.relative_velocity(k), n), !had_bridge && s.bridge != 0.0, ledger_dt, w,
-                           dot(b.relative_velocity(k) + b.full_step_correction(k), n));
-      }
+      record_contact<F, LEDGER>(e, k, pf, w, ledger_dt, time, track_lifetimes);
     } else {
       const PendingBridge &pb = bridges[-1 - e.contact];
       pf = pb.force;
@@ -868,28 +810,7 @@ void PairGranularWet::apply_pending(int npending, GrainSum &grain, double ledger
       const double evdwl = eflag_either && gap < 0.0 ? elastic_normal_energy(pf.elastic, -gap) : 0.0;
       ev_tally_xyz(i, j, nlocal, newton_pair, evdwl, 0.0, fij.x, fij.y, fij.z, e.delx, e.dely, e.delz);
     }
-    if constexpr (TALLY) {
-      auto add = [&](Part part, Vec3 fv) {
-        double *t = tallies.virial[part];
-        t[0] += w * e.delx * fv.x;
-        t[1] += w * e.dely * fv.y;
-        t[2] += w * e.delz * fv.z;
-        t[3] += w * e.delx * fv.y;
-        t[4] += w * e.delx * fv.z;
-        t[5] += w * e.dely * fv.z;
-      };
-      if (in_contact) {
-        tallies.contacts += w;
-        if constexpr (F::wet)
-          if (params[atom->type[i]][atom->type[j]].rupture_distance > 0.0) tallies.bridged_contacts += w;
-        add(NORMAL_CONTACT, -(pf.elastic + pf.viscous) * n);
-        add(CAPILLARY_CONTACT, pf.capillary * n);
-        add(TANGENTIAL, pf.tangential);
-      } else {
-        tallies.distant_bridges += w;
-        add(CAPILLARY_DISTANT, pf.capillary * n);
-      }
-    }
+    if constexpr (TALLY) tally_pair<F>(e, pf, n, in_contact, w);
   }
 }
 
@@ -993,24 +914,15 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
     using F = decltype(features);
     const Category c = classify<F>(p, gap, s);
     if (c == Category::Contact) {
-      ContactInput in;
-      in.n = n;
-      in.gap = gap;
-      in.radius_i = atom->radius[i];
-      in.radius_j = atom->radius[j];
-      double **v = atom->v, **w = atom->omega;
-      in.relative_velocity = {v[i][0] - v[j][0], v[i][1] - v[j][1], v[i][2] - v[j][2]};
-      in.omega_i = {w[i][0], w[i][1], w[i][2]};
-      in.omega_j = {w[j][0], w[j][1], w[j][2]};
-      in.reduced_mass = atom->rmass[i] * atom->rmass[j] / (atom->rmass[i] + atom->rmass[j]);
-      if constexpr (F::full_step_damping) {
-        double **kick = velocity->half_kick();
-        in.full_step_correction = {kick[i][0] - kick[j][0], kick[i][1] - kick[j][1], kick[i][2] - kick[j][2]};
-        in.damping_dt = update->dt;
-      }
-      in.dt = 0.0;
-      in.time = time;
-      pf = contact<F>(p, in, s);
+      // the block law of eval on a block of one, not advancing (dt 0); inverse_distance 0:
+      // the law computes it from the gap
+      ContactBlock &b = *single_block;
+      gather_contact<F>(b, 0, grain_arrays(), i, j, n, gap, 0.0);
+      b.set_params(0, p);
+      b.set_state(0, s);
+      contact_in_block<F, false>(b, 0, p, 0.0, update->dt, time);
+      s = b.state(0);
+      pf = b.force(0);
     } else if (c == Category::Bridge) {
       pf = bridge<F>(p, BridgeInput{gap, atom->radius[i], atom->radius[j], time}, s);
     }
@@ -1025,16 +937,6 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
   return pf;
 }
 
-void PairGranularWet::report_endings(const PairState &before, const PairState &after, double time,
-                                     double weight) const
-{
-  for (LifetimeSink *sink : lifetime_sinks) {
-    if (before.bridge != 0.0 && after.bridge == 0.0)
-      sink->pair_ended(true, before.bridge_birth, time, weight);
-    if (before.contact != 0.0 && after.contact == 0.0)
-      sink->pair_ended(false, before.contact_birth, time, weight);
-  }
-}
 
 // The computes that read the tallies, the ledger or the pair endings, found again at every init:
 // nothing registers, so a deleted compute or a redefined pair style leaves no stale pointer.

@@ -145,6 +145,37 @@ class PairGranularWet : public Pair {
   template <class F, bool EVFLAG, bool TALLY, bool LEDGER>
   void apply_pending(int npending, GrainSum &grain, double ledger_dt, double time, bool track_lifetimes);
   template <class F> void apply_grain(const GrainSum &grain);
+  // The per-grain arrays the law's inputs come from, read once per kernel call (the loop's
+  // loads then do not go through atom->, which the compiler cannot keep in registers across
+  // the block's stores). kick: the half-kicks of the full-step damping, or nullptr.
+  struct GrainArrays {
+    double *const *v, *const *omega;
+    const double *radius, *rmass;
+    double *const *kick;
+  };
+  GrainArrays grain_arrays() const;
+  // The law's inputs for the contact of i and j (n from i to j) into entry k of a block: eval
+  // gathers its contacts this way, and single() runs the same block law on a block of one.
+  template <class F>
+  static void gather_contact(granular_wet::ContactBlock &, int k, const GrainArrays &, int i, int j,
+                             const granular_wet::Vec3 &n, double gap, double inverse_distance);
+  std::unique_ptr<granular_wet::ContactBlock> single_block;    // single()'s block of one
+  double approach_speed(int i, int j, const granular_wet::Vec3 &n) const;    // (v_i - v_j).n
+  // The bookkeeping of one pair (energy ledger, lifetime endings, tallies), apart from the
+  // kinematics and the law; LEDGER and TALLY select it at compile time.
+  template <class F, bool LEDGER>
+  void lose_pair(const granular_wet::PairParams &, granular_wet::PairState &, int i, int j,
+                 double delx, double dely, double delz, double weight, double ledger_dt, double time);
+  template <class F, bool LEDGER>
+  granular_wet::PairForce distant_bridge(const granular_wet::PairParams &, granular_wet::PairState &,
+                                         int i, int j, const granular_wet::Vec3 &n, double gap,
+                                         double weight, double ledger_dt, double time, bool track_lifetimes);
+  template <class F, bool LEDGER>
+  void record_contact(const Pending &, int k, const granular_wet::PairForce &, double weight,
+                      double ledger_dt, double time, bool track_lifetimes);
+  template <class F>
+  void tally_pair(const Pending &, const granular_wet::PairForce &, const granular_wet::Vec3 &n,
+                  bool in_contact, double weight);
   template <class F>
   double contact_end(const granular_wet::PairParams &, const granular_wet::PairState &, int, int,
                      double) const;

@@ -28,3 +28,18 @@ def plugin():
     if not PLUGIN.exists():
         pytest.fail(f"{PLUGIN} is missing: run 'make build'")
     return PLUGIN
+
+
+def legend_of(monkeypatch, draw):
+    """The legend texts of the figures `draw()` saves through granular_wet.figures._save."""
+    from granular_wet import figures
+
+    texts, save = [], figures._save
+
+    def capture(fig, path):
+        texts.extend(t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts())
+        return save(fig, path)
+
+    monkeypatch.setattr(figures, "_save", capture)
+    draw()
+    return texts

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from conftest import legend_of
 from granular_wet import figures
 from granular_wet.protocols import read_levels
 from granular_wet.report import write_report
@@ -98,35 +99,25 @@ def test_the_same_figure_gives_the_same_files(tmp_path):
     assert out[0][0] == out[1][0]
 
 
-def _legend_of(monkeypatch, draw):
-    """The legend texts of the figures `draw` saves."""
-    texts, save = [], figures._save
 
-    def capture(fig, path):
-        texts.extend(t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts())
-        return save(fig, path)
-
-    monkeypatch.setattr(figures, "_save", capture)
-    draw()
-    return texts
 
 
 def test_unconverged_points_are_marked_and_named_in_the_legend(tmp_path, monkeypatch):
     from granular_wet.figures import plot_compression
 
     rows = _rows()
-    assert not any("drifting" in t for t in _legend_of(monkeypatch, lambda: figures.figure_mu_of_I(rows, tmp_path / "a")))
+    assert not any("drifting" in t for t in legend_of(monkeypatch, lambda: figures.figure_mu_of_I(rows, tmp_path / "a")))
     rows[1]["steady"] = False
-    assert figures.UNSTEADY_LABEL in _legend_of(monkeypatch, lambda: figures.figure_mu_of_I(rows, tmp_path / "b"))
+    assert figures.UNSTEADY_LABEL in legend_of(monkeypatch, lambda: figures.figure_mu_of_I(rows, tmp_path / "b"))
     lv = tmp_path / "c.levels"
     lv.write_text("# Pstar phase phi e z_c z_d bridged_with_contacts sNc/P sT/P sd/P sNe/P scap/P steps "
                   "status\n0.1 load 0.4 1.5 4 0.1 0.9 1 0 0 2 -1 200000 CAP_HIT\n"
                   "1 load 0.5 1.0 4.5 0.5 0.9 1 0 0 1.5 -0.5 100 ok\n")
-    texts = _legend_of(monkeypatch, lambda: plot_compression(read_levels(lv), tmp_path / "d.png"))
+    texts = legend_of(monkeypatch, lambda: plot_compression(read_levels(lv), tmp_path / "d.png"))
     assert "open: CAP_HIT (not in equilibrium)" in texts
-    texts = _legend_of(monkeypatch, lambda: figures.figure_compression_coordination(read_levels(lv), tmp_path / "zc"))
+    texts = legend_of(monkeypatch, lambda: figures.figure_compression_coordination(read_levels(lv), tmp_path / "zc"))
     assert "open: step cap (not in equilibrium)" in texts
     # a failed fit (P* 0.1, error 3000) is left out, and the legend names it
-    texts = _legend_of(monkeypatch, lambda: figures.figure_e0_vs_eiso(
+    texts = legend_of(monkeypatch, lambda: figures.figure_e0_vs_eiso(
         {0.1: (0.9, 3000.0), 1.0: (0.7, 0.01), 10.0: (0.6, 0.01)}, read_levels(lv), tmp_path / "e0f"))
     assert "left out, fit failed: P* 0.1" in texts

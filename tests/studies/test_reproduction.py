@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from conftest import legend_of
 from granular_wet import campaign
-from granular_wet.protocols import LEVEL_COLUMNS, SERIES_COLUMNS
+from granular_wet.protocols import SERIES_COLUMNS
 
 # the study's script is not part of the library: import it from its folder
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "studies" / "reproduction"))
@@ -499,22 +500,13 @@ def test_stages_not_run_are_costed_from_a_reference_campaign(archive, tmp_path):
 
 
 def test_the_shear_figure_marks_drifting_points_in_its_legend(tmp_path, monkeypatch):
-    from granular_wet import figures
-
-    texts, save = [], figures._save
-
-    def capture(fig, path):
-        texts.extend(t.get_text() for ax in fig.axes if ax.get_legend() for t in ax.get_legend().get_texts())
-        return save(fig, path)
-
-    monkeypatch.setattr(figures, "_save", capture)
     shear = [{"Pstar": p, "I": I, "mu": 0.3 + I, "mu_err": 0.01, "phi": 0.58 - I, "phi_err": 0.001,
               "z_c": 4.5, "z_c_err": 0.1, "z_d": 1.0, "z_d_err": 0.1, "beta": 0.2, "beta_err": 0.01,
               "steady": True} for p in (math.inf, 1.0) for I in (0.01, 0.1)]
-    reproduction.figure_shear(shear, tmp_path / "steady")
+    texts = legend_of(monkeypatch, lambda: reproduction.figure_shear(shear, tmp_path / "steady"))
     assert not any("still drifting" in t for t in texts)
     shear[1]["steady"] = False
-    reproduction.figure_shear(shear, tmp_path / "drifting")
+    texts = legend_of(monkeypatch, lambda: reproduction.figure_shear(shear, tmp_path / "drifting"))
     assert any("still drifting" in t for t in texts)
 
 
