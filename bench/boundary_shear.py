@@ -32,12 +32,12 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 INPUTS = REPO / "inputs"
-LMP = Path(sys.prefix) / "bin" / "lmp"
 
 from granular_wet.fits import periodic_boundary_shear_rate, shear_band_index  # noqa: E402
 from granular_wet.protocols import read_series, summary_line  # noqa: E402
 from granular_wet.readers import read_ave_chunk  # noqa: E402
 from granular_wet.results import write_table  # noqa: E402
+from granular_wet.session import lmp_command  # noqa: E402
 
 
 def _state(pstar):
@@ -54,10 +54,7 @@ def _state(pstar):
 
 
 def _shear(cwd, out, **variables):
-    cmd = [str(LMP), "-in", str(INPUTS / "shear.in"), "-log", "none", "-var", "inputs", str(INPUTS),
-           "-var", "out", out]
-    for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
+    cmd = lmp_command(INPUTS / "shear.in", {"inputs": INPUTS, "out": out, **variables})
     t0 = time.time()
     p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
     if p.returncode != 0:

@@ -14,7 +14,6 @@ import argparse
 import math
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -22,15 +21,14 @@ import numpy as np
 from granular_wet.restitution import collision
 
 from granular_wet.results import write_table
+from granular_wet.session import lmp_command  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
-LMP = Path(sys.prefix) / "bin" / "lmp"
 
 
 def simulate(E, zeta, v, dt, nsteps, time_order=2):
-    cmd = [str(LMP), "-in", str(HERE / "collision.in"), "-log", "none", "-var", "E", repr(E),
-           "-var", "zeta", repr(zeta), "-var", "v", repr(v), "-var", "dt", repr(dt),
-           "-var", "nsteps", str(nsteps), "-var", "time_order", str(time_order)]
+    cmd = lmp_command(HERE / "collision.in", {"E": repr(E), "zeta": repr(zeta), "v": repr(v), "dt": repr(dt),
+                                              "nsteps": nsteps, "time_order": time_order})
     out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
     rows = re.findall(r"^\s*(\d+)\s+(\S+)\s+(\S+)\s*$", out, re.M)
     data = np.array([[float(x) for x in r] for r in rows])

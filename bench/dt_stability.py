@@ -18,7 +18,9 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 sys.path.insert(0, str(HERE))
 
-from throughput import VENV, packing_file  # noqa: E402
+from throughput import packing_file  # noqa: E402
+
+from granular_wet.session import lmp_command  # noqa: E402
 
 DT = [0.00025, 0.0005, 0.0006, 0.0007, 0.0008, 0.0009, 0.0011, 0.0013, 0.0016]
 
@@ -32,9 +34,8 @@ def state_after(data, style, dt, order, time=0.3):
     work.mkdir(parents=True, exist_ok=True)
     (work / "in.dt").write_text(deck)
     steps = int(round(time / dt))
-    cmd = [str(VENV / "bin" / "lmp"), "-in", "in.dt", "-log", "none", "-var", "style", style,
-           "-var", "packing", "data", "-var", "data", str(data), "-var", "warmup", str(steps),
-           "-var", "steps", "1", "-var", "time_order", str(order), "-var", "kernel", "block"]
+    cmd = lmp_command("in.dt", {"style": style, "packing": "data", "data": data, "warmup": steps, "steps": 1,
+                                "time_order": order, "kernel": "block"})
     env = dict(os.environ, OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(REPO / "build"))
     p = subprocess.run(cmd, cwd=work, capture_output=True, text=True, env=env, timeout=600)
     rows = re.findall(rf"^\s*{steps}\s+(\S+)\s+(\S+)\s*$", p.stdout, re.M)

@@ -32,10 +32,10 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
-LMP = Path(sys.prefix) / "bin" / "lmp"
 sys.path.insert(0, str(REPO / "analysis"))
 
 from granular_wet.protocols import summary_line  # noqa: E402
+from granular_wet.session import lmp_command  # noqa: E402
 
 N = 1000
 GLASS = 1.14e5
@@ -65,10 +65,8 @@ def run(inputs, deck, folder, params, restart_in=None):
     folder.mkdir(parents=True, exist_ok=True)
     if (folder / "done.json").exists():
         return folder
-    cmd = [str(LMP), "-in", str(inputs / deck), "-log", "log.lammps", "-var", "inputs", str(inputs),
-           "-var", "out", "state"] + (["-var", "in", str(restart_in)] if restart_in else [])
-    for k, v in params.items():
-        cmd += ["-var", k, str(v)]
+    cmd = lmp_command(inputs / deck, {"inputs": inputs, "out": "state",
+                                      **({"in": restart_in} if restart_in else {}), **params}, log="log.lammps")
     t0 = time.time()
     with open(folder / "stdout.txt", "w") as log:
         p = subprocess.run(cmd, cwd=folder, stdout=log, stderr=subprocess.STDOUT)
@@ -86,8 +84,8 @@ def network(folder, new_inputs):
     from granular_wet.rigidity import from_dumps
 
     if not (folder / "state.grains").exists():
-        subprocess.run([str(LMP), "-in", str(new_inputs / "network.in"), "-log", "none", "-var", "inputs",
-                        str(new_inputs), "-var", "in", "state.restart", "-var", "out", "state"],
+        subprocess.run(lmp_command(new_inputs / "network.in", {"inputs": new_inputs, "in": "state.restart",
+                                                               "out": "state"}),
                        cwd=folder, check=True, capture_output=True)
     return from_dumps(folder / "state.grains", folder / "state.pairs", friction=0.3)
 

@@ -22,13 +22,13 @@ import numpy as np
 
 from granular_wet.figures import _plt, _save
 from granular_wet.results import write_table
+from granular_wet.session import lmp_command  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 sys.path.insert(0, str(HERE))
 import throughput  # noqa: E402
 
-LMP = Path(sys.prefix) / "bin" / "lmp"
 
 
 def steps_per_strain(I, kappa=8400.0, dtfrac=0.02):
@@ -51,19 +51,16 @@ def start_state(work):
     out = work / "assemble.restart"
     if not out.exists():
         print("  assembling 1000 grains", file=sys.stderr, flush=True)
-        subprocess.run([str(LMP), "-in", str(REPO / "inputs" / "assemble.in"), "-log", "none",
-                        "-var", "inputs", str(REPO / "inputs"), "-var", "N", "1000",
-                        "-var", "seed", "11", "-var", "out", str(work / "assemble")],
+        subprocess.run(lmp_command(REPO / "inputs" / "assemble.in", {"inputs": REPO / "inputs", "N": 1000,
+                                                                     "seed": 11, "out": work / "assemble"}),
                        check=True, capture_output=True, cwd=work)
     return out
 
 
 def shear_seconds_per_strain(state, I, strain, work):
     work.mkdir(parents=True, exist_ok=True)
-    cmd = [str(LMP), "-in", str(REPO / "inputs" / "shear.in"), "-log", "none",
-           "-var", "inputs", str(REPO / "inputs"), "-var", "in", str(state), "-var", "I", repr(I),
-           "-var", "strain", repr(strain),
-           "-var", "out", str(work / f"shear_I{I:g}")]
+    cmd = lmp_command(REPO / "inputs" / "shear.in", {"inputs": REPO / "inputs", "in": state, "I": repr(I),
+                                                     "strain": repr(strain), "out": work / f"shear_I{I:g}"})
     out = subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=work).stdout
     loop = sum(float(t) for t in re.findall(r"^Loop time of ([0-9.eE+-]+)", out, re.M))
     steps = sum(int(s) for s in re.findall(r"^Loop time of \S+ on \d+ procs for (\d+) steps", out, re.M))

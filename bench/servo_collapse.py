@@ -21,15 +21,13 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 INPUTS = REPO / "inputs"
-LMP = Path(sys.prefix) / "bin" / "lmp"
 
 from granular_wet.protocols import read_levels  # noqa: E402
+from granular_wet.session import lmp_command  # noqa: E402
 
 
 def _lmp(deck, cwd, **variables):
-    cmd = [str(LMP), "-in", str(INPUTS / deck), "-log", "none", "-var", "inputs", str(INPUTS)]
-    for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
+    cmd = lmp_command(INPUTS / deck, {"inputs": INPUTS, **variables})
     t0 = time.time()
     r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
     if r.returncode != 0:

@@ -30,20 +30,18 @@ from pathlib import Path
 import numpy as np
 
 from granular_wet.results import write_table
+from granular_wet.session import lmp_command  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 INPUTS = REPO / "inputs"
-LMP = Path(sys.prefix) / "bin" / "lmp"
 N = 300
 OUR_ERRORS = ("overlap by", "non-finite force")    # the clear stops a blow-up must give
 
 
 def lmp(deck, variables, cwd, timeout):
-    cmd = [str(LMP), "-in", str(deck), "-log", "log.lammps", "-nocite", "-var", "inputs", str(INPUTS),
-           "-var", "extra", str(HERE / "diagnostics.include")]
-    for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
+    cmd = lmp_command(deck, {"inputs": INPUTS, "extra": HERE / "diagnostics.include", **variables},
+                      log="log.lammps", options=["-nocite"])
     t0 = time.time()
     try:
         p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout,

@@ -286,21 +286,15 @@ def _versions():
 
 
 def command_for(run, settings, lmp=None):
-    # GRANULAR_WET_LMP: another LAMMPS executable (an in-tree build, or a stub in tests)
-    lmp = lmp or os.environ.get("GRANULAR_WET_LMP") or str(Path(sys.prefix) / "bin" / "lmp")
+    from .session import lmp_command
+
     # GRANULAR_WET_INPUTS: a frozen copy of the decks, so that editing inputs/ cannot change a
     # long campaign under way (LAMMPS rereads a deck at every 'jump SELF')
     inputs = Path(os.environ.get("GRANULAR_WET_INPUTS") or INPUTS)
-    cmd = []
-    if int(settings["nprocs"]) > 1:
-        cmd += [str(Path(sys.prefix) / "bin" / "mpirun"), "-np", str(settings["nprocs"])]
-    cmd += [lmp, "-in", str(inputs / run.deck), "-log", "log.lammps", "-var", "inputs", str(inputs),
-            "-var", "out", "state"]
-    if run.restart_in:
-        cmd += ["-var", "in", run.restart_in]
-    for k, v in run.params.items():
-        cmd += ["-var", k, str(v)]
-    return cmd
+    variables = {"inputs": inputs, "out": "state", **({"in": run.restart_in} if run.restart_in else {}),
+                 **run.params}
+    return lmp_command(inputs / run.deck, variables, nprocs=int(settings["nprocs"]), log="log.lammps",
+                       executable=lmp)
 
 
 def model_of(log):

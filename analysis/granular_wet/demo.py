@@ -15,16 +15,13 @@ import numpy as np
 
 from .figures import plot_compression, plot_shear
 from .protocols import read_levels, read_series, summary_line
+from .session import lmp_command
 
 REPO = Path(__file__).resolve().parents[2]
-LMP = Path(sys.prefix) / "bin" / "lmp"
 
 
 def run_deck(deck, out_dir, variables, label):
-    cmd = [str(LMP), "-in", str(REPO / "inputs" / deck), "-log", f"{label}.log",
-           "-var", "inputs", str(REPO / "inputs")]
-    for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
+    cmd = lmp_command(REPO / "inputs" / deck, {"inputs": REPO / "inputs", **variables}, log=f"{label}.log")
     t0 = time.time()
     print(f"[demo] {label}: {' '.join(cmd[3:])}", flush=True)
     r = subprocess.run(cmd, cwd=out_dir, capture_output=True, text=True,

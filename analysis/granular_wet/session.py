@@ -1,4 +1,5 @@
-"""A LAMMPS instance from Python with the granular/wet plugin loaded, in one call.
+"""LAMMPS from Python with the granular/wet plugin: an instance in one call (``lammps()``), and
+the one place the command line of an ``lmp`` run is built (``lmp_command()``).
 
 The ``lammps`` module of the PyPI wheel opens liblammps, which needs the mpich wheel's
 ``libmpi.so.12``; unlike the ``lmp`` launcher, the module does not put it on the loader path, so
@@ -12,6 +13,7 @@ the plugin (``granular_wet.plugin_file()``: build/'s, or GRANULAR_WET_PLUGIN_DIR
 """
 
 import ctypes
+import os
 import sys
 from pathlib import Path
 
@@ -43,3 +45,25 @@ def lammps(cmdargs=None, plugin=True, **kwargs):
     if plugin:
         lmp.command(f"plugin load {plugin_file()}")
     return lmp
+
+
+def lmp_executable():
+    """The LAMMPS executable of deck runs: GRANULAR_WET_LMP (another build, e.g. the in-tree one
+    of make cluster-check, or a stub in tests), else the venv's lmp launcher."""
+    return Path(os.environ.get("GRANULAR_WET_LMP") or Path(sys.prefix) / "bin" / "lmp")
+
+
+def mpirun_executable():
+    """GRANULAR_WET_MPIRUN (the launcher of that build's MPI), else the mpich wheel's mpirun."""
+    return Path(os.environ.get("GRANULAR_WET_MPIRUN") or Path(sys.prefix) / "bin" / "mpirun")
+
+
+def lmp_command(deck, variables=None, *, nprocs=1, log="none", options=(), executable=None):
+    """The argv of ``lmp -in DECK -log LOG [OPTIONS] -var K V ...``, under mpirun -np NPROCS
+    when nprocs > 1, with the executables above (or `executable` for lmp)."""
+    cmd = [str(mpirun_executable()), "-np", str(nprocs)] if nprocs > 1 else []
+    cmd += [str(executable or lmp_executable()), "-in", str(deck), "-log", str(log), *map(str, options)]
+    for k, v in (variables or {}).items():
+        cmd += ["-var", str(k), str(v)]
+    return cmd
+

@@ -334,7 +334,7 @@ def figure_compression(levels, path):
     return _save(fig, path)
 
 
-def figure_compression_coordination(levels, path):
+def figure_primary_coordination(levels, path):
     """The seed-1 primary and dry cycles of the campaign's levels (figures.figure_compression_coordination)."""
     from granular_wet.figures import figure_compression_coordination as draw
 
@@ -904,7 +904,7 @@ def build(archive=None, out=None, docs=None, figures=None, campaign_file=CAMPAIG
             tables[name] = write_table(out / f"{name}.csv", rows)
     if levels:
         figs["compression"] = figure_compression(levels, figures / "repro_compression")
-        figs["coordination"] = figure_compression_coordination(levels, figures / "repro_compression_coordination")
+        figs["coordination"] = figure_primary_coordination(levels, figures / "repro_compression_coordination")
     if shear:
         figs["shear"] = figure_shear(shear, figures / "repro_shear", fits)
     mu0_inf = next((f for f in fits if not math.isfinite(f["Pstar"]) and "mu0" in f), None)

@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from conftest import LMP, MPIRUN, PLUGIN, REPO
+from conftest import PLUGIN, REPO
+from granular_wet.session import lmp_command
 
 # LJ-unit reference grains used by the two-grain tests: diameter 1, mass 1.
 DENSITY = 6.0 / math.pi
@@ -68,12 +69,7 @@ def move_grain2(lmp, x2):
 
 def run_lmp(deck, variables=None, nprocs=1, cwd=None, env=None, timeout=600, plugin_line=True):
     """Run a deck with .venv/bin/lmp (under mpirun when nprocs > 1); returns the CompletedProcess."""
-    cmd = []
-    if nprocs > 1:
-        cmd += [str(MPIRUN), "-np", str(nprocs)]
-    cmd += [str(LMP), "-in", str(deck), "-log", "log.lammps", "-nocite"]
-    for k, v in (variables or {}).items():
-        cmd += ["-var", k, str(v)]
+    cmd = lmp_command(deck, variables, nprocs=nprocs, log="log.lammps", options=["-nocite"])
     e = dict(os.environ)
     e["OMP_NUM_THREADS"] = "1"
     if plugin_line:

@@ -290,6 +290,35 @@ def test_shear_continues_exactly_from_its_restart_every_files(compressed, tmp_pa
     assert np.abs(x_rest - x_whole).max() < 1e-9
 
 
+def test_time_order_is_set_on_a_state_and_kept_by_its_restart_files(compressed, tmp_path):
+    """-var time_order re-issues the pair style on a continued state: with the order the state
+    has (2) the shear is the default one to round-off (coefficients and per-pair state kept);
+    with 1 it is another trajectory; and a piece continued from a restart file of that run keeps
+    order 1 without being told."""
+    d, _ = compressed
+    common = {"in": d / "cmp.restart", "I": 0.1, "every": 20, "agemax": 0.2, "strain": 0.1}
+    runs = {}
+    for name, extra in (("default", {}), ("two", {"time_order": 2}),
+                        ("one", {"time_order": 1, "restart_every": 40})):
+        r = _deck("shear.in", tmp_path, **{**common, "out": name, **extra})
+        assert r.returncode == 0, r.stdout[-3000:]
+        runs[name] = r.stdout
+    x = {name: _positions_of(tmp_path / f"{name}.restart")[0] for name in runs}
+    assert np.abs(x["two"] - x["default"]).max() < 1e-12
+    assert np.abs(x["one"] - x["default"]).max() > 1e-9
+    shear = summary_line(runs["one"], "SHEAR:")
+    gdot, dt, steps = float(shear["gdot"]), float(shear["dt"]), int(shear["steps"])
+    start = int(runs["one"].split("Current step  :")[-1].split()[0])
+    files = sorted(tmp_path.glob("one.restart.[0-9]*"), key=lambda f: int(f.suffix[1:]))
+    mid = files[len(files) // 2]
+    left = start + steps - int(mid.suffix[1:])
+    r = _deck("shear.in", tmp_path, **{**common, "in": mid, "out": "rest", "continue": "yes",
+                                       "shear_file": tmp_path / "one.restart.shear",
+                                       "strain": repr(left * gdot * dt)})
+    assert r.returncode == 0, r.stdout[-3000:]
+    assert np.abs(_positions_of(tmp_path / "rest.restart")[0] - x["one"]).max() < 1e-9
+
+
 def test_campaign_summary_of_a_shear_run(sheared, tmp_path):
     import json
     import shutil
@@ -524,6 +553,7 @@ def test_shear_takes_a_numeric_skin(assembled, tmp_path):
     ("assemble.in", {"V": -1e-3}, "-var V (bridge volume, in a^3) must be > 0"),
     ("assemble.in", {"law": "maugis"}, "-var law must be radius, paper or willett, got maugis"),
     ("assemble.in", {"hysteresis": "maybe"}, "-var hysteresis must be yes or no, got maybe"),
+    ("shear.in", {"time_order": 3}, "-var time_order must be 1, 2 or state, got 3"),
     ("assemble.in", {"phi0": 0.8}, "-var phi0 (solid fraction of the insertion) must be in (0, 0.64)"),
     ("shear.in", {"I": 0}, "-var I (inertial number) must be > 0, got 0"),
     ("shear.in", {"strain": -2}, "-var strain must be > 0, got -2"),
