@@ -597,8 +597,9 @@ PairGranularWet::GrainArrays PairGranularWet::grain_arrays() const
 // (always inlined: as a call from eval's loop, GCC keeps it out of line and the dry kernel
 // runs 13 % slower, bench/ab.py)
 template <class F>
-__attribute__((always_inline)) inline void PairGranularWet::gather_contact(ContactBlock &b, int k, const GrainArrays &g, int i, int j, const Vec3 &n,
-                                     double gap, double inverse_distance)
+__attribute__((always_inline)) inline void
+PairGranularWet::gather_contact(ContactBlock &b, int k, const GrainArrays &g, int i, int j, const Vec3 &n,
+                                double gap, double inverse_distance)
 {
   b.nx[k] = n.x;
   b.ny[k] = n.y;
@@ -936,7 +937,6 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
   else with_law(std::false_type{});
   return pf;
 }
-
 
 // The computes that read the tallies, the ledger or the pair endings, found again at every init:
 // nothing registers, so a deleted compute or a redefined pair style leaves no stale pointer.
