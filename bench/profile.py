@@ -21,7 +21,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import throughput  # noqa: E402
 
-KERNEL = {"granular": r"PairGranular::compute", "hertz": r"PairGranHertzHistory::compute"}
+KERNEL = {"granular": r"PairGranular::compute|Granular_NS::", "hertz": r"PairGranHertzHistory::compute"}
 
 
 def profile(style, steps, warmup, work):
@@ -41,7 +41,9 @@ def profile(style, steps, warmup, work):
                          text=True).stdout
     total = int(re.search(r"^\s*([\d,]+) \([^)]*\)\s+[\d,]+ \([^)]*\)\s+PROGRAM TOTALS", ann, re.M)
                 .group(1).replace(",", ""))
-    pattern = KERNEL.get(style, r"PairGranularWet::eval<")
+    # ours: the pair loop, the block law and the force application (every function of the kernel
+    # since the law runs on blocks of contacts, not eval alone)
+    pattern = KERNEL.get(style, r"PairGranularWet::(eval|apply_pending|apply_grain)<|granular_wet::contact_block<")
     ir = bcm = 0
     for line in ann.splitlines():
         m = re.match(r"^\s*([\d,]+) \([^)]*\)\s+([\d,.]+)", line)
