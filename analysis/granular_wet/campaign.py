@@ -52,7 +52,8 @@ The ETA scales each run still to do by its cost: a shear.in run by strain / I (i
 steps at a given P*), any other run as one unit; the time per unit comes from the runs of the
 same deck finished in this call.
 
-Environment: ``GRANULAR_WET_LMP`` runs another LAMMPS executable (an in-tree build),
+Environment: ``GRANULAR_WET_LMP`` runs another LAMMPS executable (an in-tree build) and
+``GRANULAR_WET_MPIRUN`` its MPI launcher (granular_wet.session.lmp_command),
 ``GRANULAR_WET_INPUTS`` takes the decks from another folder (a frozen copy for a long campaign).
 """
 
