@@ -2,6 +2,8 @@
 // against the same loop with vectorisation switched off, on the same random block of sticking
 // and sliding, damped, second-order dry contacts. Prints ns per contact and the ratio.
 //   cmake --build build --target bench_contact_block && build/bench_contact_block
+#include "law/vectorise.h"    // first, as in pair_granular_wet.cpp
+
 #include "law/contact_block.h"
 
 #include <chrono>
@@ -38,7 +40,6 @@ static void fill(ContactBlock &b, std::mt19937 &g)
     b.wix[k] = 1e-2 * u(g), b.wiy[k] = 1e-2 * u(g), b.wiz[k] = 1e-2 * u(g);
     b.wjx[k] = 1e-2 * u(g), b.wjy[k] = 1e-2 * u(g), b.wjz[k] = 1e-2 * u(g);
     b.cx[k] = b.cy[k] = b.cz[k] = 0.0;
-    b.inverse_distance[k] = 1.0 / (1.0 + b.gap[k]);
     PairState s;
     s.contact = k % 7 ? 1.0 : 0.0;
     s.normal_stiffness = 1e3;

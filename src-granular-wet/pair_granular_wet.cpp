@@ -4,6 +4,8 @@
    forces on i, gap < 0 is an overlap.
 ------------------------------------------------------------------------- */
 
+#include "law/vectorise.h"    // first: it applies to what follows
+
 #include "pair_granular_wet.h"
 
 #include "rank_error.h"
@@ -599,7 +601,7 @@ PairGranularWet::GrainArrays PairGranularWet::grain_arrays() const
 template <class F>
 __attribute__((always_inline)) inline void
 PairGranularWet::gather_contact(ContactBlock &b, int k, const GrainArrays &g, int i, int j, const Vec3 &n,
-                                double gap, double inverse_distance)
+                                double gap)
 {
   b.nx[k] = n.x;
   b.ny[k] = n.y;
@@ -624,7 +626,6 @@ PairGranularWet::gather_contact(ContactBlock &b, int k, const GrainArrays &g, in
     b.cy[k] = g.kick[i][1] - g.kick[j][1];
     b.cz[k] = g.kick[i][2] - g.kick[j][2];
   }
-  b.inverse_distance[k] = inverse_distance;
 }
 
 template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::eval()
@@ -729,7 +730,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         const int k = b.size++;
         e.contact = k;
         e.record = F::stateful && advance ? &s : nullptr;
-        gather_contact<F>(b, k, grains, i, j, n, gap, rinv);
+        gather_contact<F>(b, k, grains, i, j, n, gap);
         if (!shared) b.set_params(k, p);
         b.set_state(k, s);
       } else {
@@ -915,10 +916,9 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
     using F = decltype(features);
     const Category c = classify<F>(p, gap, s);
     if (c == Category::Contact) {
-      // the block law of eval on a block of one, not advancing (dt 0); inverse_distance 0:
-      // the law computes it from the gap
+      // the block law of eval on a block of one, not advancing (dt 0)
       ContactBlock &b = *single_block;
-      gather_contact<F>(b, 0, grain_arrays(), i, j, n, gap, 0.0);
+      gather_contact<F>(b, 0, grain_arrays(), i, j, n, gap);
       b.set_params(0, p);
       b.set_state(0, s);
       contact_in_block<F, false>(b, 0, p, 0.0, update->dt, time);

@@ -158,7 +158,7 @@ class PairGranularWet : public Pair {
   // gathers its contacts this way, and single() runs the same block law on a block of one.
   template <class F>
   static void gather_contact(granular_wet::ContactBlock &, int k, const GrainArrays &, int i, int j,
-                             const granular_wet::Vec3 &n, double gap, double inverse_distance);
+                             const granular_wet::Vec3 &n, double gap);
   std::unique_ptr<granular_wet::ContactBlock> single_block;    // single()'s block of one
   double approach_speed(int i, int j, const granular_wet::Vec3 &n) const;    // (v_i - v_j).n
   // The bookkeeping of one pair (energy ledger, lifetime endings, tallies), apart from the

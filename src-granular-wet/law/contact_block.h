@@ -21,7 +21,7 @@ constexpr int block_stride = block_capacity + 4;
 struct ContactBlock {
   int size = 0;
   // inputs (ContactInput): the unit normal, gap, radii, reduced mass, relative velocity v_i - v_j,
-  // the spins, the full-step correction and 1 / centre distance
+  // the spins and the full-step correction
   double nx[block_stride], ny[block_stride], nz[block_stride];
   double gap[block_stride], radius_i[block_stride], radius_j[block_stride];
   double reduced_mass[block_stride];
@@ -29,7 +29,6 @@ struct ContactBlock {
   double wix[block_stride], wiy[block_stride], wiz[block_stride];
   double wjx[block_stride], wjy[block_stride], wjz[block_stride];
   double cx[block_stride], cy[block_stride], cz[block_stride];
-  double inverse_distance[block_stride];
   // per-pair parameters, when the pairs of a block do not all share one PairParams
   double modulus[block_stride], stiffness_ratio[block_stride], friction[block_stride];
   double damping[block_stride], tension_cos[block_stride], rupture_distance[block_stride];
@@ -126,7 +125,6 @@ inline void contact_in_block(ContactBlock &b, int k, const PairParams &p, double
   in.dt = dt;
   in.damping_dt = damping_dt;
   in.time = time;
-  in.inverse_distance = b.inverse_distance[k];
   PairState s = b.state(k);
   TangentialLosses losses;
   const PairForce f = contact<F>(p, in, s, LossesT ? &losses : nullptr);

@@ -66,7 +66,6 @@ struct ContactInput {
   Vec3 omega_i, omega_j;
   double dt;               // 0 = evaluate without advancing the state
   double time;             // for contact and bridge birth times
-  double inverse_distance = 0.0;    // 1/|x_j - x_i| when the caller has it; 0 = compute it
   // Full-step damping only. Velocity Verlet gives the forces of step n the half-step
   // velocities v(n - 1/2); the viscous force needs v(n). The caller's estimate of
   // (v_i - v_j)(n) - (v_i - v_j)(n - 1/2): dt/2 (f_i/m_i - f_j/m_j) of step n - 1. Only the
@@ -122,7 +121,7 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
     const Vec3 vc = in.relative_velocity + cross(lever, in.n);
     const Vec3 vt = vc - dot(vc, in.n) * in.n;
     // the pair axis turns at n x dn/dt = -(n x (v_i - v_j)) / r, and spins about n
-    const double inverse_distance = in.inverse_distance > 0.0 ? in.inverse_distance : 1.0 / r;
+    const double inverse_distance = 1.0 / r;
     const Vec3 rotation = (0.5 * dot(in.omega_i + in.omega_j, in.n)) * in.n -
         inverse_distance * cross(in.n, in.relative_velocity);
     const double previous = s.contact != 0.0 ? s.normal_stiffness : hertz.stiffness;

@@ -171,3 +171,28 @@ def test_granular_wet_lammps_works_in_a_fresh_interpreter(tmp_path):
     # Hertz: F = (4/3) E* sqrt(R*) d^1.5, E* = E / (2 (1 - nu^2)), R* = 1/4, d = 0.01; on grain 1, -x
     want = 4 / 3 * 1e4 / (2 * (1 - 0.09)) * 0.5 * 0.01 ** 1.5
     assert fx == pytest.approx(-want, rel=1e-12)
+
+
+def _block_law_functions(so):
+    """{name: disassembly} of every contact_block<...> instantiation in a shared object."""
+    text = subprocess.run(["objdump", "-d", "-C", "--no-show-raw-insn", str(so)], check=True,
+                          capture_output=True, text=True).stdout
+    functions = {}
+    for chunk in text.split("\n\n"):
+        head = chunk.lstrip().split("\n", 1)[0]
+        if "contact_block<" in head and "@plt" not in head:
+            functions[head] = chunk
+    return functions
+
+
+def test_every_block_law_of_the_plugin_is_vectorised(plugin):
+    # The block law must run several contacts per instruction: under GCC's default
+    # -ftrapping-math it silently compiled to scalar code, 3x slower (law/vectorise.h). Scalar
+    # code does its arithmetic with *sd instructions only; a vectorised loop with *pd ones.
+    import re
+
+    packed = re.compile(r"\sv?(mul|add|sub|div|sqrt|fn?m(add|sub)[0-9]*)pd\s")
+    functions = _block_law_functions(plugin)
+    assert len(functions) >= 16, sorted(functions)
+    scalar = [name for name, code in functions.items() if len(packed.findall(code)) < 20]
+    assert not scalar, "block law compiled without vector arithmetic:\n" + "\n".join(scalar)

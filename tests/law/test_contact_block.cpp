@@ -3,6 +3,8 @@
 // shared and per-pair parameters), forces, levers, losses and the advanced state agree to
 // round-off. The block loop is vectorised and the per-pair one is not, so the two differ at most
 // by the rounding of fused multiply-adds.
+#include "law/vectorise.h"    // first, as in pair_granular_wet.cpp: the block loop under test is the vectorised one
+
 #include "check.h"
 #include "law/contact_block.h"
 
@@ -48,7 +50,6 @@ Case random_case(std::mt19937 &g, bool wet)
   c.in.dt = 0.05;
   c.in.damping_dt = 0.05;
   c.in.time = 7.0;
-  c.in.inverse_distance = 1.0 / (c.in.radius_i + c.in.radius_j + c.in.gap);
   const double kind = pos(g);
   if (kind > 0.2) {    // an old contact: loading or unloading, sticking or at the Coulomb bound
     c.s.contact = 1.0;
@@ -104,7 +105,6 @@ template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int s
     b.wjx[k] = c.in.omega_j.x, b.wjy[k] = c.in.omega_j.y, b.wjz[k] = c.in.omega_j.z;
     b.cx[k] = c.in.full_step_correction.x, b.cy[k] = c.in.full_step_correction.y;
     b.cz[k] = c.in.full_step_correction.z;
-    b.inverse_distance[k] = c.in.inverse_distance;
     b.set_params(k, c.p);
     b.set_state(k, c.s);
   }
@@ -166,7 +166,6 @@ int main()
     b.reduced_mass[0] = c.in.reduced_mass;
     b.vx[0] = b.vy[0] = b.vz[0] = b.wix[0] = b.wiy[0] = b.wiz[0] = b.wjx[0] = b.wjy[0] = b.wjz[0] = 0.0;
     b.cx[0] = b.cy[0] = b.cz[0] = 0.0;
-    b.inverse_distance[0] = c.in.inverse_distance;
     b.set_state(0, c.s);
     contact_block<F, false>(b, &c.p, c.in.dt, c.in.damping_dt, c.in.time);
     CHECK(b.ftx[0] == 1e-6 && b.fty[0] == 0.0 && b.ftz[0] == 0.0);

@@ -48,7 +48,7 @@ double restitution(double zeta, double v0, double *contact_time = nullptr, doubl
       if (!touched) t_in = t;
       touched = true;
       peak = std::fmax(peak, -gap);
-      const ContactInput in{{1, 0, 0}, gap, R, R, mstar, {vi - vj, 0, 0}, {}, {}, dt, t, 0.0, correction, dt};
+      const ContactInput in{{1, 0, 0}, gap, R, R, mstar, {vi - vj, 0, 0}, {}, {}, dt, t, correction, dt};
       fi = full_step ? contact<Features<false, false, true, MaugisRadius, true>>(p, in, s).normal()
                      : contact<Features<false, false, true>>(p, in, s).normal();
     } else if (touched) {

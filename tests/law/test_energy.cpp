@@ -102,7 +102,7 @@ template <class F> double collision_balance(double steps_per_contact, double *di
     const Category cat = classify<F>(p, gap, s);
     const bool had_bridge = s.bridge != 0.0;
     if (cat == Category::Contact) {
-      ContactInput in{{1, 0, 0}, gap, R, R, 0.5 * m, {vi - vj, 0, 0}, {}, {}, dt, 0.0, 0.0, {correction, 0, 0}, dt};
+      ContactInput in{{1, 0, 0}, gap, R, R, 0.5 * m, {vi - vj, 0, 0}, {}, {}, dt, 0.0, {correction, 0, 0}, dt};
       TangentialLosses losses;
       const PairForce pf = contact<F>(p, in, s, &losses);
       account_contact<F>(e, p, pf, s, losses, gap, R, R, vi - vj, !had_bridge && s.bridge != 0.0, dt, 1.0,
