@@ -32,8 +32,9 @@ static void fill(ContactBlock &b, std::mt19937 &g)
   for (int k = 0; k < block_capacity; k++) {
     Vec3 n{u(g), u(g), u(g)};
     n = (1.0 / std::sqrt(dot(n, n))) * n;
-    b.nx[k] = n.x, b.ny[k] = n.y, b.nz[k] = n.z;
-    b.gap[k] = -1e-3 * (1.5 + u(g));
+    const double distance = 1.0 - 1e-3 * (1.5 + u(g));    // radii 0.5
+    b.dx[k] = distance * n.x, b.dy[k] = distance * n.y, b.dz[k] = distance * n.z;
+    b.distance_squared[k] = distance * distance;
     b.radius_i[k] = b.radius_j[k] = 0.5;
     b.reduced_mass[k] = 0.25;
     b.vx[k] = 1e-2 * u(g), b.vy[k] = 1e-2 * u(g), b.vz[k] = 1e-2 * u(g);

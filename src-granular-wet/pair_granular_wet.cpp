@@ -600,13 +600,13 @@ PairGranularWet::GrainArrays PairGranularWet::grain_arrays() const
 // runs 13 % slower, bench/ab.py)
 template <class F>
 __attribute__((always_inline)) inline void
-PairGranularWet::gather_contact(ContactBlock &b, int k, const GrainArrays &g, int i, int j, const Vec3 &n,
-                                double gap)
+PairGranularWet::gather_contact(ContactBlock &b, int k, const GrainArrays &g, int i, int j, double dx,
+                                double dy, double dz, double distance_squared)
 {
-  b.nx[k] = n.x;
-  b.ny[k] = n.y;
-  b.nz[k] = n.z;
-  b.gap[k] = gap;
+  b.dx[k] = dx;
+  b.dy[k] = dy;
+  b.dz[k] = dz;
+  b.distance_squared[k] = distance_squared;
   b.radius_i[k] = g.radius[i];
   b.radius_j[k] = g.radius[j];
   b.vx[k] = g.v[i][0] - g.v[j][0];
@@ -693,11 +693,6 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
             lose_pair<F, LEDGER>(p, slot[jj], i, j, delx, dely, delz, weight, ledger_dt, time);
         continue;
       }
-      const double r = std::sqrt(rsq);
-      const double rinv = 1.0 / r;
-      const double gap = r - radsum;
-      const Vec3 n{-delx * rinv, -dely * rinv, -delz * rinv};
-
       // Advancing steps update the stored record in place; setup forces work on a copy
       PairState *sp = &scratch;
       if constexpr (F::stateful) {
@@ -707,33 +702,45 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         scratch = PairState{};
       }
       PairState &s = *sp;
-      const Category category = classify<F>(p, gap, s);
-      if constexpr (TALLY)
-        if (gap > 0.0 && gap <= p.rupture_distance)
-          tallies.bridge_candidates += weight;
-      if (category == Category::None) {
-        if constexpr (F::stateful)
-          if (advance && !s.empty()) lose_pair<F, LEDGER>(p, s, i, j, delx, dely, delz, weight, ledger_dt, time);
-        continue;
-      }
 
-      Pending &e = pending[npending++];
-      e.i = i;
-      e.j = j;
-      e.delx = delx;
-      e.dely = dely;
-      e.delz = delz;
-      if (category == Category::Contact) {
+      // A contact (gap <= 0) is told by its squared distance: its square root, normal and gap
+      // are computed in the block law, vectorised. Only a pair apart needs them here.
+      if (rsq <= radsum * radsum) {
         const double radj = radius[j];
         const double smaller = radi < radj ? radi : radj;
-        if (-gap > overlap_factor * smaller) overlap_too_large(i, j, -gap, 2.0 * smaller);
+        const double closest = radsum - overlap_factor * smaller;    // centre distance at the limit
+        if (closest > 0.0 && rsq < closest * closest)
+          overlap_too_large(i, j, radsum - std::sqrt(rsq), 2.0 * smaller);
+        Pending &e = pending[npending++];
+        e.i = i;
+        e.j = j;
+        e.delx = delx;
+        e.dely = dely;
+        e.delz = delz;
         const int k = b.size++;
         e.contact = k;
         e.record = F::stateful && advance ? &s : nullptr;
-        gather_contact<F>(b, k, grains, i, j, n, gap);
+        gather_contact<F>(b, k, grains, i, j, -delx, -dely, -delz, rsq);
         if (!shared) b.set_params(k, p);
         b.set_state(k, s);
       } else {
+        const double r = std::sqrt(rsq);
+        const double rinv = 1.0 / r;
+        const double gap = r - radsum;
+        if constexpr (TALLY)
+          if (gap <= p.rupture_distance) tallies.bridge_candidates += weight;
+        if (classify_apart<F>(p, gap, s) == Category::None) {
+          if constexpr (F::stateful)
+            if (advance && !s.empty()) lose_pair<F, LEDGER>(p, s, i, j, delx, dely, delz, weight, ledger_dt, time);
+          continue;
+        }
+        const Vec3 n{-delx * rinv, -dely * rinv, -delz * rinv};
+        Pending &e = pending[npending++];
+        e.i = i;
+        e.j = j;
+        e.delx = delx;
+        e.dely = dely;
+        e.delz = delz;
         PendingBridge &pb = bridges[nbridges];
         e.contact = -1 - nbridges++;
         pb.n = n;
@@ -909,7 +916,6 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
 {
   const PairParams &p = params[atom->type[i]][atom->type[j]];
   double **x = atom->x;
-  const Vec3 n{(x[j][0] - x[i][0]) / r, (x[j][1] - x[i][1]) / r, (x[j][2] - x[i][2]) / r};
   const double time = current_time();
   PairForce pf;
   auto run = [&](auto features) {
@@ -918,7 +924,12 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
     if (c == Category::Contact) {
       // the block law of eval on a block of one, not advancing (dt 0)
       ContactBlock &b = *single_block;
-      gather_contact<F>(b, 0, grain_arrays(), i, j, n, gap);
+      // at the distance r asked for (pair_write asks for any r, whatever the positions), along
+      // the line of the centres
+      const Vec3 d{x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+      const double length = std::sqrt(dot(d, d));
+      const Vec3 n = length > 0.0 ? (1.0 / length) * d : Vec3{1.0, 0.0, 0.0};
+      gather_contact<F>(b, 0, grain_arrays(), i, j, r * n.x, r * n.y, r * n.z, r * r);
       b.set_params(0, p);
       b.set_state(0, s);
       contact_in_block<F, false>(b, 0, p, 0.0, update->dt, time);

@@ -154,11 +154,12 @@ class PairGranularWet : public Pair {
     double *const *kick;
   };
   GrainArrays grain_arrays() const;
-  // The law's inputs for the contact of i and j (n from i to j) into entry k of a block: eval
-  // gathers its contacts this way, and single() runs the same block law on a block of one.
+  // The law's inputs for the contact of i and j ((dx, dy, dz) = x_j - x_i and its square) into
+  // entry k of a block: eval gathers its contacts this way, and single() runs the same block
+  // law on a block of one.
   template <class F>
   static void gather_contact(granular_wet::ContactBlock &, int k, const GrainArrays &, int i, int j,
-                             const granular_wet::Vec3 &n, double gap);
+                             double dx, double dy, double dz, double distance_squared);
   std::unique_ptr<granular_wet::ContactBlock> single_block;    // single()'s block of one
   double approach_speed(int i, int j, const granular_wet::Vec3 &n) const;    // (v_i - v_j).n
   // The bookkeeping of one pair (energy ledger, lifetime endings, tallies), apart from the

@@ -11,6 +11,8 @@
 
 #include "kernel.h"
 
+#include <cmath>
+
 namespace granular_wet {
 
 constexpr int block_capacity = 32;
@@ -20,10 +22,10 @@ constexpr int block_stride = block_capacity + 4;
 
 struct ContactBlock {
   int size = 0;
-  // inputs (ContactInput): the unit normal, gap, radii, reduced mass, relative velocity v_i - v_j,
-  // the spins and the full-step correction
-  double nx[block_stride], ny[block_stride], nz[block_stride];
-  double gap[block_stride], radius_i[block_stride], radius_j[block_stride];
+  // inputs: the centre-to-centre vector x_j - x_i and its square; then those of ContactInput:
+  // radii, reduced mass, relative velocity v_i - v_j, the spins and the full-step correction
+  double dx[block_stride], dy[block_stride], dz[block_stride], distance_squared[block_stride];
+  double radius_i[block_stride], radius_j[block_stride];
   double reduced_mass[block_stride];
   double vx[block_stride], vy[block_stride], vz[block_stride];
   double wix[block_stride], wiy[block_stride], wiz[block_stride];
@@ -36,7 +38,10 @@ struct ContactBlock {
   double ftx[block_stride], fty[block_stride], ftz[block_stride];
   double normal_stiffness[block_stride], bridge[block_stride], contact[block_stride];
   double bridge_birth[block_stride], contact_birth[block_stride];
-  // outputs (PairForce) and, on request, the tangential losses (TangentialLosses)
+  // outputs: the unit normal and the gap of ContactInput (the distance's square root and its
+  // reciprocal run here, vectorised, not in the neighbour loop), PairForce and, on request, the
+  // tangential losses (TangentialLosses)
+  double nx[block_stride], ny[block_stride], nz[block_stride], gap[block_stride];
   double elastic[block_stride], viscous[block_stride], capillary[block_stride];
   double tx[block_stride], ty[block_stride], tz[block_stride];
   double lever_i[block_stride], lever_j[block_stride];
@@ -111,10 +116,16 @@ inline void contact_in_block(ContactBlock &b, int k, const PairParams &p, double
                              double time)
 {
   ContactInput in;
-  in.n = b.normal(k);
-  in.gap = b.gap[k];
+  const double distance = std::sqrt(b.distance_squared[k]);
+  const double inverse_distance = 1.0 / distance;
+  in.n = {b.dx[k] * inverse_distance, b.dy[k] * inverse_distance, b.dz[k] * inverse_distance};
   in.radius_i = b.radius_i[k];
   in.radius_j = b.radius_j[k];
+  in.gap = distance - (in.radius_i + in.radius_j);
+  b.nx[k] = in.n.x;
+  b.ny[k] = in.n.y;
+  b.nz[k] = in.n.z;
+  b.gap[k] = in.gap;
   in.reduced_mass = b.reduced_mass[k];
   in.relative_velocity = b.relative_velocity(k);
   if constexpr (F::friction) {

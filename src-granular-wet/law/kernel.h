@@ -46,14 +46,21 @@ struct Features {
 
 enum class Category { None = 0, Contact = 1, Bridge = 2 };
 
+// A pair already known not to touch (e.g. from its squared distance): a bridge or nothing.
 template <class F>
-inline Category classify(const PairParams &p, double gap, const PairState &s)
+inline Category classify_apart(const PairParams &p, double gap, const PairState &s)
 {
-  if (gap <= 0.0) return Category::Contact;
   if constexpr (F::wet) {
     if (gap <= p.rupture_distance && (s.bridge != 0.0 || !p.hysteresis)) return Category::Bridge;
   }
   return Category::None;
+}
+
+template <class F>
+inline Category classify(const PairParams &p, double gap, const PairState &s)
+{
+  if (gap <= 0.0) return Category::Contact;
+  return classify_apart<F>(p, gap, s);
 }
 
 // Full kinematics of a pair in contact.

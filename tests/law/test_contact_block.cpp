@@ -86,6 +86,14 @@ void same(const PairForce &a, const PairForce &b, const PairState &sa, const Pai
   CHECK(sa.contact_birth == sb.contact_birth);
 }
 
+// the block's geometry inputs for a contact of normal n and gap: x_j - x_i and its square
+void put_geometry(ContactBlock &b, int k, const ContactInput &in)
+{
+  const double distance = in.radius_i + in.radius_j + in.gap;
+  b.dx[k] = distance * in.n.x, b.dy[k] = distance * in.n.y, b.dz[k] = distance * in.n.z;
+  b.distance_squared[k] = distance * distance;
+}
+
 // the cases of one block (all pairs share case 0's parameters when `shared`)
 template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int size)
 {
@@ -96,9 +104,8 @@ template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int s
     cases[k] = random_case(g, F::wet);
     if (shared) cases[k].p = cases[0].p;
     const Case &c = cases[k];
-    b.nx[k] = c.in.n.x, b.ny[k] = c.in.n.y, b.nz[k] = c.in.n.z;
-    b.gap[k] = c.in.gap;
     b.radius_i[k] = c.in.radius_i, b.radius_j[k] = c.in.radius_j;
+    put_geometry(b, k, c.in);
     b.reduced_mass[k] = c.in.reduced_mass;
     b.vx[k] = c.in.relative_velocity.x, b.vy[k] = c.in.relative_velocity.y, b.vz[k] = c.in.relative_velocity.z;
     b.wix[k] = c.in.omega_i.x, b.wiy[k] = c.in.omega_i.y, b.wiz[k] = c.in.omega_i.z;
@@ -112,6 +119,12 @@ template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int s
                            cases[0].in.time);
   for (int k = 0; k < size; k++) {
     Case &c = cases[k];
+    // the normal and gap the block derived from the distance, to round-off; the law then runs
+    // on exactly those
+    CHECK_NEAR(b.gap[k], c.in.gap, 0.0, 1e-14);
+    CHECK_NEAR(dot(b.normal(k), c.in.n), 1.0, 0.0, 1e-14);
+    c.in.n = b.normal(k);
+    c.in.gap = b.gap[k];
     TangentialLosses losses;
     const PairForce want = contact<F>(c.p, c.in, c.s, Losses ? &losses : nullptr);
     same(b.force(k), want, b.state(k), c.s);
@@ -161,8 +174,8 @@ int main()
     c.s.normal_stiffness = 2.0 * c.p.effective_modulus *
         std::sqrt(effective_radius(c.in.radius_i, c.in.radius_j) * -c.in.gap);
     b.size = 1;
-    b.nx[0] = 0.0, b.ny[0] = 0.0, b.nz[0] = 1.0;
-    b.gap[0] = c.in.gap, b.radius_i[0] = c.in.radius_i, b.radius_j[0] = c.in.radius_j;
+    b.radius_i[0] = c.in.radius_i, b.radius_j[0] = c.in.radius_j;
+    put_geometry(b, 0, c.in);
     b.reduced_mass[0] = c.in.reduced_mass;
     b.vx[0] = b.vy[0] = b.vz[0] = b.wix[0] = b.wiy[0] = b.wiz[0] = b.wjx[0] = b.wjy[0] = b.wjz[0] = 0.0;
     b.cx[0] = b.cy[0] = b.cz[0] = 0.0;
