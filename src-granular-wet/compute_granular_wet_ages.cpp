@@ -19,36 +19,12 @@ using namespace LAMMPS_NS;
 using namespace granular_wet;
 
 ComputeGranularWetAges::ComputeGranularWetAges(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), pair(nullptr), counted_at(-1), table(nullptr)
+    ComputeGranularWetAgeTable(lmp, narg, arg), counted_at(-1)
 {
-  const granular_wet_ages::AgeOptions options = granular_wet_ages::parse_age_options(lmp, narg, arg);
-  bins = options.bins;
-  if (igroup != 0) error->all(FLERR, "Compute granular/wet/ages must use group all");
-  nbins = bins.nbins;
-  array_flag = 1;
-  size_array_rows = nbins;
-  size_array_cols = 3;
-  extarray = 0;
-  vector_flag = 1;
-  size_vector = 2;
-  extvector = 0;
   vector = born_before;
   born_before[0] = born_before[1] = 0.0;
   local.assign(2 * nbins + 2, 0.0);
   global.assign(2 * nbins + 2, 0.0);
-  memory->create(table, nbins, 3, "granular/wet/ages:array");
-  array = table;
-  born_from = options.born_from;
-}
-
-ComputeGranularWetAges::~ComputeGranularWetAges()
-{
-  memory->destroy(table);
-}
-
-void ComputeGranularWetAges::init()
-{
-  pair = PairGranularWet::in_use(lmp, style);
 }
 
 // One pass over the stored pair states fills both the array and the vector; a second request on

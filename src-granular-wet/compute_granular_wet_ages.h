@@ -26,30 +26,22 @@ ComputeStyle(granular/wet/ages,ComputeGranularWetAges);
 #ifndef LMP_COMPUTE_GRANULAR_WET_AGES_H
 #define LMP_COMPUTE_GRANULAR_WET_AGES_H
 
-#include "age_bins.h"
-#include "compute.h"
+#include "compute_granular_wet_age_table.h"
 
 #include <vector>
 
 namespace LAMMPS_NS {
 
-class ComputeGranularWetAges : public Compute {
+class ComputeGranularWetAges : public ComputeGranularWetAgeTable {
  public:
   ComputeGranularWetAges(class LAMMPS *, int, char **);
-  ~ComputeGranularWetAges() override;
-  void init() override;
   void compute_array() override;
   void compute_vector() override;
 
  private:
-  granular_wet_ages::AgeBins bins;
-  int nbins;
-  double born_from;     // pairs born before this time are counted apart
-  class PairGranularWet *pair;
   std::vector<double> local;    // nbins x 2 (bridges, contacts), then the 2 born before
   std::vector<double> global;
   bigint counted_at;            // step of the last count
-  double **table;
   double born_before[2];
   void count();
 };

@@ -12,37 +12,14 @@
 using namespace LAMMPS_NS;
 
 ComputeGranularWetLifetimes::ComputeGranularWetLifetimes(LAMMPS *lmp, int narg, char **arg) :
-    Compute(lmp, narg, arg), pair(nullptr), table(nullptr)
+    ComputeGranularWetAgeTable(lmp, narg, arg)
 {
-  const granular_wet_ages::AgeOptions options = granular_wet_ages::parse_age_options(lmp, narg, arg);
-  bins = options.bins;
-  if (igroup != 0) error->all(FLERR, "Compute granular/wet/lifetimes must use group all");
-  nbins = bins.nbins;
-  array_flag = 1;
-  size_array_rows = nbins;
-  size_array_cols = 3;
-  extarray = 0;
-  vector_flag = 1;
-  size_vector = 2;
-  extvector = 0;
   vector = born_before_all;
   born_before[0] = born_before[1] = born_before_all[0] = born_before_all[1] = 0.0;
-  born_from = options.born_from;
   local.assign(2 * nbins, 0.0);
-  memory->create(table, nbins, 3, "granular/wet/lifetimes:array");
-  array = table;
 }
 
-ComputeGranularWetLifetimes::~ComputeGranularWetLifetimes()
-{
-  memory->destroy(table);
-}
-
-// The pair style finds this compute at its own init and reports every ending to it.
-void ComputeGranularWetLifetimes::init()
-{
-  pair = PairGranularWet::in_use(lmp, style);
-}
+// (the pair style finds this compute at its own init and reports every ending to it)
 
 void ComputeGranularWetLifetimes::pair_ended(bool bridge, double birth, double end, double weight)
 {

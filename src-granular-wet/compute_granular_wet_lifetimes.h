@@ -23,32 +23,23 @@ ComputeStyle(granular/wet/lifetimes,ComputeGranularWetLifetimes);
 #ifndef LMP_COMPUTE_GRANULAR_WET_LIFETIMES_H
 #define LMP_COMPUTE_GRANULAR_WET_LIFETIMES_H
 
-#include "age_bins.h"
-#include "compute.h"
-#include "pair_granular_wet.h"
+#include "compute_granular_wet_age_table.h"
 
 #include <vector>
 
 namespace LAMMPS_NS {
 
-class ComputeGranularWetLifetimes : public Compute, public PairGranularWet::LifetimeSink {
+class ComputeGranularWetLifetimes : public ComputeGranularWetAgeTable, public PairGranularWet::LifetimeSink {
  public:
   ComputeGranularWetLifetimes(class LAMMPS *, int, char **);
-  ~ComputeGranularWetLifetimes() override;
-  void init() override;
   void compute_array() override;
   void compute_vector() override;
   void pair_ended(bool bridge, double birth, double end, double weight) override;
 
  private:
-  granular_wet_ages::AgeBins bins;
-  int nbins;
-  double born_from;             // pairs born before this time are counted apart
   double born_before[2];        // bridges, contacts born before born_from (this rank)
   double born_before_all[2];
-  PairGranularWet *pair;
   std::vector<double> local;    // nbins x 2 (bridges, contacts)
-  double **table;
 };
 
 }    // namespace LAMMPS_NS

@@ -703,6 +703,17 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
       }
       PairState &s = *sp;
 
+      // the pair's entry in the list of pairs whose forces apply_pending adds up
+      auto pend = [&]() -> Pending & {
+        Pending &e = pending[npending++];
+        e.i = i;
+        e.j = j;
+        e.delx = delx;
+        e.dely = dely;
+        e.delz = delz;
+        return e;
+      };
+
       // A contact (gap <= 0) is told by its squared distance: its square root, normal and gap
       // are computed in the block law, vectorised. Only a pair apart needs them here.
       if (rsq <= radsum * radsum) {
@@ -711,12 +722,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         const double closest = radsum - overlap_factor * smaller;    // centre distance at the limit
         if (closest > 0.0 && rsq < closest * closest)
           overlap_too_large(i, j, radsum - std::sqrt(rsq), 2.0 * smaller);
-        Pending &e = pending[npending++];
-        e.i = i;
-        e.j = j;
-        e.delx = delx;
-        e.dely = dely;
-        e.delz = delz;
+        Pending &e = pend();
         const int k = b.size++;
         e.contact = k;
         e.record = F::stateful && advance ? &s : nullptr;
@@ -735,12 +741,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
           continue;
         }
         const Vec3 n{-delx * rinv, -dely * rinv, -delz * rinv};
-        Pending &e = pending[npending++];
-        e.i = i;
-        e.j = j;
-        e.delx = delx;
-        e.dely = dely;
-        e.delz = delz;
+        Pending &e = pend();
         PendingBridge &pb = bridges[nbridges];
         e.contact = -1 - nbridges++;
         pb.n = n;
