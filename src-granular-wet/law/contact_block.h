@@ -160,11 +160,15 @@ template <class F, bool LossesT>
 __attribute__((flatten)) inline void contact_block(ContactBlock &b, const PairParams *shared,
                                                    double dt, double damping_dt, double time)
 {
+  // two loops rather than a select per contact: a load under a condition needs masked loads
+  // to vectorise, which the x86-64 baseline (SSE2) lacks
   const int n = b.size;
-  const PairParams one = shared ? *shared : PairParams{};
-  const bool per_pair = shared == nullptr;
-  for (int k = 0; k < n; k++)
-    contact_in_block<F, LossesT>(b, k, per_pair ? b.params(k) : one, dt, damping_dt, time);
+  if (shared) {
+    const PairParams one = *shared;
+    for (int k = 0; k < n; k++) contact_in_block<F, LossesT>(b, k, one, dt, damping_dt, time);
+  } else {
+    for (int k = 0; k < n; k++) contact_in_block<F, LossesT>(b, k, b.params(k), dt, damping_dt, time);
+  }
 }
 
 }    // namespace granular_wet

@@ -185,14 +185,26 @@ def _block_law_functions(so):
     return functions
 
 
-def test_every_block_law_of_the_plugin_is_vectorised(plugin):
+def _assert_block_laws_vectorised(binary):
     # The block law must run several contacts per instruction: under GCC's default
-    # -ftrapping-math it silently compiled to scalar code, 3x slower (law/vectorise.h). Scalar
-    # code does its arithmetic with *sd instructions only; a vectorised loop with *pd ones.
+    # -ftrapping-math it silently compiled to scalar code, 3x slower (law/vectorise.h), and a
+    # select of loads kept it scalar without AVX (law/contact_block.h). Scalar code does its
+    # arithmetic with *sd instructions only; a vectorised loop with *pd ones.
     import re
 
     packed = re.compile(r"\sv?(mul|add|sub|div|sqrt|fn?m(add|sub)[0-9]*)pd\s")
-    functions = _block_law_functions(plugin)
+    functions = _block_law_functions(binary)
     assert len(functions) >= 16, sorted(functions)
     scalar = [name for name, code in functions.items() if len(packed.findall(code)) < 20]
     assert not scalar, "block law compiled without vector arithmetic:\n" + "\n".join(scalar)
+
+
+def test_every_block_law_of_the_plugin_is_vectorised(plugin):
+    _assert_block_laws_vectorised(plugin)
+
+
+def test_every_block_law_of_an_in_tree_lmp_is_vectorised():
+    """The same of the in-tree LAMMPS build of make cluster-check (GRANULAR_WET_LMP)."""
+    if "GRANULAR_WET_LMP" not in os.environ:
+        pytest.skip("needs GRANULAR_WET_LMP, an lmp built with the package in-tree (make cluster-check)")
+    _assert_block_laws_vectorised(LMP)
