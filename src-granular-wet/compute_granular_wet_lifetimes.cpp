@@ -19,7 +19,7 @@ ComputeGranularWetLifetimes::ComputeGranularWetLifetimes(LAMMPS *lmp, int narg, 
   local.assign(2 * nbins, 0.0);
 }
 
-// (the pair style finds this compute at its own init and reports every ending to it)
+// The pair style finds this compute at its own init and reports every ending to it.
 
 void ComputeGranularWetLifetimes::pair_ended(bool bridge, double birth, double end, double weight)
 {

@@ -5,7 +5,8 @@
 // the one before, between loads of the neighbour's data and stores of its forces. Here the
 // inputs and the state of up to block_capacity contacts are laid out as arrays (structure of
 // arrays), and one loop runs contact<F>() on them. The law is branch-free enough for the
-// compiler to if-convert it, so the loop runs several contacts per vector instruction.
+// compiler to if-convert it, so the loop runs several contacts per vector instruction, provided
+// the translation unit includes law/vectorise.h first (tests/lammps/test_plugin.py checks it).
 // The law is the same code: a block gives, pair by pair, what contact<F>() gives (tests/law).
 #pragma once
 
