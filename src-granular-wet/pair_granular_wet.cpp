@@ -714,9 +714,9 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         return e;
       };
 
-      // A contact (gap <= 0) is told by its squared distance: its square root, normal and gap
-      // are computed in the block law, vectorised. Only a pair apart needs them here.
-      if (rsq <= radsum * radsum) {
+      // A contact's square root, normal and gap are computed in the block law, vectorised. Only
+      // a pair apart needs them here.
+      if (touching(rsq, radsum)) {
         const double radj = radius[j];
         const double smaller = radi < radj ? radi : radj;
         const double closest = radsum - overlap_factor * smaller;    // centre distance at the limit

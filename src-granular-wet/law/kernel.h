@@ -63,6 +63,14 @@ inline Category classify(const PairParams &p, double gap, const PairState &s)
   return classify_apart<F>(p, gap, s);
 }
 
+// classify()'s contact test (gap <= 0) on the squared centre distance, without its square root
+// (the neighbour loop: the root runs in the vectorised block law); it may differ from gap <= 0
+// only by the rounding of a pair at exactly zero gap, where every force is zero.
+inline bool touching(double distance_squared, double radius_sum)
+{
+  return distance_squared <= radius_sum * radius_sum;
+}
+
 // Full kinematics of a pair in contact.
 struct ContactInput {
   Vec3 n;
