@@ -5,6 +5,7 @@ steady-state mu*, Phi and z_c with their correlated-error bars (granular_wet.res
 are differences to a reference run of the same group, with the two error bars combined, so a
 systematic error can be told from noise:
   wet_dt, dry_dt   reference: the smallest dtfrac of the group
+  *_dt_order1      the first-order integrator; reference: the smallest dtfrac of wet_dt/dry_dt
   wet_kappa        reference: the stiffest grains (largest kappa, wet_kappa or wet_dt default)
   wet_skin         reference: the default skin (wet_dt at dtfrac 0.02); skin changes only speed
 The replicas (wet_replica, dry_replica: the default settings from other assemblies) and the skin
@@ -61,8 +62,9 @@ def _reference(rows, r):
         cands = [c for c in cands if key(c) is not None]
         return fn(cands, key=key) if cands else None
 
-    if r["stage"] in ("wet_dt", "dry_dt"):
-        return pick([c for c in rows if c["stage"] == r["stage"]], lambda c: c["dtfrac"], min)
+    if r["stage"] in ("wet_dt", "dry_dt", "wet_dt_order1", "dry_dt_order1"):
+        group = r["stage"].removesuffix("_order1")
+        return pick([c for c in rows if c["stage"] == group], lambda c: c["dtfrac"], min)
     default_wet = [c for c in rows if c["stage"] == "wet_dt" and c["dtfrac"] == DEFAULTS["dtfrac"]]
     if r["stage"] == "wet_kappa":
         return pick([c for c in rows if c["stage"] == "wet_kappa"] + default_wet,
@@ -100,12 +102,12 @@ def add_errors(rows):
 
 
 def print_table(rows, out=sys.stdout):
-    head = f"{'group':10s} {'dtfrac':>7s} {'kappa':>7s} {'skin':>5s} {'s/strain':>9s}"
+    head = f"{'group':13s} {'dtfrac':>7s} {'kappa':>7s} {'skin':>5s} {'s/strain':>9s}"
     for _, name in QUANTITIES:
         head += f" {name:>17s} {'d' + name:>17s}"
     print(head + "  steady", file=out)
     for r in rows:
-        line = (f"{r['stage']:10s} {r['dtfrac']:7.3f} {r['kappa']:7.0f} {str(r['skin']):>5s} "
+        line = (f"{r['stage']:13s} {r['dtfrac']:7.3f} {r['kappa']:7.0f} {str(r['skin']):>5s} "
                 f"{r['seconds_per_strain']:9.1f}")
         for q, _ in QUANTITIES:
             line += (f" {r[q]:9.4f}±{r[q + '_err']:.4f} {r[q + '_dev']:+9.4f}±{r[q + '_dev_err']:.4f}")
@@ -123,6 +125,8 @@ def figure_pareto(rows, path, scatter=None):
     plt = _plt()
 
     style = {"wet_dt": ("o", "C0", "wet, dt"), "dry_dt": ("s", "C1", "dry, dt"),
+             "wet_dt_order1": ("o", "C4", "wet, dt, time_order 1"),
+             "dry_dt_order1": ("s", "C5", "dry, dt, time_order 1"),
              "wet_kappa": ("^", "C2", "wet, kappa"), "wet_skin": ("D", "C3", "wet, skin")}
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
     for ax, (q, name) in zip(axes, QUANTITIES):
@@ -137,6 +141,7 @@ def figure_pareto(rows, path, scatter=None):
                         capsize=3, ls="none")
             for p in pts:
                 tag = {"wet_dt": f"{p['dtfrac']:g}", "dry_dt": f"{p['dtfrac']:g}",
+                       "wet_dt_order1": f"{p['dtfrac']:g}", "dry_dt_order1": f"{p['dtfrac']:g}",
                        "wet_kappa": f"{p['kappa']:g}", "wet_skin": f"{p['skin']}"}[stage]
                 ax.annotate(tag, (p["seconds_per_strain"], abs(p[q + "_dev"])), fontsize=7,
                             xytext=(3, 3), textcoords="offset points")
@@ -150,9 +155,11 @@ def figure_pareto(rows, path, scatter=None):
         ax.set_ylabel(f"|{name} - reference|")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
-    fig.suptitle("shear at I = 0.0316, N = 1000, strain 4: run time against deviation from the "
-                 "reference (labels: dtfrac, kappa, skin; lower error bars clipped on the log axis)",
-                 fontsize=10)
+    inertial = ", ".join(sorted({f"{float(r['I']):g}" for r in rows}))
+    strain = max(float(r["strain"]) for r in rows)
+    fig.suptitle(f"shear at I = {inertial}, strain {strain:.0f}: run time against deviation from "
+                 "the reference (labels: dtfrac, kappa, skin; lower error bars clipped on the log "
+                 "axis)", fontsize=10)
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     return _save(fig, path)    # PNG + SVG, as every figure of granular_wet.figures
 
