@@ -189,14 +189,36 @@ def test_shear_ages_file_counts_the_existing_pairs(sheared):
     n = N
     contacts = h[:, 4].sum() + float(before["contacts_existing"])
     bridges = h[:, 3].sum() + float(before["bridges_existing"])
-    # every contact of the wet packing holds a bridge; the series averages every step, the
-    # histogram every 'every' steps: the same means within a percent or two
+    # every contact of the wet packing holds a bridge; the series averages every 'sample'-th
+    # step, the histogram every 'every' steps: the same means within a percent or two
     assert contacts == pytest.approx(s["z_c"][late].mean() * n / 2, rel=0.03)
     assert bridges == pytest.approx((s["z_c"][late] + s["z_d"][late]).mean() * n / 2, rel=0.03)
     assert h[:, 3].sum() > 0 and h[:, 4].sum() > 0, "pairs should form during the shear"
     # pairs born during the shear are younger than its strain (2.0 = the histogram's range)
     assert h[-1, 3] + h[-1, 4] < 0.01 * (h[:, 3].sum() + h[:, 4].sum())
     assert float(before["contacts_ended"]) > 0
+
+
+def test_shear_sampled_every_step_and_every_tenth_step_agree(compressed, tmp_path):
+    """-var sample only thins the samples of the means: the trajectory is the same to the last
+    bit, and the row means differ by far less than they scatter from row to row (the stresses
+    are correlated over a collision, tens of steps)."""
+    d, _ = compressed
+    common = {"in": d / "cmp.restart", "I": 0.1, "strain": 0.4, "every": 100}
+    runs = {}
+    for sample in (1, 10):
+        r = _deck("shear.in", tmp_path, **common, out=f"s{sample}", sample=sample)
+        assert r.returncode == 0, r.stdout[-3000:]
+        runs[sample] = (read_series(tmp_path / f"s{sample}.series"), summary_line(r.stdout, "SHEARED"))
+    (one, end_one), (ten, end_ten) = runs[1], runs[10]
+    assert end_one["ly"] == end_ten["ly"]    # the same trajectory
+    np.testing.assert_array_equal(one["step"], ten["step"])    # the same rows
+    for q in ("mu", "syy", "phi", "z_c", "sxyNc", "sxyT"):
+        scatter = np.std(np.diff(one[q])) / np.sqrt(2)    # row-to-row, drift removed
+        assert np.std(ten[q] - one[q]) < 0.5 * scatter, q
+    r = _deck("shear.in", tmp_path, **common, out="bad", sample=30)
+    assert r.returncode != 0
+    assert "-var every (100) must be a multiple of -var sample (30 steps between samples)" in r.stdout
 
 
 def test_shear_continues_in_restart_chained_pieces(compressed, tmp_path):
