@@ -43,8 +43,10 @@ static constexpr int DEFAULT_MAX_PARTNERS = 32;
 static constexpr double DEFAULT_MAX_OVERLAP = 0.1;
 // Leads the pair style's restart settings (then a version): older files have none.
 static constexpr int RESTART_MAGIC = 0x67775754;    // "gwWT"
-// 3: followed by time_order (version 2 files have none: they get the default)
-static constexpr int RESTART_VERSION = 3;
+// 3: followed by time_order (version 2 files have none: they get the default); 4: then the
+// capillary law, which versions 2 and 3 kept in each type pair's record
+static constexpr int RESTART_VERSION = 4;
+static constexpr int RESTART_VERSION_LAW_PER_PAIR = 3;
 static constexpr int RESTART_VERSION_WITHOUT_TIME_ORDER = 2;
 // Default fraction of critical damping; see doc/pair_granular_wet.md for the restitution.
 static constexpr double DEFAULT_DAMPING = 0.8;
@@ -130,7 +132,9 @@ void PairGranularWet::allocate()
 }
 
 /* ----------------------------------------------------------------------
-   pair_style granular/wet [max_partners N] [max_overlap X] [time_order 1|2] [kernel block|pair]
+   pair_style granular/wet [law paper|radius|willett] [max_partners N] [max_overlap X]
+                           [time_order 1|2] [kernel block|pair]
+   pair_modify law ... | max_overlap ... | time_order ... | kernel ...   (the others kept)
 ------------------------------------------------------------------------- */
 
 void PairGranularWet::settings(int narg, char **arg)
@@ -139,28 +143,72 @@ void PairGranularWet::settings(int narg, char **arg)
   max_overlap = DEFAULT_MAX_OVERLAP;
   second_order = true;
   block_limit = block_capacity;
+  const BridgeLaw law_before = law_in_use;
+  law_in_use = granular_wet::default_bridge_law;
+  parse_settings(narg, arg, "Pair style granular/wet", true);
+  // pair_style given again (its coefficients and pair states kept): say so if the law changed
+  if (allocated) log_law_change(law_before);
+}
+
+// the keywords of pair_style, and of pair_modify for this style
+static const std::string setting_keywords[] = {"law", "max_partners", "max_overlap", "time_order", "kernel"};
+
+static bool is_setting_keyword(const std::string &key)
+{
+  return std::find(std::begin(setting_keywords), std::end(setting_keywords), key) != std::end(setting_keywords);
+}
+
+void PairGranularWet::log_law_change(BridgeLaw before) const
+{
+  if (law_in_use != before && comm->me == 0)
+    utils::logmesg(lmp, "Pair granular/wet: capillary law {} (was {})\n",
+                   granular_wet::bridge_law_name(law_in_use), granular_wet::bridge_law_name(before));
+}
+
+// pair_modify with a keyword of this style changes that setting and keeps the others (a deck
+// that continues a restart file sets its law so, keeping the file's time_order); LAMMPS's own
+// pair_modify keywords go to Pair in a command of their own.
+void PairGranularWet::modify_params(int narg, char **arg)
+{
+  if (narg == 0 || !is_setting_keyword(arg[0])) {
+    Pair::modify_params(narg, arg);
+    return;
+  }
+  const BridgeLaw law_before = law_in_use;
+  parse_settings(narg, arg, "Pair modify granular/wet", false);
+  log_law_change(law_before);
+}
+
+void PairGranularWet::parse_settings(int narg, char **arg, const char *command, bool with_capacity)
+{
   for (int iarg = 0; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
-    if (key != "max_partners" && key != "max_overlap" && key != "time_order" && key != "kernel")
-      error->all(FLERR, "Pair style granular/wet: unknown keyword '{}' (known: max_partners, "
-                 "max_overlap, time_order, kernel)", key);
-    if (iarg + 1 >= narg)
-      error->all(FLERR, "Pair style granular/wet: missing value after keyword {}", key);
+    if (!is_setting_keyword(key))
+      error->all(FLERR, "{}: unknown keyword '{}' (known: law, max_partners, max_overlap, "
+                 "time_order, kernel{})", command, key,
+                 with_capacity ? "" : "; LAMMPS's pair_modify keywords in a command of their own");
+    if (iarg + 1 >= narg) error->all(FLERR, "{}: missing value after keyword {}", command, key);
     const std::string value = arg[iarg + 1];
-    if (key == "max_partners") {
+    if (key == "law") {
+      if (!bridge_law_from_name(value, law_in_use))
+        error->all(FLERR, "{}: unknown law '{}' ({})", command, value, bridge_law_choices());
+    } else if (key == "max_partners") {
+      if (!with_capacity)
+        error->all(FLERR, "{}: max_partners is the capacity of the state store, fixed when it is "
+                   "created: set it in pair_style", command);
       max_partners = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
     } else if (key == "max_overlap") {
       max_overlap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     } else if (key == "kernel") {
       if (value != "block" && value != "pair")
-        error->all(FLERR, "Pair style granular/wet: kernel must be block or pair, got '{}'", value);
+        error->all(FLERR, "{}: kernel must be block or pair, got '{}'", command, value);
       block_limit = value == "block" ? block_capacity : 1;
     } else {
       if (value != "1" && value != "2")
-        error->all(FLERR, "Pair style granular/wet: time_order must be 1 or 2, got '{}'", value);
+        error->all(FLERR, "{}: time_order must be 1 or 2, got '{}'", command, value);
       second_order = value == "2";
     }
-    check_settings("Pair style granular/wet");
+    check_settings(command);
   }
 }
 
@@ -198,10 +246,16 @@ void PairGranularWet::check_coeffs(const char *where, const TypePairCoefficients
     error->all(FLERR, "{}: keyword 'angle' needs 'capillary GAMMA VOLUME'", where);
   if (c.hysteresis != 0 && c.hysteresis != 1)
     error->all(FLERR, "{}: hysteresis must be yes or no, got {}", where, c.hysteresis);
-  BridgeLaw known;
-  if (!bridge_law_from_number(c.law, known))
-    error->all(FLERR, "{}: capillary law number {} is not one of this build's ({})", where, c.law,
-               bridge_law_choices());
+}
+
+// The law numbered `number` in a restart file, or an error naming the number.
+BridgeLaw PairGranularWet::law_of_restart(int number) const
+{
+  BridgeLaw law;
+  if (!bridge_law_from_number(number, law))
+    error->all(FLERR, "Pair granular/wet restart file: capillary law number {} is not one of this "
+               "build's ({})", number, bridge_law_choices());
+  return law;
 }
 
 // The cutoffs come from the largest radius of each type at the start of the run: a grain that
@@ -246,7 +300,6 @@ void PairGranularWet::overlap_too_large(int i, int j, double overlap, double dia
 /* ----------------------------------------------------------------------
    pair_coeff I J young E poisson NU friction MU [damping ZETA]
               [capillary GAMMA VOLUME] [angle THETA] [hysteresis yes|no]
-              [law paper|radius|willett]
 ------------------------------------------------------------------------- */
 
 void PairGranularWet::coeff(int narg, char **arg)
@@ -300,16 +353,12 @@ void PairGranularWet::coeff(int narg, char **arg)
       c.hysteresis = utils::logical(FLERR, value(iarg + 1, key), false, lmp);
       iarg += 2;
     } else if (strcmp(key, "law") == 0) {
-      const std::string name = value(iarg + 1, key);
-      BridgeLaw named;
-      if (!bridge_law_from_name(name, named))
-        error->all(FLERR, "Pair coeff granular/wet: unknown law '{}' ({})", name, bridge_law_choices());
-      c.law = static_cast<int>(named);
-      iarg += 2;
+      error->all(FLERR, "Pair coeff granular/wet: 'law' is a pair_style keyword (one capillary law "
+                 "for the whole scene): pair_style granular/wet law {}", value(iarg + 1, key));
     } else {
       error->all(FLERR,
                  "Pair coeff granular/wet: unknown keyword '{}' (known: young poisson friction "
-                 "damping capillary angle hysteresis law)",
+                 "damping capillary angle hysteresis; the law is a pair_style keyword)",
                  key);
     }
   }
@@ -409,14 +458,13 @@ void PairGranularWet::reinit()
 
 /* ----------------------------------------------------------------------
    the feature set of this scene, over all type pairs that can occur, and the kernel for it;
-   at init also the checks (one law for all wet pairs, the pendular range)
+   at init also the check of the pendular range
 ------------------------------------------------------------------------- */
 
 void PairGranularWet::select_features(bool at_init)
 {
   const int ntypes = atom->ntypes;
   any_wet = any_friction = any_damping = false;
-  int wet_law = -1;
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
       mix_params(i, j);
@@ -425,13 +473,6 @@ void PairGranularWet::select_features(bool at_init)
       any_damping |= p.damping > 0.0;
       if (p.wet()) {
         any_wet = true;
-        const int l = coeffs.get(i, coeffs.is_explicit(i, j) ? j : i).law;
-        if (wet_law >= 0 && l != wet_law)
-          error->all(FLERR,
-                     "Pair granular/wet: all wet type pairs must use the same capillary law "
-                     "(found '{}' and '{}')",
-                     granular_wet::bridge_law_name(BridgeLaw(wet_law)), granular_wet::bridge_law_name(BridgeLaw(l)));
-        wet_law = l;
         if (at_init && comm->me == 0 && maxrad[i] > 0.0 && maxrad[j] > 0.0) {
           const double astar = 4.0 * effective_radius(maxrad[i], maxrad[j]);
           if (!pendular_volume_ok(p.volume, astar))
@@ -442,7 +483,6 @@ void PairGranularWet::select_features(bool at_init)
         }
       }
     }
-  if (wet_law >= 0) law_in_use = BridgeLaw(wet_law);
 
   // one set of law parameters for the whole scene: the block reads them once
   auto same_law = [](const PairParams &a, const PairParams &b) {
@@ -1003,29 +1043,46 @@ void PairGranularWet::write_restart(FILE *fp)
 void PairGranularWet::read_restart(FILE *fp)
 {
   read_restart_settings(fp);
+  const int version = restart_version;
   allocate();
   const int me = comm->me;
+  // versions 2 and 3: each record holds a law (hysteresis, law, explicit); the scene's is that
+  // of its wet pairs, which those versions required to agree
+  const bool law_per_pair = version <= RESTART_VERSION_LAW_PER_PAIR;
+  int wet_law = -1;
   for (int i = 1; i <= atom->ntypes; i++)
     for (int j = i; j <= atom->ntypes; j++) {
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (!setflag[i][j]) continue;
-      constexpr int nreal = CoefficientTable::nreal, nint = CoefficientTable::nint;
+      constexpr int nreal = CoefficientTable::nreal;
+      const int nint = law_per_pair ? CoefficientTable::nint + 1 : CoefficientTable::nint;
       double d[nreal];
-      int k[nint];
+      int k[CoefficientTable::nint + 1];
       if (me == 0) {
         utils::sfread(FLERR, d, sizeof(double), nreal, fp, nullptr, error);
         utils::sfread(FLERR, k, sizeof(int), nint, fp, nullptr, error);
       }
       MPI_Bcast(d, nreal, MPI_DOUBLE, 0, world);
       MPI_Bcast(k, nint, MPI_INT, 0, world);
+      if (law_per_pair) {
+        const int law = static_cast<int>(law_of_restart(k[1]));
+        if (d[5] > 0.0) {    // the record's capillary volume: a wet pair
+          if (wet_law >= 0 && law != wet_law)
+            error->all(FLERR, "Pair granular/wet restart file (version {}): its wet type pairs have "
+                       "different capillary laws", version);
+          wet_law = law;
+        }
+        k[1] = k[2];
+      }
       coeffs.set_record(i, j, d, k);
       // a restart file is input too: the same checks as pair_coeff
       const std::string where = fmt::format("Pair granular/wet restart file, type pair {} {}", i, j);
       check_coeffs(where.c_str(), coeffs.get(i, j));
-      if (k[2] != 0 && k[2] != 1)
-        error->all(FLERR, "{}: corrupt record (explicit flag {})", where, k[2]);
+      if (k[1] != 0 && k[1] != 1)
+        error->all(FLERR, "{}: corrupt record (explicit flag {})", where, k[1]);
     }
+  if (wet_law >= 0) law_in_use = BridgeLaw(wet_law);
 }
 
 void PairGranularWet::write_restart_settings(FILE *fp)
@@ -1035,6 +1092,8 @@ void PairGranularWet::write_restart_settings(FILE *fp)
   fwrite(&max_overlap, sizeof(double), 1, fp);
   const int order = second_order ? 2 : 1;
   fwrite(&order, sizeof(int), 1, fp);
+  const int law = static_cast<int>(law_in_use);
+  fwrite(&law, sizeof(int), 1, fp);
 }
 
 void PairGranularWet::read_restart_settings(FILE *fp)
@@ -1048,19 +1107,27 @@ void PairGranularWet::read_restart_settings(FILE *fp)
                "version that wrote it", RESTART_VERSION);
   if (comm->me == 0) utils::sfread(FLERR, &head[1], sizeof(int), 2, fp, nullptr, error);
   MPI_Bcast(head, 3, MPI_INT, 0, world);
-  if (head[1] != RESTART_VERSION && head[1] != RESTART_VERSION_WITHOUT_TIME_ORDER)
+  if (head[1] < RESTART_VERSION_WITHOUT_TIME_ORDER || head[1] > RESTART_VERSION)
     error->all(FLERR, "Pair granular/wet: restart format {} is not the {} of this build",
                head[1], RESTART_VERSION);
   max_partners = head[2];
   if (comm->me == 0) utils::sfread(FLERR, &max_overlap, sizeof(double), 1, fp, nullptr, error);
   MPI_Bcast(&max_overlap, 1, MPI_DOUBLE, 0, world);
   int order = 2;
-  if (head[1] == RESTART_VERSION) {
+  if (head[1] > RESTART_VERSION_WITHOUT_TIME_ORDER) {
     if (comm->me == 0) utils::sfread(FLERR, &order, sizeof(int), 1, fp, nullptr, error);
     MPI_Bcast(&order, 1, MPI_INT, 0, world);
   }
   if (order != 1 && order != 2)
     error->all(FLERR, "Pair granular/wet restart file: time_order must be 1 or 2, got {}", order);
   second_order = order == 2;
+  law_in_use = granular_wet::default_bridge_law;    // (older versions: from the records)
+  if (head[1] > RESTART_VERSION_LAW_PER_PAIR) {
+    int law = 0;
+    if (comm->me == 0) utils::sfread(FLERR, &law, sizeof(int), 1, fp, nullptr, error);
+    MPI_Bcast(&law, 1, MPI_INT, 0, world);
+    law_in_use = law_of_restart(law);
+  }
   check_settings("Pair granular/wet restart file");
+  restart_version = head[1];
 }

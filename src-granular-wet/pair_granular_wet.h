@@ -40,6 +40,7 @@ class PairGranularWet : public Pair {
 
   void compute(int, int) override;
   void settings(int, char **) override;
+  void modify_params(int, char **) override;
   void coeff(int, char **) override;
   void init_style() override;
   void init_list(int, class NeighList *) override;
@@ -125,7 +126,7 @@ class PairGranularWet : public Pair {
   const granular_wet::PairParams *shared_params;
 
   bool any_wet, any_friction, any_damping;
-  granular_wet::BridgeLaw law_in_use;    // the law of every wet type pair (one per scene)
+  granular_wet::BridgeLaw law_in_use;    // the capillary law of the scene (pair_style law)
   class FixGranularWetState *store;
   class FixGranularWetVelocity *velocity;    // the half-kicks of the full-step damping, or nullptr
   bool tally_on, ledger_on;
@@ -192,6 +193,10 @@ class PairGranularWet : public Pair {
   void select_features(bool at_init);
   void check_settings(const char *where) const;
   void check_coeffs(const char *where, const granular_wet::TypePairCoefficients &c) const;
+  granular_wet::BridgeLaw law_of_restart(int number) const;
+  void parse_settings(int narg, char **arg, const char *command, bool with_capacity);
+  void log_law_change(granular_wet::BridgeLaw before) const;
+  int restart_version = 0;    // of the restart file whose settings were read last
 };
 
 }    // namespace LAMMPS_NS

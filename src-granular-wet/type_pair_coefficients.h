@@ -9,7 +9,6 @@
 // Units: those of the input (young in pressure, volume in length^3); contact_angle in radians.
 #pragma once
 
-#include "law/bridge_laws.h"
 #include "law/params.h"
 
 #include <array>
@@ -22,14 +21,14 @@ namespace granular_wet {
 struct TypePairCoefficients {
   Material material;
   int hysteresis = 1;    // 1: a bridge forms at contact and breaks at the rupture distance
-  int law = static_cast<int>(default_bridge_law);    // the capillary law's number (law/bridge_laws.h)
 };
 
 class CoefficientTable {
  public:
-  // The restart record of one type pair: the reals in the order of real_names, then hysteresis,
-  // law and whether the pair was given explicitly (the record format since restart version 2).
-  static constexpr int nreal = 7, nint = 3;
+  // The restart record of one type pair: the reals in the order of real_names, then hysteresis
+  // and whether the pair was given explicitly (the record format since restart version 4;
+  // versions 2 and 3 held the capillary law between the two, now a pair_style setting).
+  static constexpr int nreal = 7, nint = 2;
   static constexpr const char *real_names[nreal] = {"young",           "poisson", "friction", "damping",
                                                     "surface_tension", "volume",  "angle"};
 
@@ -42,7 +41,6 @@ class CoefficientTable {
       for (int i = 0; i < n; i++) rows[f][i] = reals[f].data() + static_cast<std::size_t>(i) * n;
     }
     hysteresis.assign(static_cast<std::size_t>(n) * n, 1);
-    law.assign(static_cast<std::size_t>(n) * n, static_cast<int>(default_bridge_law));
     explicit_pair.assign(static_cast<std::size_t>(n) * n, 0);
   }
 
@@ -51,7 +49,6 @@ class CoefficientTable {
   {
     for (int f = 0; f < nreal; f++) rows[f][i][j] = c.material.*material_field[f];
     hysteresis[at(i, j)] = c.hysteresis;
-    law[at(i, j)] = c.law;
     explicit_pair[at(i, j)] = is_explicit ? 1 : 0;
   }
   TypePairCoefficients get(int i, int j) const
@@ -59,7 +56,6 @@ class CoefficientTable {
     TypePairCoefficients c;
     for (int f = 0; f < nreal; f++) c.material.*material_field[f] = rows[f][i][j];
     c.hysteresis = hysteresis[at(i, j)];
-    c.law = law[at(i, j)];
     return c;
   }
   bool is_explicit(int i, int j) const { return explicit_pair[at(i, j)] != 0; }
@@ -68,16 +64,14 @@ class CoefficientTable {
   {
     for (int f = 0; f < nreal; f++) real[f] = rows[f][i][j];
     integer[0] = hysteresis[at(i, j)];
-    integer[1] = law[at(i, j)];
-    integer[2] = explicit_pair[at(i, j)];
+    integer[1] = explicit_pair[at(i, j)];
   }
   // (the caller checks the values, as it checks pair_coeff's)
   void set_record(int i, int j, const double *real, const int *integer)
   {
     for (int f = 0; f < nreal; f++) rows[f][i][j] = real[f];
     hysteresis[at(i, j)] = integer[0];
-    law[at(i, j)] = integer[1];
-    explicit_pair[at(i, j)] = integer[2];
+    explicit_pair[at(i, j)] = integer[1];
   }
 
   // The [i][j] array of one real field, by its name in real_names, or nullptr.
@@ -89,7 +83,7 @@ class CoefficientTable {
   }
   std::size_t bytes() const
   {
-    return static_cast<std::size_t>(n) * n * (nreal * sizeof(double) + 3 * sizeof(int)) +
+    return static_cast<std::size_t>(n) * n * (nreal * sizeof(double) + nint * sizeof(int)) +
         nreal * n * sizeof(double *);
   }
 
@@ -102,7 +96,7 @@ class CoefficientTable {
   int n = 0;
   std::array<std::vector<double>, nreal> reals;
   std::array<std::vector<double *>, nreal> rows;
-  std::vector<int> hysteresis, law, explicit_pair;
+  std::vector<int> hysteresis, explicit_pair;
 };
 
 }    // namespace granular_wet

@@ -21,8 +21,9 @@ def new_lammps():
     return granular_wet.lammps()
 
 
-def two_grains(coeff, x2, d1=1.0, d2=1.0, types=(1, 1), ntypes=1, extra_coeff=(), pairs="* *"):
-    """Two grains on the x axis: grain 1 at the origin, grain 2 at (x2, 0, 0)."""
+def two_grains(coeff, x2, d1=1.0, d2=1.0, types=(1, 1), ntypes=1, extra_coeff=(), pairs="* *", style=""):
+    """Two grains on the x axis: grain 1 at the origin, grain 2 at (x2, 0, 0); style: the
+    pair_style keywords (e.g. 'law willett')."""
     lmp = new_lammps()
     for line in [
         "units lj",
@@ -37,7 +38,7 @@ def two_grains(coeff, x2, d1=1.0, d2=1.0, types=(1, 1), ntypes=1, extra_coeff=()
         f"set atom 1 diameter {d1!r} density {DENSITY!r}",
         f"set atom 2 diameter {d2!r} density {DENSITY!r}",
         "velocity all set 0 0 0",
-        "pair_style granular/wet",
+        f"pair_style granular/wet {style}",
         f"pair_coeff {pairs} {coeff}",
         *[f"pair_coeff {c}" for c in extra_coeff],
         "neighbor 0.2 bin",

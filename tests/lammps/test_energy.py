@@ -15,8 +15,8 @@ comm_modify vel yes
 newton ${newton}
 boundary p p p
 read_data ${start}
-pair_style granular/wet time_order ${time_order}
-pair_coeff * * young 700000 poisson 0.3 friction 0.3 damping 0.5 capillary 0.3183 0.001 law ${law}
+pair_style granular/wet time_order ${time_order} law ${law}
+pair_coeff * * young 700000 poisson 0.3 friction 0.3 damping 0.5 capillary 0.3183 0.001
 neighbor 0.1 bin
 neigh_modify every 1 delay 0 check yes
 timestep 5e-4

@@ -70,7 +70,8 @@ write_restart ${{out}}
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1", "missing value after keyword 'capillary'"),
         ("young 1e4 poisson 0.3 friction", "missing value after keyword 'friction'"),
         ("young abc poisson 0.3 friction 0.3", "Expected floating point parameter instead of 'abc'"),
-        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 law maugis", "unknown law 'maugis'"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 law willett",
+         "'law' is a pair_style keyword (one capillary law for the whole scene): pair_style granular/wet law willett"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 hysteresis maybe", "maybe"),
         ("young 1e4 poisson 0.3 friction 0.3 angle 20", "'angle' needs 'capillary"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 angle 95", "angle must be in [0, 90)"),
@@ -113,15 +114,6 @@ def test_missing_ghost_velocities():
     lmp.command("pair_style granular/wet")
     lmp.command(f"pair_coeff * * {GOOD}")
     with pytest.raises(Exception, match="comm_modify vel yes"):
-        lmp.command("run 0")
-    lmp.close()
-
-
-def test_mixed_capillary_laws_rejected():
-    lmp = new_lammps()
-    _two_types(lmp, "pair_style granular/wet", f"pair_coeff 1 1 {GOOD} capillary 0.1 1e-3 law paper",
-               f"pair_coeff 2 2 {GOOD} capillary 0.1 1e-3 law willett")
-    with pytest.raises(Exception, match="same capillary law"):
         lmp.command("run 0")
     lmp.close()
 
@@ -211,20 +203,33 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     assert run_lmp(read, {"in": "f3.restart"}, cwd=tmp_path).returncode == 0
     # the pair style's settings lead with a magic number and a version: a file without them
     # (written before format 2) is refused before anything is misread
-    head = struct.pack("<iii", 0x67775754, 3, 32)
+    head = struct.pack("<iii", 0x67775754, 4, 32)
     assert raw.count(head) == 1
-    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 3, 32)))
+    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 4, 32)))
     r = run_lmp(read, {"in": "older.restart"}, cwd=tmp_path)
     assert r.returncode != 0
-    assert "written by a version older than restart format 3" in r.stdout + r.stderr
-    # version 2 (max_overlap, then no time_order) is read, with the default
-    at = raw.index(head) + len(head)
-    settings = struct.pack("<d", 0.1) + struct.pack("<i", 2)
-    assert raw[at:at + 12] == settings
-    v2 = raw[:raw.index(head)] + struct.pack("<iii", 0x67775754, 2, 32) + settings[:8] + raw[at + 12:]
-    (tmp_path / "v2.restart").write_bytes(v2)
-    r = run_lmp(read, {"in": "v2.restart"}, cwd=tmp_path)
-    assert r.returncode == 0, r.stdout[-2000:]
+    assert "written by a version older than restart format 4" in r.stdout + r.stderr
+    # versions 3 (the law in each type pair's record) and 2 (no time_order either) are read; the
+    # law of their wet pairs becomes the scene's: written again, the file says willett (2)
+    layout = "<iiidii i 7d 2i"    # version 4: ..., max_overlap, time_order, law; pair 1 1
+    at = raw.index(head)
+    v = list(struct.unpack_from(layout, raw, at))
+    assert v[3:6] == [0.1, 2, 1] and v[6] == 1    # max_overlap, time_order, law radius; setflag
+    rest = raw[at + struct.calcsize(layout):]
+    record = struct.pack("<i7d", *v[6:14])
+    hysteresis, explicit = v[14:16]
+    old = {3: struct.pack("<iiidi", 0x67775754, 3, 32, 0.1, 2), 2: struct.pack("<iiid", 0x67775754, 2, 32, 0.1)}
+    rewrite = tmp_path / "rewrite.in"
+    rewrite.write_text("read_restart ${in}\nwrite_restart again.restart\n")
+    for version, settings in old.items():
+        f = tmp_path / f"v{version}.restart"
+        f.write_bytes(raw[:at] + settings + record + struct.pack("<3i", hysteresis, 2, explicit) + rest)
+        r = run_lmp(read, {"in": f.name}, cwd=tmp_path)
+        assert r.returncode == 0, r.stdout[-2000:]
+        assert run_lmp(rewrite, {"in": f.name}, cwd=tmp_path).returncode == 0
+        again = (tmp_path / "again.restart").read_bytes()
+        w = struct.unpack_from(layout, again, again.index(head))
+        assert w[4:6] == (2, 2), (version, w[4:6])    # time_order 2 (v2: the default), willett
 
 
 @pytest.mark.parametrize("args,message", [
@@ -238,7 +243,9 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     ("time_order", "missing value after keyword time_order"),
     ("time_order 3", "time_order must be 1 or 2, got '3'"),
     ("time_order two", "time_order must be 1 or 2, got 'two'"),
-    ("order 2", "unknown keyword 'order' (known: max_partners, max_overlap, time_order, kernel)"),
+    ("order 2", "unknown keyword 'order' (known: law, max_partners, max_overlap, time_order, kernel)"),
+    ("law maugis", "unknown law 'maugis' (paper, radius or willett)"),
+    ("law", "missing value after keyword law"),
     ("kernel vector", "kernel must be block or pair, got 'vector'"),
 ])
 def test_pair_style_values_are_checked(args, message):
@@ -310,7 +317,7 @@ def _coeff_mutations(n, seed=2024):
     import random
 
     rng = random.Random(seed)
-    base = "* * young 1e4 poisson 0.3 friction 0.3 damping 0.5 capillary 0.1 1e-3 angle 10 hysteresis no law radius".split()
+    base = "* * young 1e4 poisson 0.3 friction 0.3 damping 0.5 capillary 0.1 1e-3 angle 10 hysteresis no".split()
     junk = ["", "-1", "0", "1e400", "nan", "inf", "abc", "young", "capillary", "law", "1e-300", "2.5.3", "#", "&"]
     out = []
     for _ in range(n):
@@ -333,7 +340,7 @@ def _coeff_mutations(n, seed=2024):
 def test_pair_coeff_fuzz_never_crashes(tmp_path):
     """60 mutated pair_coeff lines: each is accepted or rejected with one ERROR line, never a
     crash or a hang; a rejected line names granular/wet or the bad value."""
-    base = "* * young 1e4 poisson 0.3 friction 0.3 damping 0.5 capillary 0.1 1e-3 angle 10 hysteresis no law radius"
+    base = "* * young 1e4 poisson 0.3 friction 0.3 damping 0.5 capillary 0.1 1e-3 angle 10 hysteresis no"
     cases = [base] + _coeff_mutations(60)
     rejected = 0
     for k, coeff in enumerate(cases):
@@ -441,15 +448,15 @@ def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, me
     read.write_text("read_restart ${in}\nfix 1 all nve/sphere\nrun 1\n")
     assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
     raw = (tmp_path / "good.restart").read_bytes()
-    # the pair style's record: magic, version, max_partners, max_overlap, time_order,
+    # the pair style's record: magic, version, max_partners, max_overlap, time_order, law,
     # then for type pair 1 1: setflag, young poisson friction damping gamma volume angle,
-    # hysteresis law explicit
-    layout = "<iiidi i 7d 3i"
-    head = struct.pack("<iii", 0x67775754, 3, 32)
+    # hysteresis explicit
+    layout = "<iiidii i 7d 2i"
+    head = struct.pack("<iii", 0x67775754, 4, 32)
     at = raw.index(head)
     values = list(struct.unpack_from(layout, raw, at))
-    names = ["magic", "version", "max_partners", "max_overlap", "time_order", "setflag", "young",
-             "poisson", "friction", "damping", "gamma", "volume", "angle", "hysteresis", "law", "explicit"]
+    names = ["magic", "version", "max_partners", "max_overlap", "time_order", "law", "setflag", "young",
+             "poisson", "friction", "damping", "gamma", "volume", "angle", "hysteresis", "explicit"]
     assert values[names.index("young")] == 1e4 and values[names.index("law")] == 1    # radius
     assert values[names.index("time_order")] == 2
     values[names.index(field)] = value

@@ -75,7 +75,7 @@ def test_bridge_hysteresis_path():
 
 @pytest.mark.parametrize("law,c_factor", [("radius", 4.0), ("paper", 2.0)])
 def test_no_hysteresis_attracts_on_first_approach(law, c_factor):
-    lmp = two_grains(WET + f" damping 0 hysteresis no law {law}", 1.04)
+    lmp = two_grains(WET + " damping 0 hysteresis no", 1.04, style=f"law {law}")
     lmp.command("run 1")
     assert fx1(lmp) == pytest.approx(maugis(0.04, c_factor * VOL / math.pi), rel=1e-12)
     lmp.command(f"set atom 2 x {1.0 + 1.01 * D0!r}")
@@ -85,12 +85,35 @@ def test_no_hysteresis_attracts_on_first_approach(law, c_factor):
 
 
 def test_willett_law_after_contact():
-    lmp = two_grains(WET + " damping 0 law willett", 1.0 - 1e-4)
+    lmp = two_grains(WET + " damping 0", 1.0 - 1e-4, style="law willett")
     lmp.command("run 1")
     lmp.command("set atom 2 x 1.03")
     lmp.command("run 1")
     s = 0.5 * 0.03 * math.sqrt(0.5 / VOL)
     assert fx1(lmp) == pytest.approx(F0 / (1 + 2.1 * s + 10 * s * s), rel=1e-12)
+    lmp.close()
+
+
+def test_pair_modify_changes_the_law_and_keeps_the_bridge():
+    """pair_modify law: the new law's force at once on the bridge formed in contact, and back;
+    max_partners (the store's capacity) cannot change; LAMMPS's own keywords still work."""
+    lmp = two_grains(WET + " damping 0", 1.0 - 1e-4, style="time_order 1")
+    lmp.command("run 1")
+    lmp.command("set atom 2 x 1.03")
+    lmp.command("run 1")
+    s = 0.5 * 0.03 * math.sqrt(0.5 / VOL)
+    assert fx1(lmp) == pytest.approx(maugis(0.03, 4 * VOL / math.pi), rel=1e-12)
+    lmp.command("pair_modify law willett")
+    lmp.command("run 0")
+    assert fx1(lmp) == pytest.approx(F0 / (1 + 2.1 * s + 10 * s * s), rel=1e-12)
+    lmp.command("pair_modify law radius")
+    lmp.command("run 0")
+    assert fx1(lmp) == pytest.approx(maugis(0.03, 4 * VOL / math.pi), rel=1e-12)
+    with pytest.raises(Exception, match="max_partners is the capacity of the state store"):
+        lmp.command("pair_modify max_partners 64")
+    with pytest.raises(Exception, match=r"unknown law 'maugis' \(paper, radius or willett\)"):
+        lmp.command("pair_modify law maugis")
+    lmp.command("pair_modify shift no")    # LAMMPS's own keyword, in a command of its own
     lmp.close()
 
 

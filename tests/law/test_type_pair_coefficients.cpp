@@ -1,8 +1,7 @@
 // The pair_coeff table of pair style granular/wet (type_pair_coefficients.h): what is set is
-// what is read back, field by field; the restart record keeps the byte order of the files
-// written before the table existed (7 reals in the order young, poisson, friction, damping,
-// surface tension, volume, angle; then hysteresis, law, explicit); and the arrays fix adapt
-// writes through are the table's own storage.
+// what is read back, field by field; the restart record has the layout of restart version 4
+// (7 reals in the order young, poisson, friction, damping, surface tension, volume, angle; then
+// hysteresis, explicit); and the arrays fix adapt writes through are the table's own storage.
 #include "check.h"
 #include "type_pair_coefficients.h"
 
@@ -23,7 +22,6 @@ TypePairCoefficients sample(double scale)
   c.material.volume = 1e-3 * scale;
   c.material.contact_angle = 0.2 * scale;
   c.hysteresis = 0;
-  c.law = static_cast<int>(BridgeLaw::Willett);
   return c;
 }
 
@@ -32,7 +30,7 @@ bool same(const TypePairCoefficients &a, const TypePairCoefficients &b)
   const Material &m = a.material, &n = b.material;
   return m.young == n.young && m.poisson == n.poisson && m.friction == n.friction &&
       m.damping == n.damping && m.surface_tension == n.surface_tension && m.volume == n.volume &&
-      m.contact_angle == n.contact_angle && a.hysteresis == b.hysteresis && a.law == b.law;
+      m.contact_angle == n.contact_angle && a.hysteresis == b.hysteresis;
 }
 
 }    // namespace
@@ -44,9 +42,9 @@ int main()
   t.allocate(3);
   CHECK(t.field("friction") != nullptr);
 
-  // defaults of an unset cell: hysteresis on, the default law, not explicit
+  // defaults of an unset cell: hysteresis on, not explicit
   const TypePairCoefficients unset = t.get(2, 3);
-  CHECK(unset.hysteresis == 1 && unset.law == static_cast<int>(default_bridge_law));
+  CHECK(unset.hysteresis == 1);
   CHECK(!t.is_explicit(2, 3));
 
   const TypePairCoefficients a = sample(1.0), b = sample(2.0);
@@ -57,14 +55,15 @@ int main()
   CHECK(t.is_explicit(1, 2) && !t.is_explicit(3, 3));
   CHECK(!same(t.get(2, 1), a));    // (the table does not mirror: the pair style mixes [i][j], i <= j)
 
-  // the restart record: the old layout, and it round-trips
+  // the restart record: the layout of restart version 4 (the law is a pair_style setting), and
+  // it round-trips
   double d[CoefficientTable::nreal];
   int k[CoefficientTable::nint];
   t.record(1, 2, d, k);
   const double want[7] = {1e4, 0.3, 0.4, 0.8, 0.07, 1e-3, 0.2};
   for (int f = 0; f < 7; f++) CHECK_NEAR(d[f], want[f], 0.0, 0.0);
-  CHECK(k[0] == 0 && k[1] == static_cast<int>(BridgeLaw::Willett) && k[2] == 1);
-  CHECK(CoefficientTable::nreal == 7 && CoefficientTable::nint == 3);
+  CHECK(k[0] == 0 && k[1] == 1);
+  CHECK(CoefficientTable::nreal == 7 && CoefficientTable::nint == 2);
   CoefficientTable u;
   u.allocate(3);
   u.set_record(2, 2, d, k);
