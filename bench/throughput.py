@@ -33,7 +33,7 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 VENV = Path(sys.prefix)
 STYLES = ["dry", "wet", "frictionless", "undamped", "tally", "ledger", "generic", "granular", "hertz",
-          "dry_order1", "wet_order1", "dry_pair", "wet_pair"]
+          "dry_order1", "wet_order1", "dry_pair", "wet_pair", "viscous"]
 LABELS = {
     "dry": "granular/wet dry (Hertz-Mindlin, damped)",
     "wet": "granular/wet wet (V = 1e-3 a^3, P* = 1)",
@@ -48,6 +48,7 @@ LABELS = {
     "wet_order1": "granular/wet wet, time_order 1",
     "dry_pair": "granular/wet dry, kernel pair (law one pair at a time)",
     "wet_pair": "granular/wet wet, kernel pair",
+    "viscous": "granular/wet wet + viscous bridges (viscosity 0.01, h_min 1e-3 a)",
 }
 
 

@@ -45,10 +45,11 @@ void ComputeGranularWetStress::compute_array()
     const double cc = t.virial[PairGranularWet::CAPILLARY_CONTACT][c];
     const double tg = t.virial[PairGranularWet::TANGENTIAL][c];
     const double cd = t.virial[PairGranularWet::CAPILLARY_DISTANT][c];
+    const double vd = t.virial[PairGranularWet::VISCOUS_DISTANT][c];
     local[0 * 6 + c] = nc + cc;
     local[1 * 6 + c] = tg;
-    local[2 * 6 + c] = cd;
-    local[3 * 6 + c] = nc;
+    local[2 * 6 + c] = cd + vd;
+    local[3 * 6 + c] = nc + vd;
     local[4 * 6 + c] = cc + cd;
   }
   double **v = atom->v;

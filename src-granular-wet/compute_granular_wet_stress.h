@@ -4,8 +4,9 @@
    compression positive like LAMMPS pressure:
      row 1  sigma^{N,c}: normal forces of contacts (elastic + viscous + capillary in contact)
      row 2  sigma^T    : tangential forces
-     row 3  sigma^d    : capillary forces of distant bridges
-     row 4  sigma^{Ne} : normal elastic + viscous contact forces
+     row 3  sigma^d    : forces of distant bridges (capillary, and viscous with pair_coeff viscosity)
+     row 4  sigma^{Ne} : normal elastic + viscous forces (of contacts; with viscous bridges also
+                         the viscous force of distant bridges)
      row 5  sigma^cap  : all capillary forces (contacts and distant bridges)
      row 6  kinetic    : sum m v v / V (no streaming-velocity subtraction)
    rows 1+2+3 = rows 4+2+5 = the pair virial pressure (compute pressure NULL virial).

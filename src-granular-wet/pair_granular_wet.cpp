@@ -44,8 +44,10 @@ static constexpr double DEFAULT_MAX_OVERLAP = 0.1;
 // Leads the pair style's restart settings (then a version): older files have none.
 static constexpr int RESTART_MAGIC = 0x67775754;    // "gwWT"
 // 3: followed by time_order (version 2 files have none: they get the default); 4: then the
-// capillary law, which versions 2 and 3 kept in each type pair's record
-static constexpr int RESTART_VERSION = 4;
+// capillary law, which versions 2 and 3 kept in each type pair's record; 5: the type pairs'
+// records hold the bridge viscosity and h_min (CoefficientTable)
+static constexpr int RESTART_VERSION = 5;
+static constexpr int RESTART_VERSION_WITHOUT_VISCOSITY = 4;
 static constexpr int RESTART_VERSION_LAW_PER_PAIR = 3;
 static constexpr int RESTART_VERSION_WITHOUT_TIME_ORDER = 2;
 // Default fraction of critical damping; see doc/pair_granular_wet.md for the restitution.
@@ -74,7 +76,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     Pair(lmp), params(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
     second_order(true), block(new ContactBlock{}), pending(new Pending[block_capacity]),
     bridges(new PendingBridge[block_capacity]),
-    block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false),
+    block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false), any_viscous(false),
     law_in_use(granular_wet::default_bridge_law), store(nullptr), velocity(nullptr), tally_on(false), ledger_on(false)
 {
   single_block = std::make_unique<ContactBlock>();
@@ -244,6 +246,12 @@ void PairGranularWet::check_coeffs(const char *where, const TypePairCoefficients
                m.contact_angle * 180.0 / pi);
   if (m.contact_angle > 0.0 && m.volume == 0.0)
     error->all(FLERR, "{}: keyword 'angle' needs 'capillary GAMMA VOLUME'", where);
+  if (!(m.viscosity >= 0.0) || !std::isfinite(m.viscosity))
+    error->all(FLERR, "{}: viscosity must be finite and >= 0, got {}", where, m.viscosity);
+  if (m.viscosity > 0.0 && !(m.min_gap > 0.0 && std::isfinite(m.min_gap)))
+    error->all(FLERR, "{}: viscosity: the smallest gap h_min must be finite and > 0, got {}", where, m.min_gap);
+  if (m.viscosity > 0.0 && m.volume == 0.0)
+    error->all(FLERR, "{}: keyword 'viscosity' needs 'capillary GAMMA VOLUME' (the force of a bridge's liquid)", where);
   if (c.hysteresis != 0 && c.hysteresis != 1)
     error->all(FLERR, "{}: hysteresis must be yes or no, got {}", where, c.hysteresis);
 }
@@ -299,7 +307,7 @@ void PairGranularWet::overlap_too_large(int i, int j, double overlap, double dia
 
 /* ----------------------------------------------------------------------
    pair_coeff I J young E poisson NU friction MU [damping ZETA]
-              [capillary GAMMA VOLUME] [angle THETA] [hysteresis yes|no]
+              [capillary GAMMA VOLUME] [angle THETA] [viscosity ETA HMIN] [hysteresis yes|no]
 ------------------------------------------------------------------------- */
 
 void PairGranularWet::coeff(int narg, char **arg)
@@ -346,6 +354,10 @@ void PairGranularWet::coeff(int narg, char **arg)
       if (!(m.volume > 0.0))
         error->all(FLERR, "Pair coeff granular/wet: capillary volume must be finite and > 0, got {}", m.volume);
       iarg += 3;
+    } else if (strcmp(key, "viscosity") == 0) {
+      m.viscosity = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      m.min_gap = utils::numeric(FLERR, value(iarg + 2, key), false, lmp);
+      iarg += 3;
     } else if (strcmp(key, "angle") == 0) {
       m.contact_angle = utils::numeric(FLERR, value(iarg + 1, key), false, lmp) * pi / 180.0;
       iarg += 2;
@@ -358,7 +370,7 @@ void PairGranularWet::coeff(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "Pair coeff granular/wet: unknown keyword '{}' (known: young poisson friction "
-                 "damping capillary angle hysteresis; the law is a pair_style keyword)",
+                 "damping capillary angle viscosity hysteresis; the law is a pair_style keyword)",
                  key);
     }
   }
@@ -426,7 +438,7 @@ void PairGranularWet::init_style()
   // from an earlier damped run would take them and send them to the ghosts every step for
   // nothing; a run that needs them again starts from a setup, where they are zero anyway)
   velocity = dynamic_cast<FixGranularWetVelocity *>(modify->get_fix_by_id(FixGranularWetVelocity::internal_id));
-  const bool half_kicks = second_order && (any_damping || adapted);
+  const bool half_kicks = second_order && (any_damping || any_viscous || adapted);
   if (half_kicks && velocity == nullptr)
     velocity = dynamic_cast<FixGranularWetVelocity *>(
         modify->add_fix(fmt::format("{} all GRANULAR/WET/VELOCITY", FixGranularWetVelocity::internal_id)));
@@ -464,7 +476,7 @@ void PairGranularWet::reinit()
 void PairGranularWet::select_features(bool at_init)
 {
   const int ntypes = atom->ntypes;
-  any_wet = any_friction = any_damping = false;
+  any_wet = any_friction = any_damping = any_viscous = false;
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
       mix_params(i, j);
@@ -473,6 +485,7 @@ void PairGranularWet::select_features(bool at_init)
       any_damping |= p.damping > 0.0;
       if (p.wet()) {
         any_wet = true;
+        any_viscous |= p.viscous();
         if (at_init && comm->me == 0 && maxrad[i] > 0.0 && maxrad[j] > 0.0) {
           const double astar = 4.0 * effective_radius(maxrad[i], maxrad[j]);
           if (!pendular_volume_ok(p.volume, astar))
@@ -488,7 +501,8 @@ void PairGranularWet::select_features(bool at_init)
   auto same_law = [](const PairParams &a, const PairParams &b) {
     return a.effective_modulus == b.effective_modulus && a.stiffness_ratio == b.stiffness_ratio &&
         a.friction == b.friction && a.damping == b.damping && a.tension_cos == b.tension_cos &&
-        a.rupture_distance == b.rupture_distance;
+        a.rupture_distance == b.rupture_distance && a.volume == b.volume && a.viscosity == b.viscosity &&
+        a.min_gap == b.min_gap;
   };
   bool shared = true;
   for (int i = 1; i <= ntypes; i++)
@@ -502,25 +516,29 @@ void PairGranularWet::select_features(bool at_init)
   else select_damping<false, false>();
 }
 
-// (time_order 2 changes only the damping and the tangential spring: a dry frictionless
-// undamped scene has one kernel)
+// (time_order 2 changes only the velocity-dependent forces and the tangential spring: a dry
+// frictionless undamped scene has one kernel)
 template <bool W, bool Fr> void PairGranularWet::select_damping()
 {
   if (any_damping) {
     if (second_order) select_law<W, Fr, true, true>();
     else select_law<W, Fr, true, false>();
   } else {
-    if (second_order && Fr) select_law<W, Fr, false, true>();
+    if (second_order && (Fr || any_viscous)) select_law<W, Fr, false, true>();
     else select_law<W, Fr, false, false>();
   }
 }
 
+// (viscous bridges: wet scenes only, each law its own kernel with and without them)
 template <bool W, bool Fr, bool D, bool SO> void PairGranularWet::select_law()
 {
   if constexpr (!W) {
     select_ev_tally<Features<W, Fr, D, MaugisRadius, SO>>();    // (a dry scene has no bridge)
   } else {
-    with_bridge_law(law_in_use, [this](auto law) { select_ev_tally<Features<W, Fr, D, decltype(law), SO>>(); });
+    with_bridge_law(law_in_use, [this](auto law) {
+      if (any_viscous) select_ev_tally<Features<W, Fr, D, decltype(law), SO, true>>();
+      else select_ev_tally<Features<W, Fr, D, decltype(law), SO, false>>();
+    });
   }
 }
 
@@ -631,6 +649,19 @@ double PairGranularWet::approach_speed(int i, int j, const Vec3 &n) const
   return (v[i][0] - v[j][0]) * n.x + (v[i][1] - v[j][1]) * n.y + (v[i][2] - v[j][2]) * n.z;
 }
 
+// The approach speed the viscous force of a bridge uses: (v_i - v_j).n, at the full step when
+// the kernel is second order (the half-kicks, as in the contact law's full_step_correction).
+template <class F> double PairGranularWet::lubrication_speed(int i, int j, const Vec3 &n) const
+{
+  double speed = approach_speed(i, j, n);
+  if constexpr (F::full_step_velocity)
+    if (velocity) {
+      double *const *kick = velocity->half_kick();
+      speed += (kick[i][0] - kick[j][0]) * n.x + (kick[i][1] - kick[j][1]) * n.y + (kick[i][2] - kick[j][2]) * n.z;
+    }
+  return speed;
+}
+
 PairGranularWet::GrainArrays PairGranularWet::grain_arrays() const
 {
   return {atom->v, atom->omega, atom->radius, atom->rmass, velocity ? velocity->half_kick() : nullptr};
@@ -661,7 +692,7 @@ PairGranularWet::gather_contact(ContactBlock &b, int k, const GrainArrays &g, in
     b.wjz[k] = g.omega[j][2];
   }
   if constexpr (F::damped) b.reduced_mass[k] = g.rmass[i] * g.rmass[j] / (g.rmass[i] + g.rmass[j]);
-  if constexpr (F::full_step_damping) {
+  if constexpr (F::full_step_velocity) {
     b.cx[k] = g.kick[i][0] - g.kick[j][0];
     b.cy[k] = g.kick[i][1] - g.kick[j][1];
     b.cz[k] = g.kick[i][2] - g.kick[j][2];
@@ -767,7 +798,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         e.contact = k;
         e.record = F::stateful && advance ? &s : nullptr;
         gather_contact<F>(b, k, grains, i, j, -delx, -dely, -delz, rsq);
-        if (!shared) b.set_params(k, p);
+        if (!shared) b.set_params<F>(k, p);
         b.set_state(k, s);
       } else {
         const double r = std::sqrt(rsq);
@@ -827,7 +858,7 @@ void PairGranularWet::apply_pending(int npending, GrainSum &grain, double ledger
     double gap;
     if (in_contact) {
       const int k = e.contact;
-      pf = b.force(k);
+      pf = b.force<F>(k);
       n = b.normal(k);
       gap = b.gap[k];
       record_contact<F, LEDGER>(e, k, pf, w, ledger_dt, time, track_lifetimes);
@@ -887,7 +918,8 @@ template <class F> void PairGranularWet::apply_grain(const GrainSum &grain)
 /* ----------------------------------------------------------------------
    single(): the force of one pair with its stored state, without advancing it.
    fforce * (x_i - x_j) is the normal force on i; svector holds
-   0 elastic, 1 viscous, 2 capillary (attraction) magnitudes, 3 |F_T|, 4-6 F_T on i,
+   0 elastic, 1 viscous (damping and the bridge's viscous force), 2 capillary (attraction)
+   magnitudes, 3 |F_T|, 4-6 F_T on i,
    7 gap, 8 bridge flag, 9 contact flag.
 ------------------------------------------------------------------------- */
 
@@ -933,7 +965,7 @@ double PairGranularWet::single(int i, int j, int itype, int jtype, double rsq, d
   const double time = current_time();
   fforce = -pf.normal() / r;
   svector[0] = pf.elastic;
-  svector[1] = pf.viscous;
+  svector[1] = pf.viscous + pf.lubrication;
   svector[2] = pf.capillary;
   svector[3] = std::sqrt(dot(pf.tangential, pf.tangential));
   svector[4] = pf.tangential.x;
@@ -971,19 +1003,22 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
       const double length = std::sqrt(dot(d, d));
       const Vec3 n = length > 0.0 ? (1.0 / length) * d : Vec3{1.0, 0.0, 0.0};
       gather_contact<F>(b, 0, grain_arrays(), i, j, r * n.x, r * n.y, r * n.z, r * r);
-      b.set_params(0, p);
+      b.set_params<F>(0, p);
       b.set_state(0, s);
       contact_in_block<F, false>(b, 0, p, 0.0, update->dt, time);
       s = b.state(0);
-      pf = b.force(0);
+      pf = b.force<F>(0);
     } else if (c == Category::Bridge) {
-      pf = bridge<F>(p, BridgeInput{gap, atom->radius[i], atom->radius[j], time}, s);
+      const Vec3 d{x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+      const double length = std::sqrt(dot(d, d));
+      const Vec3 n = length > 0.0 ? (1.0 / length) * d : Vec3{1.0, 0.0, 0.0};
+      pf = bridge<F>(p, BridgeInput{gap, atom->radius[i], atom->radius[j], time, lubrication_speed<F>(i, j, n)}, s);
     }
   };
   // the force the kernel applied: at the time order it used
   auto with_law = [&](auto order) {
     constexpr bool SO = decltype(order)::value;
-    with_bridge_law(law_in_use, [&](auto law) { run(Features<true, true, true, decltype(law), SO>{}); });
+    with_bridge_law(law_in_use, [&](auto law) { run(Features<true, true, true, decltype(law), SO, true>{}); });
   };
   if (velocity) with_law(std::true_type{});    // (none at time_order 1)
   else with_law(std::false_type{});
@@ -1055,9 +1090,10 @@ void PairGranularWet::read_restart(FILE *fp)
       if (me == 0) utils::sfread(FLERR, &setflag[i][j], sizeof(int), 1, fp, nullptr, error);
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (!setflag[i][j]) continue;
-      constexpr int nreal = CoefficientTable::nreal;
+      const int nreal = version <= RESTART_VERSION_WITHOUT_VISCOSITY ? CoefficientTable::nreal_before_viscosity
+                                                                     : CoefficientTable::nreal;
       const int nint = law_per_pair ? CoefficientTable::nint + 1 : CoefficientTable::nint;
-      double d[nreal];
+      double d[CoefficientTable::nreal] = {};    // (older versions: no viscosity)
       int k[CoefficientTable::nint + 1];
       if (me == 0) {
         utils::sfread(FLERR, d, sizeof(double), nreal, fp, nullptr, error);

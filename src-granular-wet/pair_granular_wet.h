@@ -57,7 +57,7 @@ class PairGranularWet : public Pair {
 
   // Per-contribution tallies (docs/model.md, section 3), accumulated only on steps that compute the
   // global virial while a compute granular/wet/stress or /coordination exists.
-  enum Part { NORMAL_CONTACT = 0, CAPILLARY_CONTACT, TANGENTIAL, CAPILLARY_DISTANT, NPARTS };
+  enum Part { NORMAL_CONTACT = 0, CAPILLARY_CONTACT, TANGENTIAL, CAPILLARY_DISTANT, VISCOUS_DISTANT, NPARTS };
   struct Tally {
     double virial[NPARTS][6];   // sum over pairs of F^a r^b, a<=b (xx,yy,zz,xy,xz,yz), this rank
     double contacts;            // pairs in contact (owned-pair weighted, like the virial)
@@ -125,7 +125,7 @@ class PairGranularWet : public Pair {
   // the parameters of every type pair, when they all agree on what the law reads (else nullptr)
   const granular_wet::PairParams *shared_params;
 
-  bool any_wet, any_friction, any_damping;
+  bool any_wet, any_friction, any_damping, any_viscous;
   granular_wet::BridgeLaw law_in_use;    // the capillary law of the scene (pair_style law)
   class FixGranularWetState *store;
   class FixGranularWetVelocity *velocity;    // the half-kicks of the full-step damping, or nullptr
@@ -163,6 +163,7 @@ class PairGranularWet : public Pair {
                              double dx, double dy, double dz, double distance_squared);
   std::unique_ptr<granular_wet::ContactBlock> single_block;    // single()'s block of one
   double approach_speed(int i, int j, const granular_wet::Vec3 &n) const;    // (v_i - v_j).n
+  template <class F> double lubrication_speed(int i, int j, const granular_wet::Vec3 &n) const;
   // The bookkeeping of one pair (energy ledger, lifetime endings, tallies), apart from the
   // kinematics and the law; LEDGER and TALLY select it at compile time.
   template <class F, bool LEDGER>

@@ -69,11 +69,14 @@ PairGranularWet::distant_bridge(const PairParams &p, PairState &s, int i, int j,
     if (s.contact != 0.0 && ledger_dt > 0.0)
       ledger.viscous += weight * contact_end<F>(p, s, i, j, approach_speed(i, j, n));
   [[maybe_unused]] const double spring_left = LEDGER && s.contact != 0.0 ? stored_spring_energy(p, s) : 0.0;
-  const PairForce force = bridge<F>(p, BridgeInput{gap, radi, radj, time}, s);
+  [[maybe_unused]] double viscous_speed = 0.0;
+  if constexpr (F::viscous) viscous_speed = lubrication_speed<F>(i, j, n);
+  const PairForce force = bridge<F>(p, BridgeInput{gap, radi, radj, time, viscous_speed}, s);
   if constexpr (LEDGER) {
     const bool formed = before.bridge == 0.0 && s.bridge != 0.0;
     const double approach = formed ? approach_speed(i, j, n) : 0.0;
-    account_bridge<F>(ledger, p, force, gap, radi, radj, approach, spring_left, formed, ledger_dt, weight);
+    account_bridge<F>(ledger, p, force, gap, radi, radj, approach, spring_left, formed, ledger_dt,
+                      weight, viscous_speed);
   }
   if constexpr (F::stateful)
     if (track_lifetimes && before.contact != s.contact) report_endings(before, s, time, weight);
@@ -126,12 +129,13 @@ PairGranularWet::tally_pair(const Pending &e, const PairForce &pf, const Vec3 &n
     tallies.contacts += w;
     if constexpr (F::wet)
       if (params[atom->type[e.i]][atom->type[e.j]].rupture_distance > 0.0) tallies.bridged_contacts += w;
-    add(NORMAL_CONTACT, -(pf.elastic + pf.viscous) * n);
+    add(NORMAL_CONTACT, -(pf.elastic + pf.viscous + pf.lubrication) * n);
     add(CAPILLARY_CONTACT, pf.capillary * n);
     add(TANGENTIAL, pf.tangential);
   } else {
     tallies.distant_bridges += w;
     add(CAPILLARY_DISTANT, pf.capillary * n);
+    if constexpr (F::viscous) add(VISCOUS_DISTANT, -pf.lubrication * n);
   }
 }
 

@@ -26,11 +26,13 @@ struct TypePairCoefficients {
 class CoefficientTable {
  public:
   // The restart record of one type pair: the reals in the order of real_names, then hysteresis
-  // and whether the pair was given explicitly (the record format since restart version 4;
-  // versions 2 and 3 held the capillary law between the two, now a pair_style setting).
-  static constexpr int nreal = 7, nint = 2;
-  static constexpr const char *real_names[nreal] = {"young",           "poisson", "friction", "damping",
-                                                    "surface_tension", "volume",  "angle"};
+  // and whether the pair was given explicitly (the record format since restart version 5;
+  // versions before 5 end the reals at the angle, and versions 2 and 3 held the capillary law
+  // between the two integers, now a pair_style setting).
+  static constexpr int nreal = 9, nint = 2;
+  static constexpr int nreal_before_viscosity = 7;
+  static constexpr const char *real_names[nreal] = {"young",  "poisson", "friction",  "damping", "surface_tension",
+                                                    "volume", "angle",   "viscosity", "min_gap"};
 
   void allocate(int ntypes)
   {
@@ -89,8 +91,8 @@ class CoefficientTable {
 
  private:
   static constexpr double Material::*material_field[nreal] = {
-      &Material::young,           &Material::poisson, &Material::friction, &Material::damping,
-      &Material::surface_tension, &Material::volume,  &Material::contact_angle};
+      &Material::young,  &Material::poisson,       &Material::friction,  &Material::damping, &Material::surface_tension,
+      &Material::volume, &Material::contact_angle, &Material::viscosity, &Material::min_gap};
   std::size_t at(int i, int j) const { return static_cast<std::size_t>(i) * n + j; }
 
   int n = 0;

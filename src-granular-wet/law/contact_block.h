@@ -35,6 +35,7 @@ struct ContactBlock {
   // per-pair parameters, when the pairs of a block do not all share one PairParams
   double modulus[block_stride], stiffness_ratio[block_stride], friction[block_stride];
   double damping[block_stride], tension_cos[block_stride], rupture_distance[block_stride];
+  double volume[block_stride], viscosity[block_stride], min_gap[block_stride];    // (F::viscous)
   // the pair state (PairState), read and advanced in place
   double ftx[block_stride], fty[block_stride], ftz[block_stride];
   double normal_stiffness[block_stride], bridge[block_stride], contact[block_stride];
@@ -44,13 +45,14 @@ struct ContactBlock {
   // tangential losses (TangentialLosses)
   double nx[block_stride], ny[block_stride], nz[block_stride], gap[block_stride];
   double elastic[block_stride], viscous[block_stride], capillary[block_stride];
+  double lubrication[block_stride];    // (F::viscous)
   double tx[block_stride], ty[block_stride], tz[block_stride];
   double lever_i[block_stride], lever_j[block_stride];
   double loss_stiffness[block_stride], loss_sliding[block_stride];
 
   bool full() const { return size == block_capacity; }
 
-  void set_params(int k, const PairParams &p)
+  template <class F> void set_params(int k, const PairParams &p)
   {
     modulus[k] = p.effective_modulus;
     stiffness_ratio[k] = p.stiffness_ratio;
@@ -58,9 +60,14 @@ struct ContactBlock {
     damping[k] = p.damping;
     tension_cos[k] = p.tension_cos;
     rupture_distance[k] = p.rupture_distance;
+    if constexpr (F::viscous) {
+      volume[k] = p.volume;
+      viscosity[k] = p.viscosity;
+      min_gap[k] = p.min_gap;
+    }
   }
-  // (contact() reads no other field of PairParams)
-  PairParams params(int k) const
+  // (contact<F>() reads no other field of PairParams)
+  template <class F> PairParams params(int k) const
   {
     PairParams p;
     p.effective_modulus = modulus[k];
@@ -69,6 +76,11 @@ struct ContactBlock {
     p.damping = damping[k];
     p.tension_cos = tension_cos[k];
     p.rupture_distance = rupture_distance[k];
+    if constexpr (F::viscous) {
+      p.volume = volume[k];
+      p.viscosity = viscosity[k];
+      p.min_gap = min_gap[k];
+    }
     return p;
   }
   void set_state(int k, const PairState &s)
@@ -93,13 +105,14 @@ struct ContactBlock {
     s.contact_birth = contact_birth[k];
     return s;
   }
-  PairForce force(int k) const
+  template <class F> PairForce force(int k) const
   {
     PairForce f;
     f.category = Category::Contact;
     f.elastic = elastic[k];
     f.viscous = viscous[k];
     f.capillary = capillary[k];
+    if constexpr (F::viscous) f.lubrication = lubrication[k];
     f.tangential = {tx[k], ty[k], tz[k]};
     f.lever_i = lever_i[k];
     f.lever_j = lever_j[k];
@@ -133,7 +146,7 @@ inline void contact_in_block(ContactBlock &b, int k, const PairParams &p, double
     in.omega_i = {b.wix[k], b.wiy[k], b.wiz[k]};
     in.omega_j = {b.wjx[k], b.wjy[k], b.wjz[k]};
   }
-  if constexpr (F::full_step_damping) in.full_step_correction = b.full_step_correction(k);
+  if constexpr (F::full_step_velocity) in.full_step_correction = b.full_step_correction(k);
   in.dt = dt;
   in.damping_dt = damping_dt;
   in.time = time;
@@ -144,6 +157,7 @@ inline void contact_in_block(ContactBlock &b, int k, const PairParams &p, double
   b.elastic[k] = f.elastic;
   b.viscous[k] = f.viscous;
   b.capillary[k] = f.capillary;
+  if constexpr (F::viscous) b.lubrication[k] = f.lubrication;
   b.tx[k] = f.tangential.x;
   b.ty[k] = f.tangential.y;
   b.tz[k] = f.tangential.z;
@@ -168,7 +182,7 @@ __attribute__((flatten)) inline void contact_block(ContactBlock &b, const PairPa
     const PairParams one = *shared;
     for (int k = 0; k < n; k++) contact_in_block<F, LossesT>(b, k, one, dt, damping_dt, time);
   } else {
-    for (int k = 0; k < n; k++) contact_in_block<F, LossesT>(b, k, b.params(k), dt, damping_dt, time);
+    for (int k = 0; k < n; k++) contact_in_block<F, LossesT>(b, k, b.params<F>(k), dt, damping_dt, time);
   }
 }
 

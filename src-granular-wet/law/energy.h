@@ -27,6 +27,9 @@
 //              jumps at formation (0 -> F0) and at rupture (f(D0) -> 0), and velocity Verlet
 //              applies each new force over half of the step before: the ledger books the jumps
 //              at mid-step, which keeps the balance second order in dt
+//   lubrication  work of the bridges' viscous force (law/lubrication.h), F_k u_k dt with u_k the
+//              approach speed the force used: second order with the full-step velocity, as the
+//              damping's; at time order 1 (u_k the half-step speed) first order
 #pragma once
 
 #include "capillary.h"
@@ -45,17 +48,18 @@ struct EnergyLedger {
   double sliding = 0.0;               // dissipated
   double stiffness = 0.0;             // dissipated
   double bridge = 0.0;                // dissipated
+  double lubrication = 0.0;           // dissipated
 
   void clear_stored() { normal_elastic = tangential_elastic = capillary = 0.0; }
   double stored() const { return normal_elastic + tangential_elastic + capillary; }
-  double dissipated() const { return viscous + sliding + stiffness + bridge; }
+  double dissipated() const { return viscous + sliding + stiffness + bridge + lubrication; }
 };
 constexpr int energy_ledger_size = sizeof(EnergyLedger) / sizeof(double);
 
 // One pair in contact after contact(): pf its forces, s its updated state, losses what
 // contact() reported for its spring, approach_speed (v_i - v_j).n at the half step, formed
-// whether the bridge was born in this update; with the full-step damping also the full-step
-// approach speed the viscous force used.
+// whether the bridge was born in this update; with the full-step velocity also the full-step
+// approach speed the viscous forces used.
 // dt = 0 (a setup evaluation) counts the stored energies only. The weight is 1/2 for a pair
 // that two ranks both evaluate (newton off across a rank boundary).
 template <class F>
@@ -88,6 +92,9 @@ inline void account_contact(EnergyLedger &e, const PairParams &p, const PairForc
         e.viscous += weight * pf.viscous * approach_speed * dt * (0.75 + 0.25 * c_ratio);
       }
     }
+    if constexpr (F::viscous)
+      e.lubrication += weight * pf.lubrication *
+          (F::full_step_velocity ? full_step_approach_speed : approach_speed) * dt;
     e.sliding += weight * losses.sliding;
     e.stiffness += weight * losses.stiffness;
     if (formed) e.bridge -= weight * (u_cap + 0.5 * pf.capillary * approach_speed * dt);
@@ -95,11 +102,13 @@ inline void account_contact(EnergyLedger &e, const PairParams &p, const PairForc
 }
 
 // A bridge between separated grains after bridge(); spring_left is the tangential energy the
-// pair held at its last contact step (its spring is gone now).
+// pair held at its last contact step (its spring is gone now); lubrication_speed the approach
+// speed its viscous force used (BridgeInput::approach_speed).
 template <class F>
 inline void account_bridge(EnergyLedger &e, const PairParams &p, const PairForce &pf, double gap,
                            double radius_i, double radius_j, double approach_speed,
-                           double spring_left, bool formed, double dt, double weight)
+                           double spring_left, bool formed, double dt, double weight,
+                           double lubrication_speed = 0.0)
 {
   if constexpr (F::wet) {
     using Law = typename F::Law;
@@ -108,6 +117,7 @@ inline void account_bridge(EnergyLedger &e, const PairParams &p, const PairForce
     const double u_cap = bridge_energy<Law>(F0, gap, c, p.rupture_distance);
     e.capillary += weight * u_cap;
     if (dt > 0.0) {
+      if constexpr (F::viscous) e.lubrication += weight * pf.lubrication * lubrication_speed * dt;
       e.stiffness += weight * spring_left;
       if (formed) e.bridge -= weight * (u_cap + 0.5 * pf.capillary * approach_speed * dt);
     }

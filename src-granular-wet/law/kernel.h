@@ -4,8 +4,8 @@
 //   n      unit vector from the centre of i to the centre of j
 //   gap    h = |x_j - x_i| - R_i - R_j; h < 0 is an overlap (elastic deflection -h)
 //   forces are forces ON i; j receives the opposite force
-//   "elastic", "viscous" are repulsive magnitudes, "capillary" an attractive magnitude, so the
-//   normal force on i is (capillary - elastic - viscous) n.
+//   "elastic", "viscous", "lubrication" are repulsive magnitudes, "capillary" an attractive
+//   magnitude, so the normal force on i is (capillary - elastic - viscous - lubrication) n.
 //
 // A pair is first classified (no kinematics needed), then exactly one of contact() or bridge()
 // runs; a pair classified None has its state cleared, which is how a bridge that stretched
@@ -13,12 +13,15 @@
 //
 // Order inside contact(), which carries physics: Hertz, then the tangential spring bounded by
 // mu * ELASTIC normal force (so the capillary attraction never enters the Coulomb bound, unlike
-// LAMMPS's cohesive models that shift it), then normal damping, then the capillary force.
+// LAMMPS's cohesive models that shift it), then normal damping, then the capillary force and,
+// with ViscousT, the bridge's viscous force (law/lubrication.h; it acts on every bridge, in
+// contact at the regularised gap h_min).
 #pragma once
 
 #include "capillary.h"
 #include "damping.h"
 #include "hertz.h"
+#include "lubrication.h"
 #include "mindlin.h"
 #include "pair_state.h"
 #include "params.h"
@@ -32,13 +35,18 @@ namespace granular_wet {
 // integrates K_T over the step, from the touch in the step where the contact begins
 // (law/mindlin.h). Without it the damping sees the half-step velocity and the increment takes
 // K_T at the step's end, as LAMMPS's granular styles do: both are first order.
-template <bool WetT, bool FrictionT, bool DampedT, class LawT = MaugisRadius, bool SecondOrderT = false>
+// ViscousT (wet scenes only): the bridges' viscous force, whose velocity is the full-step one
+// under SecondOrderT as the damping's (full_step_velocity).
+template <bool WetT, bool FrictionT, bool DampedT, class LawT = MaugisRadius, bool SecondOrderT = false,
+          bool ViscousT = false>
 struct Features {
   static constexpr bool wet = WetT;
   static constexpr bool friction = FrictionT;
   static constexpr bool damped = DampedT;
   static constexpr bool second_order = SecondOrderT;
+  static constexpr bool viscous = WetT && ViscousT;
   static constexpr bool full_step_damping = DampedT && SecondOrderT;
+  static constexpr bool full_step_velocity = SecondOrderT && (DampedT || viscous);
   using Law = LawT;
   // A pair state must be kept from step to step only for bridges or tangential springs.
   static constexpr bool stateful = WetT || FrictionT;
@@ -81,11 +89,11 @@ struct ContactInput {
   Vec3 omega_i, omega_j;
   double dt;               // 0 = evaluate without advancing the state
   double time;             // for contact and bridge birth times
-  // Full-step damping only. Velocity Verlet gives the forces of step n the half-step
-  // velocities v(n - 1/2); the viscous force needs v(n). The caller's estimate of
+  // Full-step velocity only (F::full_step_velocity). Velocity Verlet gives the forces of step n
+  // the half-step velocities v(n - 1/2); the viscous forces need v(n). The caller's estimate of
   // (v_i - v_j)(n) - (v_i - v_j)(n - 1/2): dt/2 (f_i/m_i - f_j/m_j) of step n - 1. Only the
-  // viscous force uses it: the tangential spring integrates the half-step velocity, which is
-  // the midpoint of the step it advances.
+  // viscous forces (damping, bridge) use it: the tangential spring integrates the half-step
+  // velocity, which is the midpoint of the step it advances.
   Vec3 full_step_correction{};
   double damping_dt = 0.0;    // the step the viscous force acts over (also in setup, where dt = 0)
 };
@@ -95,19 +103,21 @@ struct BridgeInput {
   double gap;              // in (0, D0]
   double radius_i, radius_j;
   double time;
+  double approach_speed = 0.0;    // (v_i - v_j).n, for the viscous force (full step: see above)
 };
 
 struct PairForce {
   Category category = Category::None;
   double elastic = 0.0;      // F_N^e
-  double viscous = 0.0;      // F_N^v
+  double viscous = 0.0;      // F_N^v of the contact's damping
   double capillary = 0.0;    // attraction magnitude
+  double lubrication = 0.0;  // the bridge's viscous force (law/lubrication.h)
   Vec3 tangential;           // on i
   bool sliding = false;
   // Total force on i is normal() n + tangential. Torques: lever_i n x tangential on i and
   // lever_j n x tangential on j.
   double lever_i = 0.0, lever_j = 0.0;
-  double normal() const { return capillary - elastic - viscous; }
+  double normal() const { return capillary - elastic - viscous - lubrication; }
 };
 
 // losses (optional): where the tangential spring's energy went in this update (energy ledger).
@@ -177,6 +187,14 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
   if constexpr (F::wet) {
     if (p.wet()) {
       out.capillary = tensile_strength(p.tension_cos, Rstar);
+      if constexpr (F::viscous) {
+        const Vec3 u = F::full_step_velocity ? in.relative_velocity + in.full_step_correction
+                                             : in.relative_velocity;
+        // (a pair of the scene without viscosity has h_min 0: not evaluated there)
+        out.lubrication = p.viscosity > 0.0
+            ? lubrication_force(p.viscosity, Rstar, p.volume, in.gap, p.min_gap, dot(u, in.n))
+            : 0.0;
+      }
       if (s.bridge == 0.0) {
         s.bridge = 1.0;
         s.bridge_birth = in.time;
@@ -210,6 +228,10 @@ inline PairForce bridge(const PairParams &p, const BridgeInput &in, PairState &s
     const double Rstar = effective_radius(in.radius_i, in.radius_j);
     out.capillary =
         Law::force(tensile_strength(p.tension_cos, Rstar), in.gap, Law::decay(p.volume, Rstar));
+    if constexpr (F::viscous)
+      out.lubrication = p.viscosity > 0.0
+          ? lubrication_force(p.viscosity, Rstar, p.volume, in.gap, p.min_gap, in.approach_speed)
+          : 0.0;
     if (s.bridge == 0.0) {    // only without hysteresis
       s.bridge = 1.0;
       s.bridge_birth = in.time;

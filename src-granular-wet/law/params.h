@@ -24,6 +24,8 @@ struct Material {
   double surface_tension = 0.0;  // Gamma (0 = dry)
   double volume = 0.0;         // meniscus volume V (length^3)
   double contact_angle = 0.0;  // theta in radians
+  double viscosity = 0.0;      // eta of the bridges' liquid (pressure x time; 0: no viscous force)
+  double min_gap = 0.0;        // h_min, the gap below which the viscous force stops growing
 };
 
 // Everything the kernel needs for one type pair; atom-pair dependent pieces (R*, F0, the decay
@@ -37,7 +39,10 @@ struct PairParams {
   double volume = 0.0;              // V
   double rupture_distance = 0.0;    // D0 = V^(1/3) (1 + theta/2); 0 for a dry pair
   bool hysteresis = true;           // bridge forms on contact only (true) or whenever gap <= D0
+  double viscosity = 0.0;           // eta (law/lubrication.h); 0: no viscous bridge force
+  double min_gap = 0.0;             // h_min of the viscous force's regularisation
   bool wet() const { return rupture_distance > 0.0; }
+  bool viscous() const { return wet() && viscosity > 0.0; }
 };
 
 inline double effective_modulus(double Ei, double nui, double Ej, double nuj)
@@ -61,8 +66,8 @@ inline double rupture_distance(double volume, double contact_angle)
 }
 
 // Mixed parameters for a type pair built from two materials. Friction, damping and the liquid
-// (Gamma cos theta, V) are mixed by the geometric mean for friction/damping and the arithmetic
-// mean for the liquid; a pair is wet only if both sides are wet.
+// (Gamma cos theta, V, eta, h_min) are mixed by the geometric mean for friction/damping and the
+// arithmetic mean for the liquid; a pair is wet only if both sides are wet.
 inline PairParams mix(const Material &a, const Material &b, bool hysteresis)
 {
   PairParams p;
@@ -76,6 +81,8 @@ inline PairParams mix(const Material &a, const Material &b, bool hysteresis)
                            b.surface_tension * std::cos(b.contact_angle));
     p.volume = 0.5 * (a.volume + b.volume);
     p.rupture_distance = rupture_distance(p.volume, 0.5 * (a.contact_angle + b.contact_angle));
+    p.viscosity = 0.5 * (a.viscosity + b.viscosity);
+    p.min_gap = 0.5 * (a.min_gap + b.min_gap);
   }
   return p;
 }

@@ -73,6 +73,10 @@ write_restart ${{out}}
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 law willett",
          "'law' is a pair_style keyword (one capillary law for the whole scene): pair_style granular/wet law willett"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 hysteresis maybe", "maybe"),
+        ("young 1e4 poisson 0.3 friction 0.3 viscosity 1e-3 1e-4", "keyword 'viscosity' needs 'capillary GAMMA VOLUME'"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity -1 1e-4", "viscosity must be finite and >= 0, got -1"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity 1e-3 0", "the smallest gap h_min must be finite and > 0, got 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity 1e-3", "missing value after keyword 'viscosity'"),
         ("young 1e4 poisson 0.3 friction 0.3 angle 20", "'angle' needs 'capillary"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 angle 95", "angle must be in [0, 90)"),
     ],
@@ -203,27 +207,31 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     assert run_lmp(read, {"in": "f3.restart"}, cwd=tmp_path).returncode == 0
     # the pair style's settings lead with a magic number and a version: a file without them
     # (written before format 2) is refused before anything is misread
-    head = struct.pack("<iii", 0x67775754, 4, 32)
+    head = struct.pack("<iii", 0x67775754, 5, 32)
     assert raw.count(head) == 1
-    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 4, 32)))
+    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 5, 32)))
     r = run_lmp(read, {"in": "older.restart"}, cwd=tmp_path)
     assert r.returncode != 0
-    assert "written by a version older than restart format 4" in r.stdout + r.stderr
-    # versions 3 (the law in each type pair's record) and 2 (no time_order either) are read; the
-    # law of their wet pairs becomes the scene's: written again, the file says willett (2)
-    layout = "<iiidii i 7d 2i"    # version 4: ..., max_overlap, time_order, law; pair 1 1
+    assert "written by a version older than restart format 5" in r.stdout + r.stderr
+    # versions 4 (7 reals per type pair: no viscosity), 3 (the law in each type pair's record)
+    # and 2 (no time_order either) are read; the law of the wet pairs of 2 and 3 becomes the
+    # scene's: written again, the file says willett (2)
+    layout = "<iiidii i 9d 2i"    # version 5: ..., max_overlap, time_order, law; pair 1 1
     at = raw.index(head)
     v = list(struct.unpack_from(layout, raw, at))
     assert v[3:6] == [0.1, 2, 1] and v[6] == 1    # max_overlap, time_order, law radius; setflag
+    assert v[14:16] == [0.0, 0.0]    # no viscosity
     rest = raw[at + struct.calcsize(layout):]
     record = struct.pack("<i7d", *v[6:14])
-    hysteresis, explicit = v[14:16]
-    old = {3: struct.pack("<iiidi", 0x67775754, 3, 32, 0.1, 2), 2: struct.pack("<iiid", 0x67775754, 2, 32, 0.1)}
+    hysteresis, explicit = v[16:18]
+    old = {4: struct.pack("<iiidii", 0x67775754, 4, 32, 0.1, 2, 2) + record + struct.pack("<2i", hysteresis, explicit),
+           3: struct.pack("<iiidi", 0x67775754, 3, 32, 0.1, 2) + record + struct.pack("<3i", hysteresis, 2, explicit),
+           2: struct.pack("<iiid", 0x67775754, 2, 32, 0.1) + record + struct.pack("<3i", hysteresis, 2, explicit)}
     rewrite = tmp_path / "rewrite.in"
     rewrite.write_text("read_restart ${in}\nwrite_restart again.restart\n")
     for version, settings in old.items():
         f = tmp_path / f"v{version}.restart"
-        f.write_bytes(raw[:at] + settings + record + struct.pack("<3i", hysteresis, 2, explicit) + rest)
+        f.write_bytes(raw[:at] + settings + rest)
         r = run_lmp(read, {"in": f.name}, cwd=tmp_path)
         assert r.returncode == 0, r.stdout[-2000:]
         assert run_lmp(rewrite, {"in": f.name}, cwd=tmp_path).returncode == 0
@@ -435,6 +443,8 @@ def test_ages_of_a_stateless_pair_style_is_an_error():
     ("law", 7, "capillary law number 7 is not one of this build's (paper, radius or willett)"),
     ("law", -1, "capillary law number -1 is not one of this build's (paper, radius or willett)"),
     ("hysteresis", 5, "hysteresis must be yes or no, got 5"),
+    ("viscosity", -1.0, "restart file, type pair 1 1: viscosity must be finite and >= 0, got -1"),
+    ("viscosity", 0.01, "viscosity: the smallest gap h_min must be finite and > 0, got 0"),
     ("time_order", 3, "time_order must be 1 or 2, got 3"),
 ])
 def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, message):
@@ -449,14 +459,15 @@ def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, me
     assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
     raw = (tmp_path / "good.restart").read_bytes()
     # the pair style's record: magic, version, max_partners, max_overlap, time_order, law,
-    # then for type pair 1 1: setflag, young poisson friction damping gamma volume angle,
-    # hysteresis explicit
-    layout = "<iiidii i 7d 2i"
-    head = struct.pack("<iii", 0x67775754, 4, 32)
+    # then for type pair 1 1: setflag, young poisson friction damping gamma volume angle
+    # viscosity min_gap, hysteresis explicit
+    layout = "<iiidii i 9d 2i"
+    head = struct.pack("<iii", 0x67775754, 5, 32)
     at = raw.index(head)
     values = list(struct.unpack_from(layout, raw, at))
     names = ["magic", "version", "max_partners", "max_overlap", "time_order", "law", "setflag", "young",
-             "poisson", "friction", "damping", "gamma", "volume", "angle", "hysteresis", "explicit"]
+             "poisson", "friction", "damping", "gamma", "volume", "angle", "viscosity", "min_gap",
+             "hysteresis", "explicit"]
     assert values[names.index("young")] == 1e4 and values[names.index("law")] == 1    # radius
     assert values[names.index("time_order")] == 2
     values[names.index(field)] = value

@@ -66,3 +66,15 @@ def test_the_bridge_example_follows_the_law(tmp_path):
     approach = runs[0]
     apart = np.array(approach["v_gap"], float) > 0
     assert np.all(np.array(approach["v_force"], float)[apart] == 0), "no bridge before the first contact"
+
+
+def test_the_viscous_bridge_example_follows_the_law(tmp_path):
+    """The pull of in.viscous_bridge: the force on grain 2 is the capillary law plus the viscous
+    force of the bridge, both by hand in the deck; the viscous part is not negligible."""
+    pull = _run("viscous_bridge", 1, tmp_path)[-1]
+    gap, force, by_hand, viscous = (np.array(pull[k], float) for k in ("v_gap", "v_force", "v_by_hand", "v_viscous"))
+    bridged = (gap > 0) & (gap <= 0.1)
+    assert bridged.sum() > 20
+    np.testing.assert_allclose(force[bridged], by_hand[bridged], rtol=1e-6)
+    assert np.abs(viscous[bridged]).max() > 0.5 * np.abs(force[bridged]).max()
+    assert np.all(force[gap > 0.1] == 0)

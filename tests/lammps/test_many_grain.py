@@ -55,10 +55,11 @@ def test_step0_forces_identical_across_ranks_and_newton(prep, nprocs, newton):
     assert np.allclose(g[:6], gref[:6], rtol=0, atol=1e-12 * np.abs(gref[:6]).max())
 
 
-@pytest.mark.parametrize("nprocs,newton", [(2, "off"), (4, "on")])
-def test_sheared_trajectories_agree_across_ranks(prep, nprocs, newton):
-    ref, gref = _run(prep, "sh_ref", nrun=100, motion="shear")
-    got, g = _run(prep, f"sh_{nprocs}_{newton}", nprocs=nprocs, newton=newton, nrun=100, motion="shear")
+@pytest.mark.parametrize("nprocs,newton,viscosity", [(2, "off", 0), (4, "on", 0), (2, "off", 0.05), (2, "on", 0.05)])
+def test_sheared_trajectories_agree_across_ranks(prep, nprocs, newton, viscosity):
+    ref, gref = _run(prep, f"sh_ref_{viscosity}", nrun=100, motion="shear", viscosity=viscosity)
+    got, g = _run(prep, f"sh_{nprocs}_{newton}_{viscosity}", nprocs=nprocs, newton=newton, nrun=100,
+                  motion="shear", viscosity=viscosity)
     pos = lambda a: np.column_stack([a["x"], a["y"], a["z"]])
     assert np.abs(pos(got) - pos(ref)).max() < 1e-8
     assert g[6:8].tolist() == gref[6:8].tolist()
@@ -161,20 +162,33 @@ def test_run0_twice_changes_nothing(prep):
     lmp.close()
 
 
-@pytest.mark.parametrize("newton", ["on", "off"])
-def test_stress_parts_sum_to_the_virial(prep, newton):
+@pytest.mark.parametrize("newton,viscous", [("on", False), ("off", False), ("on", True), ("off", True)])
+def test_stress_parts_sum_to_the_virial(prep, newton, viscous):
+    """Rows 1 + 2 + 3 and 4 + 2 + 5 of compute granular/wet/stress are the pair virial, also with
+    the viscous force of the bridges, whose distant part is in rows 3 and 4 and not in row 5
+    (every capillary force)."""
     from lammps import LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY, LMP_TYPE_VECTOR
 
     lmp = new_lammps()
     lmp.command(f"newton {newton}")
     lmp.command("comm_modify vel yes")
     lmp.command(f"read_restart {prep / 'prep.restart'}")
+    if viscous:
+        lmp.command("pair_coeff * * young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3 viscosity 0.05 2e-3")
     for c in ["fix 1 all nve/sphere", "fix 2 all deform 1 xy erate 0.2 remap v",
               "compute st all granular/wet/stress", "compute vir all pressure NULL virial",
               "thermo_style custom step c_vir[1] c_st[1][1]", "thermo 7", "run 20"]:
         lmp.command(c)
     st = np.array(lmp.numpy.extract_compute("st", LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY))
     vir = np.array(lmp.numpy.extract_compute("vir", LMP_STYLE_GLOBAL, LMP_TYPE_VECTOR))
+    if viscous:    # two setups of one state, without the viscous force: row 5 the same, row 3 not
+        lmp.command("run 0")
+        with_it = np.array(lmp.numpy.extract_compute("st", LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY))
+        lmp.command("pair_coeff * * young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3")
+        lmp.command("run 0")
+        inviscid = np.array(lmp.numpy.extract_compute("st", LMP_STYLE_GLOBAL, LMP_TYPE_ARRAY))
+        assert np.abs(inviscid[4] - with_it[4]).max() <= 1e-12 * np.abs(with_it[4]).max()
+        assert np.abs(inviscid[2] - with_it[2]).max() > 1e-3 * np.abs(with_it[2]).max()
     lmp.close()
     scale = np.abs(vir).max()
     assert np.abs(st[0] + st[1] + st[2] - vir).max() < 1e-12 * scale
@@ -273,14 +287,19 @@ def _state_after(lmp):
     return x, f, t
 
 
-@pytest.mark.parametrize("every", [100, 37])
-def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every):
+@pytest.mark.parametrize("every,undamped", [
+    (100, "young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3"),
+    (37, "young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3"),
+    (37, "young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3 viscosity 0.05 2e-3"),
+    (37, "young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3"),
+])
+def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every, undamped):
     """A file written during a run by 'restart N' holds that step's pair states: continued
     from it, the run is the unbroken one (forces at the restored step, then positions), undamped
-    with friction and bridges. Every restart step of the run is checked (a step whose pair
-    states were gathered at its own reneighbouring, before its force update, was one step
-    behind). Rank count and newton: test_restart_split_on_other_rank_count_matches_unsplit_run."""
-    undamped = "young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3"
+    with friction and bridges, and damped without and with viscous bridges (the file also holds
+    the half-kicks of their full-step velocity). The reference is one unbroken run. Every restart step of the run is checked (a step
+    whose pair states were gathered at its own reneighbouring, before its force update, was one
+    step behind). Rank count and newton: test_restart_split_on_other_rank_count_matches_unsplit_run."""
     lmp = new_lammps()
     lmp.command("comm_modify vel yes")
     lmp.command(f"read_restart {prep / 'prep.restart'}")
@@ -288,12 +307,11 @@ def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every):
     lmp.command("fix 1 all nve/sphere")
     start = lmp.extract_global("ntimestep")
     lmp.command(f"restart {every} {tmp_path}/rst.*")
-    lmp.command(f"run {2 * every}")
-    lmp.command("restart 0")
-    lmp.command(f"run {every}")
+    lmp.command(f"run {3 * every}")
     ref = _state_after(lmp)
     lmp.close()
     written_steps = sorted(int(f.name.split(".")[1]) for f in tmp_path.glob("rst.*"))
+    written_steps = [w for w in written_steps if w < start + 3 * every]
     assert len(written_steps) >= 2    # 'restart N' writes on multiples of N
     for written in written_steps:
         lmp = new_lammps()

@@ -117,6 +117,36 @@ def test_pair_modify_changes_the_law_and_keeps_the_bridge():
     lmp.close()
 
 
+def lubrication(eta, hmin, gap, approach, Rstar=0.25):
+    """The viscous force of a bridge by hand (docs/model.md, section 2), repulsive when > 0."""
+    h = max(gap, hmin)
+    c = VOL / (math.pi * Rstar)
+    return 6 * math.pi * eta * Rstar**2 * (1 - h / math.sqrt(h * h + c)) ** 2 * approach / h
+
+
+@pytest.mark.parametrize("order", [1, 2])
+@pytest.mark.parametrize("x2,speed", [(1.03, 0.2), (1.03, -0.1), (1.0 - 1e-3, 0.05)])
+def test_viscous_bridge_force(order, x2, speed):
+    """pair_coeff viscosity ETA HMIN: on a bridge at a gap, and in contact at HMIN, the force
+    6 pi eta R*^2 v_n / h [1 - 1/sqrt(1 + V/(pi R* h^2))]^2 on top of the capillary and contact
+    forces; it repels an approach (speed < 0: grain 2 moves towards grain 1) and holds back a
+    separation. In a setup (run 0) the velocities are the full-step ones at either order."""
+    eta, hmin = 0.02, 1e-3
+    lmp = two_grains(WET + " damping 0 hysteresis no", x2, style=f"time_order {order}")
+    lmp.command("run 0")
+    dry = fx1(lmp)
+    lmp.command(f"pair_coeff * * {WET} damping 0 hysteresis no viscosity {eta} {hmin}")
+    lmp.command(f"velocity all set 0 0 0")
+    lmp.command(f"set atom 2 vx {speed}")
+    lmp.command("run 0")
+    gap = x2 - 1.0
+    # on grain 1, along +x (towards 2): the capillary pull minus the repulsion of an approach
+    want = dry - lubrication(eta, hmin, gap, -speed)
+    assert fx1(lmp) == pytest.approx(want, rel=1e-12)
+    assert abs(fx1(lmp) - dry) > 1e-4 * abs(dry)
+    lmp.close()
+
+
 def test_bonded_pair_relaxes_to_elastic_force_F0():
     lmp = two_grains(WET, 1.0)  # default damping
     lmp.command("fix 1 all nve/sphere")

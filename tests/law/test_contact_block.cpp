@@ -1,6 +1,6 @@
 // The block law (law/contact_block.h) against the per-pair law contact<F>() it runs: over random
 // contacts of every kind (new and old, loading and unloading, sticking and sliding, wet and dry,
-// shared and per-pair parameters), forces, levers, losses and the advanced state agree to
+// with and without viscous bridges, shared and per-pair parameters), forces, levers, losses and the advanced state agree to
 // round-off. The block loop is vectorised and the per-pair one is not, so the two differ at most
 // by the rounding of fused multiply-adds.
 #include "law/vectorise.h"    // first, as in pair_granular_wet.cpp: the block loop under test is the vectorised one
@@ -35,6 +35,8 @@ Case random_case(std::mt19937 &g, bool wet)
     c.p.tension_cos = 0.3 * (1.0 + pos(g));
     c.p.volume = 1e-3;
     c.p.rupture_distance = 0.1;
+    c.p.viscosity = 1e-2 * pos(g);
+    c.p.min_gap = 1e-3 * (1.0 + pos(g));
   }
   Vec3 n{u(g), u(g), u(g)};
   n = (1.0 / std::sqrt(dot(n, n))) * n;
@@ -70,6 +72,7 @@ void same(const PairForce &a, const PairForce &b, const PairState &sa, const Pai
   CHECK_NEAR(a.elastic, b.elastic, rtol, 0.0);
   CHECK_NEAR(a.viscous, b.viscous, rtol, 1e-300);
   CHECK_NEAR(a.capillary, b.capillary, rtol, 0.0);
+  CHECK_NEAR(a.lubrication, b.lubrication, rtol, 1e-300);
   const double scale = std::sqrt(dot(b.tangential, b.tangential)) + 1e-300;
   CHECK_NEAR(a.tangential.x, b.tangential.x, 0.0, rtol * scale);
   CHECK_NEAR(a.tangential.y, b.tangential.y, 0.0, rtol * scale);
@@ -112,7 +115,7 @@ template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int s
     b.wjx[k] = c.in.omega_j.x, b.wjy[k] = c.in.omega_j.y, b.wjz[k] = c.in.omega_j.z;
     b.cx[k] = c.in.full_step_correction.x, b.cy[k] = c.in.full_step_correction.y;
     b.cz[k] = c.in.full_step_correction.z;
-    b.set_params(k, c.p);
+    b.set_params<F>(k, c.p);
     b.set_state(k, c.s);
   }
   contact_block<F, Losses>(b, shared ? &cases[0].p : nullptr, cases[0].in.dt, cases[0].in.damping_dt,
@@ -127,7 +130,7 @@ template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int s
     c.in.gap = b.gap[k];
     TangentialLosses losses;
     const PairForce want = contact<F>(c.p, c.in, c.s, Losses ? &losses : nullptr);
-    same(b.force(k), want, b.state(k), c.s);
+    same(b.force<F>(k), want, b.state(k), c.s);
     if (Losses) {
       const double scale = std::fabs(losses.stiffness) + std::fabs(losses.sliding) + 1e-300;
       CHECK_NEAR(b.loss_stiffness[k], losses.stiffness, 0.0, 1e-10 * scale);
@@ -157,6 +160,9 @@ int main()
     all_kinds<Features<true, true, false, Willett, true>>(g);
     all_kinds<Features<false, false, true, MaugisRadius, true>>(g);
     all_kinds<Features<false, false, false, MaugisRadius, false>>(g);
+    all_kinds<Features<true, true, true, MaugisRadius, true, true>>(g);    // viscous bridges
+    all_kinds<Features<true, true, false, MaugisRadius, true, true>>(g);
+    all_kinds<Features<true, false, false, Willett, false, true>>(g);
   }
   // the block changes nothing it was not asked to: a sticking pair that did not move keeps its
   // force exactly (no rounding from the vector path)

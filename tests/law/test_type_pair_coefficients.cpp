@@ -1,7 +1,8 @@
 // The pair_coeff table of pair style granular/wet (type_pair_coefficients.h): what is set is
-// what is read back, field by field; the restart record has the layout of restart version 4
-// (7 reals in the order young, poisson, friction, damping, surface tension, volume, angle; then
-// hysteresis, explicit); and the arrays fix adapt writes through are the table's own storage.
+// what is read back, field by field; the restart record has the layout of restart version 5
+// (9 reals in the order young, poisson, friction, damping, surface tension, volume, angle,
+// viscosity, min_gap; then hysteresis, explicit); and the arrays fix adapt writes through are
+// the table's own storage.
 #include "check.h"
 #include "type_pair_coefficients.h"
 
@@ -21,6 +22,8 @@ TypePairCoefficients sample(double scale)
   c.material.surface_tension = 0.07 * scale;
   c.material.volume = 1e-3 * scale;
   c.material.contact_angle = 0.2 * scale;
+  c.material.viscosity = 1e-3 * scale;
+  c.material.min_gap = 1e-4 * scale;
   c.hysteresis = 0;
   return c;
 }
@@ -30,7 +33,8 @@ bool same(const TypePairCoefficients &a, const TypePairCoefficients &b)
   const Material &m = a.material, &n = b.material;
   return m.young == n.young && m.poisson == n.poisson && m.friction == n.friction &&
       m.damping == n.damping && m.surface_tension == n.surface_tension && m.volume == n.volume &&
-      m.contact_angle == n.contact_angle && a.hysteresis == b.hysteresis;
+      m.contact_angle == n.contact_angle && m.viscosity == n.viscosity && m.min_gap == n.min_gap &&
+      a.hysteresis == b.hysteresis;
 }
 
 }    // namespace
@@ -60,10 +64,10 @@ int main()
   double d[CoefficientTable::nreal];
   int k[CoefficientTable::nint];
   t.record(1, 2, d, k);
-  const double want[7] = {1e4, 0.3, 0.4, 0.8, 0.07, 1e-3, 0.2};
-  for (int f = 0; f < 7; f++) CHECK_NEAR(d[f], want[f], 0.0, 0.0);
+  const double want[9] = {1e4, 0.3, 0.4, 0.8, 0.07, 1e-3, 0.2, 1e-3, 1e-4};
+  for (int f = 0; f < 9; f++) CHECK_NEAR(d[f], want[f], 0.0, 0.0);
   CHECK(k[0] == 0 && k[1] == 1);
-  CHECK(CoefficientTable::nreal == 7 && CoefficientTable::nint == 2);
+  CHECK(CoefficientTable::nreal == 9 && CoefficientTable::nint == 2 && CoefficientTable::nreal_before_viscosity == 7);
   CoefficientTable u;
   u.allocate(3);
   u.set_record(2, 2, d, k);
@@ -77,7 +81,8 @@ int main()
   }
   const Material m = t.get(1, 3).material;
   CHECK(m.young == 42.0 && m.poisson == 42.0 && m.friction == 42.0 && m.damping == 42.0 &&
-        m.surface_tension == 42.0 && m.volume == 42.0 && m.contact_angle == 42.0);
+        m.surface_tension == 42.0 && m.volume == 42.0 && m.contact_angle == 42.0 &&
+        m.viscosity == 42.0 && m.min_gap == 42.0);
   CHECK(t.field("hysteresis") == nullptr && t.field("") == nullptr);
   CoefficientTable one;
   one.allocate(1);
