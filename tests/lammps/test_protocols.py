@@ -221,6 +221,23 @@ def test_shear_sampled_every_step_and_every_tenth_step_agree(compressed, tmp_pat
     assert "-var every (100) must be a multiple of -var sample (30 steps between samples)" in r.stdout
 
 
+def test_shear_with_viscous_bridges(compressed, tmp_path):
+    """-var eta gives the bridges a viscosity (pair_coeff ... viscosity ETA HMIN a), named in the
+    MODEL line and the outputs' headers; it holds the grains back, so the same shear dissipates
+    more: the mean shear stress is not that of eta 0 (same start, same imposed motion)."""
+    d, _ = compressed
+    common = {"in": d / "cmp.restart", "I": 0.1, "strain": 0.2, "every": 100}
+    r = _deck("shear.in", tmp_path, **common, out="visc", eta=0.5, hmin=2e-3)
+    assert r.returncode == 0, r.stdout[-3000:]
+    model = [l for l in r.stdout.splitlines() if l.startswith("MODEL ")][-1]
+    assert model.startswith("MODEL law radius hysteresis yes") and model.endswith("eta 0.5 hmin 0.002")
+    assert "eta 0.5 hmin 0.002" in (tmp_path / "visc.series").read_text().splitlines()[0]
+    plain = _deck("shear.in", tmp_path, **common, out="plain")
+    assert plain.returncode == 0 and "eta 0 hmin 1e-3" in plain.stdout
+    a, b = summary_line(r.stdout, "SHEARED"), summary_line(plain.stdout, "SHEARED")
+    assert a["mu*"] != b["mu*"]
+
+
 def test_shear_continues_in_restart_chained_pieces(compressed, tmp_path):
     """Two pieces of strain 0.2 (-var continue yes) against one of 0.4: the second piece goes on
     with the first one's velocities, strain and pair ages, so it follows the unbroken run until
@@ -575,6 +592,8 @@ def test_shear_takes_a_numeric_skin(assembled, tmp_path):
     ("assemble.in", {"V": -1e-3}, "-var V (bridge volume, in a^3) must be > 0"),
     ("assemble.in", {"law": "maugis"}, "-var law must be radius, paper or willett, got maugis"),
     ("assemble.in", {"hysteresis": "maybe"}, "-var hysteresis must be yes or no, got maybe"),
+    ("assemble.in", {"eta": -1}, "-var eta (bridge liquid viscosity) must be >= 0, got -1"),
+    ("shear.in", {"hmin": 0}, "-var hmin (smallest gap of the viscous force, in a) must be > 0, got 0"),
     ("shear.in", {"time_order": 3}, "-var time_order must be 1, 2 or state, got 3"),
     ("assemble.in", {"phi0": 0.8}, "-var phi0 (solid fraction of the insertion) must be in (0, 0.64)"),
     ("shear.in", {"I": 0}, "-var I (inertial number) must be > 0, got 0"),
