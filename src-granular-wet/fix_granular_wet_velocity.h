@@ -1,10 +1,12 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   GRANULAR-WET package: the full-step velocity estimate of pair style granular/wet's damping.
+   GRANULAR-WET package: the full-step velocity estimate of pair style granular/wet's viscous
+   forces (the contacts' damping and the bridges' viscous force).
 
    Velocity Verlet computes the forces of step n with the half-step velocities v(n - 1/2). The
    viscous force needs v(n) for a collision that is second order in dt; the pair style
    estimates it as v(n - 1/2) + dt/2 f(n - 1)/m, the half-kick of the step before. This
-   internal fix (created by the pair style when the scene is damped and 'time_order 2' is on,
+   internal fix (created by the pair style when the scene is damped or has viscous bridges and
+   'time_order 2' is on,
    the default) keeps that half-kick per grain: it takes it from the forces
    of step n - 1 before the integrator kicks (initial_integrate), and sends it to the ghosts
    before the pair compute (pre_force).

@@ -248,7 +248,7 @@ void PairGranularWet::check_coeffs(const char *where, const TypePairCoefficients
     error->all(FLERR, "{}: keyword 'angle' needs 'capillary GAMMA VOLUME'", where);
   if (!(m.viscosity >= 0.0) || !std::isfinite(m.viscosity))
     error->all(FLERR, "{}: viscosity must be finite and >= 0, got {}", where, m.viscosity);
-  if (m.viscosity > 0.0 && !(m.min_gap > 0.0 && std::isfinite(m.min_gap)))
+  if (!(m.min_gap >= 0.0) || !std::isfinite(m.min_gap) || (m.viscosity > 0.0 && m.min_gap == 0.0))
     error->all(FLERR, "{}: viscosity: the smallest gap h_min must be finite and > 0, got {}", where, m.min_gap);
   if (m.viscosity > 0.0 && m.volume == 0.0)
     error->all(FLERR, "{}: keyword 'viscosity' needs 'capillary GAMMA VOLUME' (the force of a bridge's liquid)", where);
@@ -264,6 +264,31 @@ BridgeLaw PairGranularWet::law_of_restart(int number) const
     error->all(FLERR, "Pair granular/wet restart file: capillary law number {} is not one of this "
                "build's ({})", number, bridge_law_choices());
   return law;
+}
+
+// The viscous force of a bridge is explicit: its rate 6 pi eta R*^2 / (h_min m*) (a grain and
+// its like, at h_min) times dt must stay well below 2, where it turns unstable. Warned at init
+// from the grains present, for the largest rate.
+void PairGranularWet::check_viscous_step() const
+{
+  double worst[2] = {0.0, 0.0};    // rate dt, and the type it was found for
+  for (int i = 0; i < atom->nlocal; i++) {
+    const PairParams &p = params[atom->type[i]][atom->type[i]];
+    if (!p.viscous()) continue;
+    const double Rstar = 0.5 * atom->radius[i], mstar = 0.5 * atom->rmass[i];
+    const double rate = lubrication_coefficient(p.viscosity, Rstar, p.volume, p.min_gap, p.min_gap) / mstar;
+    if (rate * update->dt > worst[0]) worst[0] = rate * update->dt, worst[1] = atom->type[i];
+  }
+  double all[2] = {0.0, 0.0};
+  MPI_Allreduce(&worst[0], &all[0], 1, MPI_DOUBLE, MPI_MAX, world);
+  if (all[0] != worst[0]) worst[1] = 0.0;
+  MPI_Allreduce(&worst[1], &all[1], 1, MPI_DOUBLE, MPI_MAX, world);
+  if (all[0] > 0.2 && comm->me == 0)
+    error->warning(FLERR,
+                   "Pair granular/wet: viscous bridges of type {} damp at 6 pi eta R*^2 / (h_min m*) "
+                   "= {:.3g} / dt: the explicit viscous force is near its stability limit (2 / dt); "
+                   "raise h_min or lower the time step",
+                   static_cast<int>(all[1]), all[0]);
 }
 
 // The cutoffs come from the largest radius of each type at the start of the run: a grain that
@@ -416,6 +441,7 @@ void PairGranularWet::init_style()
   MPI_Allreduce(local.data(), maxrad.data(), ntypes + 1, MPI_DOUBLE, MPI_MAX, world);
 
   select_features(true);
+  if (any_viscous) check_viscous_step();
 
   neighbor->add_request(this);
 
@@ -463,9 +489,9 @@ void PairGranularWet::reinit()
   if ((any_wet || any_friction) && store == nullptr)
     error->all(FLERR, "Pair granular/wet: fix adapt made the scene need per-pair state, which "
                       "was not created at init (internal error)");
-  if (any_damping && second_order && velocity == nullptr)
+  if ((any_damping || any_viscous) && second_order && velocity == nullptr)
     error->all(FLERR, "Pair granular/wet: fix adapt made the scene damped, but the half-kick fix "
-                      "of the second-order damping was not created at init (internal error)");
+                      "of the second-order viscous forces was not created at init (internal error)");
 }
 
 /* ----------------------------------------------------------------------
@@ -1140,7 +1166,7 @@ void PairGranularWet::read_restart_settings(FILE *fp)
   if (head[0] != RESTART_MAGIC)
     error->all(FLERR, "Pair granular/wet: this restart file was written by a version older than "
                "restart format {} (or is corrupt): start from a data file or rerun with the "
-               "version that wrote it", RESTART_VERSION);
+               "version that wrote it", RESTART_VERSION_WITHOUT_TIME_ORDER);
   if (comm->me == 0) utils::sfread(FLERR, &head[1], sizeof(int), 2, fp, nullptr, error);
   MPI_Bcast(head, 3, MPI_INT, 0, world);
   if (head[1] < RESTART_VERSION_WITHOUT_TIME_ORDER || head[1] > RESTART_VERSION)

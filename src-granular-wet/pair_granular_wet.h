@@ -138,6 +138,7 @@ class PairGranularWet : public Pair {
   [[noreturn]] void overlap_too_large(int i, int j, double overlap, double diameter) const;
   [[noreturn]] void non_finite_force(int i) const;
   void check_radii() const;
+  void check_viscous_step() const;
   void find_clients();
 
   using Kernel = void (PairGranularWet::*)();

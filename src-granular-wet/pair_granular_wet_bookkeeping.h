@@ -129,7 +129,8 @@ PairGranularWet::tally_pair(const Pending &e, const PairForce &pf, const Vec3 &n
     tallies.contacts += w;
     if constexpr (F::wet)
       if (params[atom->type[e.i]][atom->type[e.j]].rupture_distance > 0.0) tallies.bridged_contacts += w;
-    add(NORMAL_CONTACT, -(pf.elastic + pf.viscous + pf.lubrication) * n);
+    const double viscous = F::viscous ? pf.viscous + pf.lubrication : pf.viscous;
+    add(NORMAL_CONTACT, -(pf.elastic + viscous) * n);
     add(CAPILLARY_CONTACT, pf.capillary * n);
     add(TANGENTIAL, pf.tangential);
   } else {

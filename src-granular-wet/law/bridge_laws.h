@@ -1,4 +1,4 @@
-// GRANULAR-WET: the capillary laws a scene can name (pair_coeff ... law NAME), and the one map
+// GRANULAR-WET: the capillary laws a scene can name (pair_style ... law NAME), and the one map
 // from a law to its policy class (capillary.h). Adding a law: its policy there, its number
 // here, one case in with_bridge_law.
 #pragma once

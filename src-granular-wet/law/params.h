@@ -66,8 +66,9 @@ inline double rupture_distance(double volume, double contact_angle)
 }
 
 // Mixed parameters for a type pair built from two materials. Friction, damping and the liquid
-// (Gamma cos theta, V, eta, h_min) are mixed by the geometric mean for friction/damping and the
-// arithmetic mean for the liquid; a pair is wet only if both sides are wet.
+// (Gamma cos theta, V, eta) are mixed by the geometric mean for friction/damping and the
+// arithmetic mean for the liquid, h_min by the larger of the two; a pair is wet only if both
+// sides are wet.
 inline PairParams mix(const Material &a, const Material &b, bool hysteresis)
 {
   PairParams p;
@@ -82,7 +83,8 @@ inline PairParams mix(const Material &a, const Material &b, bool hysteresis)
     p.volume = 0.5 * (a.volume + b.volume);
     p.rupture_distance = rupture_distance(p.volume, 0.5 * (a.contact_angle + b.contact_angle));
     p.viscosity = 0.5 * (a.viscosity + b.viscosity);
-    p.min_gap = 0.5 * (a.min_gap + b.min_gap);
+    // (the larger h_min: a type without viscosity, h_min 0, does not shrink the other's)
+    p.min_gap = a.min_gap > b.min_gap ? a.min_gap : b.min_gap;
   }
   return p;
 }

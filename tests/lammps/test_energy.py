@@ -128,14 +128,16 @@ def test_balance_error_is_second_order_in_dt(tmp_path, start):
     assert errors[0] / errors[1] > 3.0, errors
 
 
-@pytest.mark.parametrize("nprocs,newton", [(1, "off"), (2, "on"), (2, "off")])
-def test_ledger_identical_across_ranks_and_newton(tmp_path, start, nprocs, newton):
+@pytest.mark.parametrize("nprocs,newton,viscosity", [(1, "off", 0), (2, "on", 0), (2, "off", 0), (2, "off", 0.01)])
+def test_ledger_identical_across_ranks_and_newton(tmp_path, start, nprocs, newton, viscosity):
     ref_dir = tmp_path / "ref"
     ref_dir.mkdir()
-    ref, _ = _run(ref_dir, start, gdot=0.1, steps=400, every=100)
-    other, _ = _run(tmp_path, start, nprocs=nprocs, newton=newton, gdot=0.1, steps=400, every=100)
-    for c in COLUMNS[3:12]:
+    ref, _ = _run(ref_dir, start, gdot=0.1, steps=400, every=100, viscosity=viscosity)
+    other, _ = _run(tmp_path, start, nprocs=nprocs, newton=newton, gdot=0.1, steps=400, every=100,
+                    viscosity=viscosity)
+    for c in COLUMNS[3:12] + ["lubrication"]:
         np.testing.assert_allclose(other[c], ref[c], rtol=1e-9, atol=1e-13, err_msg=c)
+    assert (ref["lubrication"][-1] > 0) == (viscosity > 0)
 
 
 def test_keeping_the_ledger_does_not_change_the_dynamics(tmp_path, start):

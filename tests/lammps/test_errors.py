@@ -76,6 +76,7 @@ write_restart ${{out}}
         ("young 1e4 poisson 0.3 friction 0.3 viscosity 1e-3 1e-4", "keyword 'viscosity' needs 'capillary GAMMA VOLUME'"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity -1 1e-4", "viscosity must be finite and >= 0, got -1"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity 1e-3 0", "the smallest gap h_min must be finite and > 0, got 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity 0 -1", "the smallest gap h_min must be finite and > 0, got -1"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity 1e-3", "missing value after keyword 'viscosity'"),
         ("young 1e4 poisson 0.3 friction 0.3 angle 20", "'angle' needs 'capillary"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 angle 95", "angle must be in [0, 90)"),
@@ -151,6 +152,31 @@ run 10
     assert "max_partners" in r.stdout + r.stderr
 
 
+@pytest.mark.parametrize("eta,warned", [(0.001, False), (5.0, True)])
+def test_a_stiff_viscous_bridge_is_warned(tmp_path, eta, warned):
+    """The viscous force is explicit: a rate 6 pi eta R*^2 / (h_min m*) near 2 / dt is warned at
+    init, with the type, and a moderate one is not."""
+    deck = tmp_path / "visc.in"
+    deck.write_text(f"""
+units lj
+atom_style sphere
+comm_modify vel yes
+region box block -3 3 -3 3 -3 3
+create_box 2 box
+create_atoms 2 single 0 0 0
+create_atoms 2 single 1.05 0 0
+set atom * diameter 1.0 density {DENSITY!r}
+pair_style granular/wet
+pair_coeff * * {GOOD} capillary 0.1 1e-3 hysteresis no viscosity {eta} 1e-4
+timestep 1e-4
+fix 1 all nve/sphere
+run 0
+""")
+    r = run_lmp(deck, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout[-2000:]
+    assert ("viscous bridges of type 2 damp at" in r.stdout) == warned, r.stdout[-2000:]
+
+
 def test_box_smaller_than_twice_the_cutoff(tmp_path):
     lmp = new_lammps()
     for c in ["units lj", "atom_style sphere", "comm_modify vel yes", "boundary p p p",
@@ -212,7 +238,7 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 5, 32)))
     r = run_lmp(read, {"in": "older.restart"}, cwd=tmp_path)
     assert r.returncode != 0
-    assert "written by a version older than restart format 5" in r.stdout + r.stderr
+    assert "written by a version older than restart format 2" in r.stdout + r.stderr
     # versions 4 (7 reals per type pair: no viscosity), 3 (the law in each type pair's record)
     # and 2 (no time_order either) are read; the law of the wet pairs of 2 and 3 becomes the
     # scene's: written again, the file says willett (2)

@@ -287,13 +287,13 @@ def _state_after(lmp):
     return x, f, t
 
 
-@pytest.mark.parametrize("every,undamped", [
+@pytest.mark.parametrize("every,coeff", [
     (100, "young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3"),
     (37, "young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3"),
     (37, "young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3 viscosity 0.05 2e-3"),
     (37, "young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3"),
 ])
-def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every, undamped):
+def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every, coeff):
     """A file written during a run by 'restart N' holds that step's pair states: continued
     from it, the run is the unbroken one (forces at the restored step, then positions), undamped
     with friction and bridges, and damped without and with viscous bridges (the file also holds
@@ -303,7 +303,7 @@ def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every, 
     lmp = new_lammps()
     lmp.command("comm_modify vel yes")
     lmp.command(f"read_restart {prep / 'prep.restart'}")
-    lmp.command(f"pair_coeff * * {undamped}")
+    lmp.command(f"pair_coeff * * {coeff}")
     lmp.command("fix 1 all nve/sphere")
     start = lmp.extract_global("ntimestep")
     lmp.command(f"restart {every} {tmp_path}/rst.*")
@@ -317,7 +317,7 @@ def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every, 
         lmp = new_lammps()
         lmp.command("comm_modify vel yes")
         lmp.command(f"read_restart {tmp_path}/rst.{written}")
-        lmp.command(f"pair_coeff * * {undamped}")
+        lmp.command(f"pair_coeff * * {coeff}")
         lmp.command("fix 1 all nve/sphere")
         lmp.command(f"run {start + 3 * every - written}")
         got = _state_after(lmp)

@@ -223,8 +223,8 @@ def test_shear_sampled_every_step_and_every_tenth_step_agree(compressed, tmp_pat
 
 def test_shear_with_viscous_bridges(compressed, tmp_path):
     """-var eta gives the bridges a viscosity (pair_coeff ... viscosity ETA HMIN a), named in the
-    MODEL line and the outputs' headers; it holds the grains back, so the same shear dissipates
-    more: the mean shear stress is not that of eta 0 (same start, same imposed motion)."""
+    MODEL line and the outputs' headers; a liquid this viscous (at I = 0.1) resists the shear:
+    mu* is higher than with eta 0 from the same start under the same imposed motion."""
     d, _ = compressed
     common = {"in": d / "cmp.restart", "I": 0.1, "strain": 0.2, "every": 100}
     r = _deck("shear.in", tmp_path, **common, out="visc", eta=0.5, hmin=2e-3)
@@ -235,7 +235,7 @@ def test_shear_with_viscous_bridges(compressed, tmp_path):
     plain = _deck("shear.in", tmp_path, **common, out="plain")
     assert plain.returncode == 0 and "eta 0 hmin 1e-3" in plain.stdout
     a, b = summary_line(r.stdout, "SHEARED"), summary_line(plain.stdout, "SHEARED")
-    assert a["mu*"] != b["mu*"]
+    assert float(a["mu*"]) > float(b["mu*"])    # the viscous bridges resist the shear
 
 
 def test_shear_continues_in_restart_chained_pieces(compressed, tmp_path):

@@ -147,6 +147,28 @@ def test_viscous_bridge_force(order, x2, speed):
     lmp.close()
 
 
+@pytest.mark.parametrize("order", [1, 2])
+def test_viscous_bridge_uses_the_full_step_velocity_at_order_2(order):
+    """One step of nve/sphere from a bridged pair pulled apart: at time_order 2 the viscous force
+    of the distant bridge takes the full-step estimate v(1/2) + dt/2 f(0)/m of both grains, at
+    order 1 the half-step velocity (by hand: the setup's force f0, one velocity Verlet step)."""
+    eta, hmin, s, dt, x2 = 0.02, 1e-3, 0.2, 1e-4, 1.03
+    lmp = two_grains(WET + f" damping 0 hysteresis no viscosity {eta} {hmin}", x2, style=f"time_order {order}")
+    lmp.command(f"set atom 2 vx {s}")
+    lmp.command("fix 1 all nve/sphere")
+    lmp.command("run 0")
+    f0 = fx1(lmp)                       # on grain 1 (+x, towards 2); grain 2 gets -f0; m = 1
+    lmp.command("run 1")
+    half = -s + dt * f0                 # (v1 - v2)(1/2)
+    gap = (x2 + dt * (s - 0.5 * dt * f0)) - 0.5 * dt * dt * f0 - 1.0
+    u = half + dt * f0 if order == 2 else half
+    want = maugis(gap, 4 * VOL / math.pi) - lubrication(eta, hmin, gap, u)
+    assert fx1(lmp) == pytest.approx(want, rel=1e-9)
+    other = half if order == 2 else half + dt * f0    # the other order's velocity: not this force
+    assert abs(fx1(lmp) - (maugis(gap, 4 * VOL / math.pi) - lubrication(eta, hmin, gap, other))) > 1e-6 * abs(want)
+    lmp.close()
+
+
 def test_bonded_pair_relaxes_to_elastic_force_F0():
     lmp = two_grains(WET, 1.0)  # default damping
     lmp.command("fix 1 all nve/sphere")
