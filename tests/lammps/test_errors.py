@@ -157,21 +157,8 @@ def test_a_stiff_viscous_bridge_is_warned(tmp_path, eta, warned):
     """The viscous force is explicit: a rate 6 pi eta R*^2 / (h_min m*) near 2 / dt is warned at
     init, with the type, and a moderate one is not."""
     deck = tmp_path / "visc.in"
-    deck.write_text(f"""
-units lj
-atom_style sphere
-comm_modify vel yes
-region box block -3 3 -3 3 -3 3
-create_box 2 box
-create_atoms 2 single 0 0 0
-create_atoms 2 single 1.05 0 0
-set atom * diameter 1.0 density {DENSITY!r}
-pair_style granular/wet
-pair_coeff * * {GOOD} capillary 0.1 1e-3 hysteresis no viscosity {eta} 1e-4
-timestep 1e-4
-fix 1 all nve/sphere
-run 0
-""")
+    deck.write_text(_two_grain_deck(f"* * {GOOD} capillary 0.1 1e-3 hysteresis no viscosity {eta} 1e-4",
+                                    x2=1.05, ntypes=2, run="timestep 1e-4\nrun 0"))
     r = run_lmp(deck, cwd=tmp_path)
     assert r.returncode == 0, r.stdout[-2000:]
     assert ("viscous bridges of type 2 damp at" in r.stdout) == warned, r.stdout[-2000:]
@@ -346,6 +333,24 @@ def test_truncated_restart_file_is_an_error_not_a_crash(tmp_path):
         assert "ERROR" in r.stdout + r.stderr
 
 
+def _two_grain_deck(coeff, x2=0.999, ntypes=1, run="run 2"):
+    """A deck of two grains of the last type on the x axis (grain 2 at x2) with 'pair_coeff COEFF'."""
+    return f"""
+units lj
+atom_style sphere
+comm_modify vel yes
+region box block -5 5 -5 5 -5 5
+create_box {ntypes} box
+create_atoms {ntypes} single 0 0 0
+create_atoms {ntypes} single {x2!r} 0 0
+set atom * diameter 1.0 density {DENSITY!r}
+pair_style granular/wet
+pair_coeff {coeff}
+fix 1 all nve/sphere
+{run}
+"""
+
+
 def _coeff_mutations(n, seed=2024):
     """Random token mutations of valid pair_coeff lines: drops, swaps, duplicates, garbage."""
     import random
@@ -379,20 +384,7 @@ def test_pair_coeff_fuzz_never_crashes(tmp_path):
     rejected = 0
     for k, coeff in enumerate(cases):
         deck = tmp_path / f"f{k}.in"
-        deck.write_text(f"""
-units lj
-atom_style sphere
-comm_modify vel yes
-region box block -5 5 -5 5 -5 5
-create_box 1 box
-create_atoms 1 single 0 0 0
-create_atoms 1 single 0.999 0 0
-set atom * diameter 1.0 density {DENSITY!r}
-pair_style granular/wet
-pair_coeff {coeff}
-fix 1 all nve/sphere
-run 2
-""")
+        deck.write_text(_two_grain_deck(coeff))
         r = run_lmp(deck, cwd=tmp_path, timeout=60)
         assert r.returncode >= 0, f"crashed on: pair_coeff {coeff}"
         if k == 0:
