@@ -24,6 +24,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from granular_wet.session import lmp_command
+
 REPO = Path(__file__).resolve().parents[1]
 
 
@@ -36,12 +38,9 @@ def lmp_binary():
 def shear(tree, state, pstar, inertial, strain, every, cwd, extra=()):
     """Loop seconds per unit strain of `tree`'s shear.in with `tree`/build's plugin; extra:
     more (name, value) deck variables."""
-    cmd = [str(lmp_binary()), "-in", str(tree / "inputs" / "shear.in"), "-log", "none",
-           "-var", "inputs", str(tree / "inputs"), "-var", "in", str(state), "-var", "out", "s",
-           "-var", "Pstar", str(pstar), "-var", "I", str(inertial), "-var", "strain", str(strain),
-           "-var", "every", str(every)]
-    for name, value in extra:
-        cmd += ["-var", name, value]
+    variables = {"inputs": tree / "inputs", "in": state, "out": "s", "Pstar": pstar, "I": inertial,
+                 "strain": strain, "every": every, **dict(extra)}
+    cmd = lmp_command(tree / "inputs" / "shear.in", variables, executable=lmp_binary())
     env = dict(os.environ, OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(tree / "build"),
                LD_LIBRARY_PATH=f"{Path(sys.prefix) / 'lib'}:{os.environ.get('LD_LIBRARY_PATH', '')}")
     r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=env)
