@@ -18,11 +18,8 @@ void PairGranularWet::account_pair_lost(const granular_wet::PairParams &p,
                                         double delx, double dely, double delz, double weight)
 {
   ledger.stiffness += weight * stored_spring_energy(p, s);
-  double **v = atom->v;
   const double r = std::sqrt(delx * delx + dely * dely + delz * delz);
-  // separation speed along n (from i to j): (v_j - v_i).n with n = -del / r
-  const double separating = ((v[i][0] - v[j][0]) * delx + (v[i][1] - v[j][1]) * dely +
-                             (v[i][2] - v[j][2]) * delz) / r;
+  const double separating = -approach_speed(i, j, Vec3{-delx / r, -dely / r, -delz / r});
   if constexpr (F::damped)
     if (s.contact != 0.0) ledger.viscous += weight * contact_end<F>(p, s, i, j, -separating);
   if constexpr (F::wet) {
