@@ -271,24 +271,24 @@ BridgeLaw PairGranularWet::law_of_restart(int number) const
 // from the grains present, for the largest rate.
 void PairGranularWet::check_viscous_step() const
 {
-  double worst[2] = {0.0, 0.0};    // rate dt, and the type it was found for
+  struct {
+    double rate_dt;
+    int type;
+  } worst{0.0, 0}, all{0.0, 0};
   for (int i = 0; i < atom->nlocal; i++) {
     const PairParams &p = params[atom->type[i]][atom->type[i]];
     if (!p.viscous()) continue;
     const double Rstar = 0.5 * atom->radius[i], mstar = 0.5 * atom->rmass[i];
     const double rate = lubrication_coefficient(p.viscosity, Rstar, p.volume, p.min_gap, p.min_gap) / mstar;
-    if (rate * update->dt > worst[0]) worst[0] = rate * update->dt, worst[1] = atom->type[i];
+    if (rate * update->dt > worst.rate_dt) worst = {rate * update->dt, atom->type[i]};
   }
-  double all[2] = {0.0, 0.0};
-  MPI_Allreduce(&worst[0], &all[0], 1, MPI_DOUBLE, MPI_MAX, world);
-  if (all[0] != worst[0]) worst[1] = 0.0;
-  MPI_Allreduce(&worst[1], &all[1], 1, MPI_DOUBLE, MPI_MAX, world);
-  if (all[0] > 0.2 && comm->me == 0)
+  MPI_Allreduce(&worst, &all, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  if (all.rate_dt > 0.2 && comm->me == 0)
     error->warning(FLERR,
                    "Pair granular/wet: viscous bridges of type {} damp at 6 pi eta R*^2 / (h_min m*) "
                    "= {:.3g} / dt: the explicit viscous force is near its stability limit (2 / dt); "
                    "raise h_min or lower the time step",
-                   static_cast<int>(all[1]), all[0]);
+                   all.type, all.rate_dt);
 }
 
 // The cutoffs come from the largest radius of each type at the start of the run: a grain that
@@ -1017,17 +1017,16 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
   double **x = atom->x;
   const double time = current_time();
   PairForce pf;
+  // the line of the centres (pair_write asks for any r, whatever the positions)
+  const Vec3 d{x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+  const double length = std::sqrt(dot(d, d));
+  const Vec3 n = length > 0.0 ? (1.0 / length) * d : Vec3{1.0, 0.0, 0.0};
   auto run = [&](auto features) {
     using F = decltype(features);
     const Category c = classify<F>(p, gap, s);
     if (c == Category::Contact) {
-      // the block law of eval on a block of one, not advancing (dt 0)
+      // the block law of eval on a block of one, not advancing (dt 0), at the distance r
       ContactBlock &b = *single_block;
-      // at the distance r asked for (pair_write asks for any r, whatever the positions), along
-      // the line of the centres
-      const Vec3 d{x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-      const double length = std::sqrt(dot(d, d));
-      const Vec3 n = length > 0.0 ? (1.0 / length) * d : Vec3{1.0, 0.0, 0.0};
       gather_contact<F>(b, 0, grain_arrays(), i, j, r * n.x, r * n.y, r * n.z, r * r);
       b.set_params<F>(0, p);
       b.set_state(0, s);
@@ -1035,9 +1034,6 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
       s = b.state(0);
       pf = b.force<F>(0);
     } else if (c == Category::Bridge) {
-      const Vec3 d{x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-      const double length = std::sqrt(dot(d, d));
-      const Vec3 n = length > 0.0 ? (1.0 / length) * d : Vec3{1.0, 0.0, 0.0};
       pf = bridge<F>(p, BridgeInput{gap, atom->radius[i], atom->radius[j], time, lubrication_speed<F>(i, j, n)}, s);
     }
   };
@@ -1127,17 +1123,15 @@ void PairGranularWet::read_restart(FILE *fp)
       }
       MPI_Bcast(d, nreal, MPI_DOUBLE, 0, world);
       MPI_Bcast(k, nint, MPI_INT, 0, world);
-      if (law_per_pair) {
-        const int law = static_cast<int>(law_of_restart(k[1]));
-        if (d[5] > 0.0) {    // the record's capillary volume: a wet pair
-          if (wet_law >= 0 && law != wet_law)
-            error->all(FLERR, "Pair granular/wet restart file (version {}): its wet type pairs have "
-                       "different capillary laws", version);
-          wet_law = law;
-        }
-        k[1] = k[2];
-      }
+      const int law = law_per_pair ? static_cast<int>(law_of_restart(k[1])) : -1;
+      if (law_per_pair) k[1] = k[2];
       coeffs.set_record(i, j, d, k);
+      if (law_per_pair && coeffs.get(i, j).material.volume > 0.0) {    // a wet pair's law
+        if (wet_law >= 0 && law != wet_law)
+          error->all(FLERR, "Pair granular/wet restart file (version {}): its wet type pairs have "
+                     "different capillary laws", version);
+        wet_law = law;
+      }
       // a restart file is input too: the same checks as pair_coeff
       const std::string where = fmt::format("Pair granular/wet restart file, type pair {} {}", i, j);
       check_coeffs(where.c_str(), coeffs.get(i, j));
