@@ -119,8 +119,16 @@ target_include_directories(bench_contact_block PRIVATE src-granular-wet)
 target_compile_options(bench_contact_block PRIVATE -fno-math-errno ${GRANULAR_WET_ARCH_FLAGS})
 
 # --- in-tree compatibility: the style macros of a LAMMPS source build (compile only) --------
+# The headers are compiled from a copy made by the rule of the real in-tree build
+# (.ci/copy-styles, as .ci/cluster-check uses it), so that a file the copy misses fails here.
+set(GRANULAR_WET_INTREE_SRC ${CMAKE_BINARY_DIR}/intree-src)
+add_custom_target(intree_copy
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${GRANULAR_WET_INTREE_SRC}
+  COMMAND ${CMAKE_SOURCE_DIR}/.ci/copy-styles ${GRANULAR_WET_INTREE_SRC}
+  COMMENT "copying the styles as into a LAMMPS source tree")
 add_library(intree_style_check OBJECT tests/intree/style_check.cpp)
-target_include_directories(intree_style_check PRIVATE src-granular-wet
+add_dependencies(intree_style_check intree_copy)
+target_include_directories(intree_style_check PRIVATE ${GRANULAR_WET_INTREE_SRC}
   $<TARGET_PROPERTY:LAMMPS::lammps,INTERFACE_INCLUDE_DIRECTORIES>)
 target_compile_definitions(intree_style_check PRIVATE
   $<TARGET_PROPERTY:LAMMPS::lammps,INTERFACE_COMPILE_DEFINITIONS>)

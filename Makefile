@@ -47,8 +47,8 @@ test-lammps: build
 demo: build
 	$(PY) -m granular_wet.demo --out build/demo
 
-# Benchmarks (issue 5; about 40 min on 2 cores, the sum of its parts): tables go to results/bench/, figures to
-# docs/figures/, the Pareto runs to runs/pareto (resumable). See docs/benchmarks.md.
+# Benchmarks (about 40 min on 2 cores, the sum of its parts): tables and figures go to
+# results/bench/, the Pareto runs to runs/pareto (resumable). See docs/benchmarks.md.
 GENERIC := build/generic/granularwetplugin.so
 $(GENERIC): build/CMakeCache.txt $(wildcard src-granular-wet/*.h src-granular-wet/*.cpp src-granular-wet/law/*.h)
 	cmake -S . -B build/generic -DCMAKE_BUILD_TYPE=Release -DGRANULAR_WET_NATIVE=OFF -DGRANULAR_WET_VENV=$(abspath $(VENV)) > build/generic.log 2>&1 || (cat build/generic.log; exit 1)
@@ -62,15 +62,15 @@ bench: build $(GENERIC)
 	$(PY) bench/throughput.py --packing fcc --repeats 3 --steps 1000 --csv $(BENCH_OUT)/throughput_fcc.csv | tee $(BENCH_OUT)/throughput_fcc.txt
 	$(PY) bench/collision.py --csv $(BENCH_OUT)/collision.csv | tee $(BENCH_OUT)/collision.txt
 	$(PY) -m granular_wet campaign run bench/pareto.toml
-	$(PY) bench/pareto.py runs/pareto --csv $(BENCH_OUT)/pareto.csv --figure docs/figures/bench_pareto | tee $(BENCH_OUT)/pareto.txt
-	$(PY) bench/scaling.py --csv $(BENCH_OUT)/scaling.csv --figure docs/figures/bench_scaling | tee $(BENCH_OUT)/scaling.txt
+	$(PY) bench/pareto.py runs/pareto --csv $(BENCH_OUT)/pareto.csv --figure $(BENCH_OUT)/pareto | tee $(BENCH_OUT)/pareto.txt
+	$(PY) bench/scaling.py --csv $(BENCH_OUT)/scaling.csv --figure $(BENCH_OUT)/scaling | tee $(BENCH_OUT)/scaling.txt
 
 # a few minutes: every benchmark script once on small inputs (what the test suite also checks)
 bench-quick: build $(GENERIC)
 	$(PY) bench/throughput.py --natoms 500 --steps 100 --warmup 20 --repeats 1
 	$(PY) bench/collision.py --fractions 0.05 0.02
 
-# Numerical-stability stress suite (issue 6; about 10 min): table in results/stress/
+# Numerical-stability stress suite (about 10 min): table in results/stress/
 stress: build
 	@mkdir -p results/stress
 	$(PY) stress/stress.py --csv results/stress/stress.csv | tee results/stress/stress.txt

@@ -16,23 +16,16 @@ Build the old side with
 """
 
 import argparse
-import os
-import re
 import statistics
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-from granular_wet.session import lmp_command
+from granular_wet.readers import run_footers
+from granular_wet.session import lmp_command, plugin_env, wheel_lmp
 
 REPO = Path(__file__).resolve().parents[1]
-
-
-def lmp_binary():
-    import lammps
-
-    return Path(lammps.__file__).resolve().parent / "lmp"
 
 
 def shear(tree, state, pstar, inertial, strain, every, cwd, extra=()):
@@ -40,13 +33,11 @@ def shear(tree, state, pstar, inertial, strain, every, cwd, extra=()):
     more (name, value) deck variables."""
     variables = {"inputs": tree / "inputs", "in": state, "out": "s", "Pstar": pstar, "I": inertial,
                  "strain": strain, "every": every, **dict(extra)}
-    cmd = lmp_command(tree / "inputs" / "shear.in", variables, executable=lmp_binary())
-    env = dict(os.environ, OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(tree / "build"),
-               LD_LIBRARY_PATH=f"{Path(sys.prefix) / 'lib'}:{os.environ.get('LD_LIBRARY_PATH', '')}")
-    r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=env)
+    cmd = lmp_command(tree / "inputs" / "shear.in", variables, executable=wheel_lmp())
+    r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=plugin_env(tree / "build"))
     if r.returncode != 0:
         raise SystemExit(f"error: {tree}/inputs/shear.in failed:\n{r.stdout[-2000:]}{r.stderr[-1000:]}")
-    loop = sum(float(t) for t in re.findall(r"^Loop time of (\S+)", r.stdout, re.M))
+    loop = sum(f.loop_time for f in run_footers(r.stdout))
     return loop / strain
 
 

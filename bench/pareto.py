@@ -18,13 +18,13 @@ Prints a table, writes it as CSV and draws wall time against |error| (PNG and SV
 import argparse
 import json
 import math
-import re
 import sys
 from pathlib import Path
 
 import numpy as np
 
 from granular_wet.figures import _plt, _save
+from granular_wet.readers import run_footers
 from granular_wet.results import summarize_shear, write_table
 
 QUANTITIES = [("mu", "mu*"), ("phi", "Phi"), ("z_c", "z_c")]
@@ -33,8 +33,7 @@ DEFAULTS = {"dtfrac": 0.02, "kappa": 8400.0}
 
 def loop_seconds(folder):
     """Sum of the 'Loop time' of every run in a LAMMPS output."""
-    text = (Path(folder) / "stdout.txt").read_text()
-    return sum(float(t) for t in re.findall(r"^Loop time of ([0-9.eE+-]+)", text, re.M))
+    return sum(f.loop_time for f in run_footers((Path(folder) / "stdout.txt").read_text()))
 
 
 def summarize(root):

@@ -21,17 +21,17 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import throughput  # noqa: E402
 
+from granular_wet.session import lmp_command, plugin_env, wheel_lmp  # noqa: E402
+
 KERNEL = {"granular": r"PairGranular::compute|Granular_NS::", "hertz": r"PairGranHertzHistory::compute"}
 
 
 def profile(style, steps, warmup, work):
     out = work / f"{style}.callgrind"
     cmd = ["valgrind", "--tool=callgrind", "--branch-sim=yes", f"--callgrind-out-file={out}",
-           str(throughput.lammps_binary()), "-in", str(HERE / "throughput.in"), "-log", "none",
-           "-var", "style", style, "-var", "steps", str(steps), "-var", "warmup", str(warmup)]
-    env = dict(throughput.os.environ, OMP_NUM_THREADS="1",
-               LAMMPS_PLUGIN_PATH=str(throughput.REPO / "build" / "generic"),
-               LD_LIBRARY_PATH=f"{throughput.VENV / 'lib'}")
+           *lmp_command(HERE / "throughput.in", {"style": style, "steps": steps, "warmup": warmup},
+                        executable=wheel_lmp())]
+    env = plugin_env(throughput.REPO / "build" / "generic")
     run = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=work)
     if run.returncode != 0:
         raise SystemExit(f"error: valgrind run of {style} failed:\n{run.stderr[-1500:]}")

@@ -12,7 +12,6 @@ The start is a compressed state written by compress.in or the campaign (a restar
 """
 
 import argparse
-import re
 import statistics
 import subprocess
 import sys
@@ -23,13 +22,8 @@ REPO = Path(__file__).resolve().parents[1]
 import numpy as np
 
 from granular_wet.protocols import read_series
+from granular_wet.readers import run_footers
 from granular_wet.session import lmp_command
-
-
-def section_seconds(text, name):
-    """The total seconds of one row of LAMMPS's MPI task timing breakdown."""
-    m = re.search(rf"^{name}\s*\|\s*\S+\s*\|\s*(\S+)", text, re.M)
-    return float(m.group(1)) if m else float("nan")
 
 
 QUANTITIES = ("mu", "syy", "phi", "z_c", "z_d", "sxyNc", "sxyT", "sxyd", "sxy")
@@ -42,8 +36,9 @@ def run(state, sample, strain, pstar, inertial, every, cwd):
     r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
     if r.returncode != 0:
         raise SystemExit(f"error: shear.in -var sample {sample} failed:\n{r.stdout[-2000:]}{r.stderr[-2000:]}")
-    loop = float(re.findall(r"^Loop time of (\S+)", r.stdout, re.M)[-1])
-    return loop, section_seconds(r.stdout, "Pair"), section_seconds(r.stdout, "Modify")
+    last = run_footers(r.stdout)[-1]
+    nan = float("nan")
+    return last.loop_time, last.sections.get("Pair", nan), last.sections.get("Modify", nan)
 
 
 def main(argv=None):

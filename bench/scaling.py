@@ -13,7 +13,6 @@ Prints both tables, writes a CSV and a two-panel figure (PNG and SVG).
 
 import argparse
 import math
-import re
 import subprocess
 import sys
 from pathlib import Path
@@ -21,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from granular_wet.figures import _plt, _save
+from granular_wet.readers import run_footers
 from granular_wet.results import write_table
 from granular_wet.session import lmp_command  # noqa: E402
 
@@ -62,8 +62,9 @@ def shear_seconds_per_strain(state, I, strain, work):
     cmd = lmp_command(REPO / "inputs" / "shear.in", {"inputs": REPO / "inputs", "in": state, "I": repr(I),
                                                      "strain": repr(strain), "out": work / f"shear_I{I:g}"})
     out = subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=work).stdout
-    loop = sum(float(t) for t in re.findall(r"^Loop time of ([0-9.eE+-]+)", out, re.M))
-    steps = sum(int(s) for s in re.findall(r"^Loop time of \S+ on \d+ procs for (\d+) steps", out, re.M))
+    footers = run_footers(out)
+    loop = sum(f.loop_time for f in footers)
+    steps = sum(f.nsteps for f in footers)
     return loop / strain, steps / strain
 
 

@@ -19,7 +19,6 @@ the fcc lattice of the deck (--packing fcc). Variants:
 """
 
 import argparse
-import os
 import re
 import statistics
 import subprocess
@@ -27,11 +26,12 @@ import sys
 import time
 from pathlib import Path
 
+from granular_wet.readers import run_footers
 from granular_wet.results import write_table
+from granular_wet.session import lmp_command, plugin_env, wheel_lmp
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
-VENV = Path(sys.prefix)
 STYLES = ["dry", "wet", "frictionless", "undamped", "tally", "ledger", "generic", "granular", "hertz",
           "dry_order1", "wet_order1", "dry_pair", "wet_pair", "viscous"]
 LABELS = {
@@ -52,13 +52,6 @@ LABELS = {
 }
 
 
-def lammps_binary():
-    """The real lmp executable of the wheel (the .venv/bin/lmp launcher adds plugin paths)."""
-    import lammps
-
-    return Path(lammps.__file__).resolve().parent / "lmp"
-
-
 def plugin_dir(style):
     return REPO / "build" / ("generic" if style == "generic" else "")
 
@@ -69,42 +62,41 @@ def packing_file(natoms, out_dir):
     if not path.exists():
         out_dir.mkdir(parents=True, exist_ok=True)
         print(f"  making the random packing of {natoms} grains ({path})", file=sys.stderr, flush=True)
-        cmd = [str(VENV / "bin" / "lmp"), "-in", str(HERE / "packing.in"), "-log", "none",
-               "-var", "N", str(natoms), "-var", "out", str(path)]
+        cmd = lmp_command(HERE / "packing.in", {"N": natoms, "out": path})
         subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=out_dir)
     return path
+
+
+def deck_variables(style, data, steps, warmup, n_fcc=10):
+    """The variables of bench/throughput.in for one benchmark style."""
+    deck_style = {"tally": "dry", "generic": "dry", "ledger": "wet", "dry_order1": "dry",
+                  "wet_order1": "wet", "dry_pair": "dry", "wet_pair": "wet"}.get(style, style)
+    return {"style": deck_style, "packing": "fcc" if data == "fcc" else "data", "data": data,
+            "n": n_fcc, "steps": steps, "warmup": warmup,
+            "tally": "yes" if style == "tally" else "no",
+            "ledger": "yes" if style == "ledger" else "no",
+            "time_order": "1" if style.endswith("_order1") else "2",
+            "kernel": "pair" if style.endswith("_pair") else "block"}
 
 
 def run(style, data, ranks, steps, warmup, n_fcc=10, plugin=None):
     """One run; returns particle-steps/s of the timed run, neighbours/atom, natoms, z_c, z_d.
     plugin: the folder to load granularwetplugin.so from (default: that of the style)."""
-    deck_style = {"tally": "dry", "generic": "dry", "ledger": "wet", "dry_order1": "dry",
-                  "wet_order1": "wet", "dry_pair": "dry", "wet_pair": "wet"}.get(style, style)
-    cmd = [str(lammps_binary()), "-in", str(HERE / "throughput.in"), "-log", "none",
-           "-var", "style", deck_style, "-var", "packing", "fcc" if data == "fcc" else "data",
-           "-var", "data", str(data), "-var", "n", str(n_fcc),
-           "-var", "steps", str(steps), "-var", "warmup", str(warmup),
-           "-var", "tally", "yes" if style == "tally" else "no",
-           "-var", "ledger", "yes" if style == "ledger" else "no",
-           "-var", "time_order", "1" if style.endswith("_order1") else "2",
-           "-var", "kernel", "pair" if style.endswith("_pair") else "block"]
-    if ranks > 1:
-        cmd = [str(VENV / "bin" / "mpirun"), "-np", str(ranks)] + cmd
-    env = dict(os.environ, OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(plugin or plugin_dir(style)),
-               LD_LIBRARY_PATH=f"{VENV / 'lib'}:{os.environ.get('LD_LIBRARY_PATH', '')}")
-    proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    cmd = lmp_command(HERE / "throughput.in", deck_variables(style, data, steps, warmup, n_fcc),
+                      nprocs=ranks, executable=wheel_lmp())
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=plugin_env(plugin or plugin_dir(style)))
     if proc.returncode != 0:
         tail = (proc.stdout + proc.stderr).strip().splitlines()[-5:]
         raise RuntimeError(f"{style} on {ranks} rank(s) failed:\n  " + "\n  ".join(tail))
     out = proc.stdout
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", out)
-    t, _, nsteps, natoms = loops[-1]
+    last = run_footers(out)[-1]
+    t, nsteps, natoms = last.loop_time, last.nsteps, last.natoms
     neigh = float(re.findall(r"Ave neighs/atom = ([0-9.]+)", out)[-1])
     zc = zd = float("nan")
     thermo = re.findall(r"^\s*\d+\s+([0-9.eE+-]+)\s+([0-9.eE+-]+)\s*$", out, re.M)
     if thermo and style not in ("granular", "hertz"):
         zc, zd = map(float, thermo[-1])
-    return int(natoms) * int(nsteps) / float(t), neigh, int(natoms), zc, zd
+    return natoms * nsteps / t, neigh, natoms, zc, zd
 
 
 def main(argv=None):

@@ -58,38 +58,34 @@ void ComputeGranularWetPairs::compute_local()
   int n = 0;
   for (int pass = 0; pass < 2; pass++) {    // count, then fill
     n = 0;
-    for (int ii = 0; ii < list->inum; ii++) {
-      const int i = list->ilist[ii];
-      const int *jlist = list->firstneigh[i];
-      for (int jj = 0; jj < list->numneigh[i]; jj++) {
-        const int j = jlist[jj] & NEIGHMASK;
-        if (!newton_pair && j >= nlocal && tag[i] > tag[j]) continue;    // the other rank has it
-        const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
-        const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
-        const double gap = r - radius[i] - radius[j];
-        PairState s;
-        if (store) s = store->slots_of(i)[jj];
-        if (gap > 0.0 && s.bridge == 0.0) continue;
-        const PairForce pf = pair->evaluate(i, j, r, gap, s);
-        if (pf.category == Category::None) continue;
-        if (pass == 1) {
-          double *row = rows[n];
-          const bool bridged = s.bridge != 0.0;
-          const bool touching = pf.category == Category::Contact;
-          row[0] = tag[i];
-          row[1] = tag[j];
-          row[2] = gap;
-          row[3] = pf.elastic;
-          row[4] = pf.capillary;
-          row[5] = std::sqrt(dot(pf.tangential, pf.tangential));
-          row[6] = bridged ? 1.0 : 0.0;
-          row[7] = touching ? 1.0 : 0.0;
-          row[8] = bridged ? time - s.bridge_birth : 0.0;
-          row[9] = touching ? time - s.contact_birth : 0.0;
-        }
-        n++;
+    auto visit = [&](int i, int j, const PairState &stored) {
+      if (!newton_pair && j >= nlocal && tag[i] > tag[j]) return;    // the other rank has it
+      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+      const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double gap = r - radius[i] - radius[j];
+      if (gap > 0.0 && stored.bridge == 0.0) return;
+      PairState s = stored;
+      const PairForce pf = pair->evaluate(i, j, r, gap, s);
+      if (pf.category == Category::None) return;
+      if (pass == 1) {
+        double *row = rows[n];
+        const bool bridged = s.bridge != 0.0;
+        const bool touching = pf.category == Category::Contact;
+        row[0] = tag[i];
+        row[1] = tag[j];
+        row[2] = gap;
+        row[3] = pf.elastic;
+        row[4] = pf.capillary;
+        row[5] = std::sqrt(dot(pf.tangential, pf.tangential));
+        row[6] = bridged ? 1.0 : 0.0;
+        row[7] = touching ? 1.0 : 0.0;
+        row[8] = bridged ? time - s.bridge_birth : 0.0;
+        row[9] = touching ? time - s.contact_birth : 0.0;
       }
-    }
+      n++;
+    };
+    if (store) store->for_each_listed(visit);
+    else for_each_list_entry(list, [&](int i, int, int j) { visit(i, j, PairState{}); });
     if (pass == 0 && n > nmax) {
       nmax = n;
       memory->destroy(rows);

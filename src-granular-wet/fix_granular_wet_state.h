@@ -35,6 +35,16 @@ FixStyle(GRANULAR/WET/STATE,FixGranularWetState);
 
 namespace LAMMPS_NS {
 
+// Calls fn(i, jj, j) for entry jj of local grain i's neighbours in list, j unmasked.
+template <class Fn> void for_each_list_entry(const NeighList *list, Fn fn)
+{
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) fn(i, jj, jlist[jj] & NEIGHMASK);
+  }
+}
+
 class FixGranularWetState : public Fix {
  public:
   FixGranularWetState(class LAMMPS *, int, char **);
@@ -100,13 +110,15 @@ class FixGranularWetState : public Fix {
   // or ghost), each listed pair once on this rank. During a run only (slots_valid()).
   template <class Fn> void for_each_slot(Fn fn) const
   {
-    for (int ii = 0; ii < list->inum; ii++) {
-      const int i = list->ilist[ii];
-      const int *jlist = list->firstneigh[i];
-      const granular_wet::PairState *s = slots.data() + first_slot[i];
-      for (int jj = 0; jj < list->numneigh[i]; jj++)
-        if (!s[jj].empty()) fn(i, jlist[jj] & NEIGHMASK, s[jj]);
-    }
+    for_each_listed([&](int i, int j, const granular_wet::PairState &s) {
+      if (!s.empty()) fn(i, j, s);
+    });
+  }
+  // Calls fn(i, j, state) for every entry of the list, with its slot (empty if the pair holds
+  // neither bridge nor contact). During a run only (slots_valid()).
+  template <class Fn> void for_each_listed(Fn fn) const
+  {
+    for_each_list_entry(list, [&](int i, int jj, int j) { fn(i, j, slots[first_slot[i] + jj]); });
   }
   // Number of stored pair records on this rank (each pair counted once per owned grain).
   bigint count_partners() const;

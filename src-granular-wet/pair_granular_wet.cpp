@@ -688,6 +688,16 @@ template <class F> double PairGranularWet::lubrication_speed(int i, int j, const
   return speed;
 }
 
+// What the bridge law needs of the pair (i, j) apart by gap along n: eval's distant bridges and
+// single() build it here alike.
+template <class F>
+inline BridgeInput PairGranularWet::bridge_input(int i, int j, double gap, const Vec3 &n, double time) const
+{
+  BridgeInput in{gap, atom->radius[i], atom->radius[j], time};
+  if constexpr (F::viscous) in.approach_speed = lubrication_speed<F>(i, j, n);
+  return in;
+}
+
 PairGranularWet::GrainArrays PairGranularWet::grain_arrays() const
 {
   return {atom->v, atom->omega, atom->radius, atom->rmass, velocity ? velocity->half_kick() : nullptr};
@@ -1034,7 +1044,7 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
       s = b.state(0);
       pf = b.force<F>(0);
     } else if (c == Category::Bridge) {
-      pf = bridge<F>(p, BridgeInput{gap, atom->radius[i], atom->radius[j], time, lubrication_speed<F>(i, j, n)}, s);
+      pf = bridge<F>(p, bridge_input<F>(i, j, gap, n, time), s);
     }
   };
   // the force the kernel applied: at the time order it used

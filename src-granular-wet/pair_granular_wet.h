@@ -165,6 +165,9 @@ class PairGranularWet : public Pair {
   std::unique_ptr<granular_wet::ContactBlock> single_block;    // single()'s block of one
   double approach_speed(int i, int j, const granular_wet::Vec3 &n) const;    // (v_i - v_j).n
   template <class F> double lubrication_speed(int i, int j, const granular_wet::Vec3 &n) const;
+  template <class F>
+  granular_wet::BridgeInput bridge_input(int i, int j, double gap, const granular_wet::Vec3 &n,
+                                         double time) const;
   // The bookkeeping of one pair (energy ledger, lifetime endings, tallies), apart from the
   // kinematics and the law; LEDGER and TALLY select it at compile time.
   template <class F, bool LEDGER>

@@ -60,20 +60,18 @@ PairGranularWet::distant_bridge(const PairParams &p, PairState &s, int i, int j,
                                 double gap, double weight, [[maybe_unused]] double ledger_dt,
                                 double time, bool track_lifetimes)
 {
-  const double radi = atom->radius[i], radj = atom->radius[j];
   const PairState before = s;
   if constexpr (LEDGER && F::damped)
     if (s.contact != 0.0 && ledger_dt > 0.0)
       ledger.viscous += weight * contact_end<F>(p, s, i, j, approach_speed(i, j, n));
   [[maybe_unused]] const double spring_left = LEDGER && s.contact != 0.0 ? stored_spring_energy(p, s) : 0.0;
-  [[maybe_unused]] double viscous_speed = 0.0;
-  if constexpr (F::viscous) viscous_speed = lubrication_speed<F>(i, j, n);
-  const PairForce force = bridge<F>(p, BridgeInput{gap, radi, radj, time, viscous_speed}, s);
+  const BridgeInput in = bridge_input<F>(i, j, gap, n, time);
+  const PairForce force = bridge<F>(p, in, s);
   if constexpr (LEDGER) {
     const bool formed = before.bridge == 0.0 && s.bridge != 0.0;
     const double approach = formed ? approach_speed(i, j, n) : 0.0;
-    account_bridge<F>(ledger, p, force, gap, radi, radj, approach, spring_left, formed, ledger_dt,
-                      weight, viscous_speed);
+    account_bridge<F>(ledger, p, force, gap, in.radius_i, in.radius_j, approach, spring_left, formed,
+                      ledger_dt, weight, in.approach_speed);
   }
   if constexpr (F::stateful)
     if (track_lifetimes && before.contact != s.contact) report_endings(before, s, time, weight);

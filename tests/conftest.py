@@ -1,6 +1,5 @@
 """Shared pytest setup: make the wheel's libmpi loadable and expose the plugin/launcher paths."""
 
-import os
 import sys
 from pathlib import Path
 
@@ -8,18 +7,19 @@ import pytest
 
 REPO = Path(__file__).resolve().parent.parent
 VENV = Path(sys.prefix)
-# build/'s, or that of GRANULAR_WET_PLUGIN_DIR (granular_wet.plugin_path: the folder that the lmp
-# launcher and 'import lammps' put on LAMMPS_PLUGIN_PATH)
-PLUGIN = Path(os.environ.get("GRANULAR_WET_PLUGIN_DIR") or REPO / "build") / "granularwetplugin.so"
-# GRANULAR_WET_LMP / GRANULAR_WET_MPIRUN: run the deck-driven tests with another LAMMPS, e.g. the
-# in-tree Open MPI build of 'make cluster-check' (the Python-module tests keep the wheel+plugin)
-LMP = Path(os.environ.get("GRANULAR_WET_LMP") or VENV / "bin" / "lmp")
-MPIRUN = Path(os.environ.get("GRANULAR_WET_MPIRUN") or VENV / "bin" / "mpirun")
 
 # The lammps Python module (unlike the lmp launcher) does not put the mpich wheel's libmpi on
 # the loader path: load it before any test imports lammps (granular_wet.lammps() does the same).
-from granular_wet.session import load_mpi  # noqa: E402
+from granular_wet.plugin_path import plugin_file  # noqa: E402
+from granular_wet.session import load_mpi, lmp_executable, mpirun_executable  # noqa: E402
 
+# build/'s, or that of GRANULAR_WET_PLUGIN_DIR (the folder that the lmp launcher and
+# 'import lammps' put on LAMMPS_PLUGIN_PATH)
+PLUGIN = plugin_file()
+# GRANULAR_WET_LMP / GRANULAR_WET_MPIRUN: run the deck-driven tests with another LAMMPS, e.g. the
+# in-tree Open MPI build of 'make cluster-check' (the Python-module tests keep the wheel+plugin)
+LMP = lmp_executable()
+MPIRUN = mpirun_executable()
 load_mpi()
 
 

@@ -298,22 +298,6 @@ def command_for(run, settings, lmp=None):
                        executable=lmp)
 
 
-def model_of(log):
-    """The model a deck ran, from its last ``MODEL key value ...`` line (the params include
-    prints one): a dict, with ``law`` "none" for a dry run; {} when the log has no such line
-    (runs of older decks)."""
-    try:
-        lines = [l.split()[1:] for l in Path(log).read_text().splitlines() if l.startswith("MODEL ")]
-    except OSError:
-        return {}
-    if not lines:
-        return {}
-    f = lines[-1]
-    if f and f[0] == "dry":    # 'MODEL dry mu ...'
-        f = ["law", "none"] + f[1:]
-    return dict(zip(f[0::2], f[1::2]))
-
-
 # A run folder in use holds LOCK: the runner's and the run's process (pid and start time, so a
 # reused pid is not mistaken for them). A resume that finds the run's process alive under a dead
 # runner stops it (an orphan of a killed runner); under a live runner it leaves the run alone.
@@ -445,6 +429,8 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
     failed_here = set()    # runs that failed in this call: their children cannot start
     versions = _versions()
 
+    from .protocols import read_model_line
+
     def finish(run, proc, t0):
         nonlocal finished, failed
         _unlock(run)
@@ -452,7 +438,7 @@ def execute(settings, runs, lmp=None, out=sys.stdout, max_runs=None):
         record = {"stage": run.stage, "deck": run.deck, "params": run.params,
                   "restart_in": run.restart_in, "returncode": proc.returncode,
                   "wall_seconds": round(wall, 2), "command": run.command, "versions": versions,
-                  "model": model_of(run.folder / "stdout.txt")}
+                  "model": read_model_line(run.folder / "stdout.txt")}
         if proc.returncode == 0:
             (run.folder / "done.json").write_text(json.dumps(record, indent=1))
             (run.folder / "failed.json").unlink(missing_ok=True)

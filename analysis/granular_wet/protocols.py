@@ -51,18 +51,33 @@ def summary_line(text, tag):
     return dict(zip(fields[0::2], fields[1::2]))
 
 
+def _model(fields):
+    """The fields ``key value ...`` (or ``dry key value ...``) of a deck's model line as a dict,
+    with ``law`` "none" for a dry run."""
+    if fields and fields[0] == "dry":
+        fields = ["law", "none"] + fields[1:]
+    return dict(zip(fields[0::2], fields[1::2]))
+
+
 def read_model(path):
     """The ``# model key value ...`` header line a deck wrote at the top of an output (the law,
     hysteresis, V, mu, zeta, kappa, P*, dtfrac, units) as a dict; {} for files of older decks."""
     for line in Path(path).read_text().splitlines():
         if line.startswith("# model "):
-            f = line.split()[2:]
-            if f and f[0] == "dry":
-                f = ["law", "none"] + f[1:]
-            return dict(zip(f[0::2], f[1::2]))
+            return _model(line.split()[2:])
         if line.strip() and not line.startswith("#"):
             break
     return {}
+
+
+def read_model_line(path):
+    """The same model from the last ``MODEL key value ...`` line of a deck's screen output or log
+    (the params include prints one); {} when the file has none or cannot be read."""
+    try:
+        lines = [l.split()[1:] for l in Path(path).read_text().splitlines() if l.startswith("MODEL ")]
+    except OSError:
+        return {}
+    return _model(lines[-1]) if lines else {}
 
 
 def _read_table(path, columns, first):

@@ -6,6 +6,8 @@
 * ``read_ave_chunk(path)``   -> ``AveChunkBlocks``: a ``fix ave/chunk ... file`` output.
 * ``read_dump_local(path)``  -> ``list[(timestep, LocalEntries)]``: a ``dump local`` text file.
 * ``read_dump_atoms(path)``  -> ``list[dict]``: a ``dump custom`` atom file (the files MDAnalysis reads alike).
+* ``run_footers(text)``      -> ``list[RunFooter]``: the "Loop time" line and the timing
+  breakdown of every run in a LAMMPS screen output or log (the benchmarks' timings).
 
 The protocol files of ``inputs/*.in`` (``.levels``, ``.series``, ``.ages``) are read by
 :mod:`granular_wet.protocols`. The wheel's ``lammps.formats.LogFile`` is not used for logs: it
@@ -38,12 +40,14 @@ __all__ = [
     "AveChunkBlocks",
     "AveTimeBlocks",
     "LocalEntries",
+    "RunFooter",
     "ThermoRun",
     "read_ave_chunk",
     "read_ave_time",
     "read_dump_atoms",
     "read_dump_local",
     "read_thermo_log",
+    "run_footers",
 ]
 
 # a number as printf writes it (%d, %g, %e, %f, nan, inf with a sign)
@@ -191,6 +195,46 @@ _LOOP_RE = re.compile(
     r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms[ \t\r]*")
 _THERMO_INT = {"Step", "Elapsed", "Elaplong", "Atoms", "Nbuild", "Ndanger"}
 _THERMO_MESSAGES = ("WARNING", "Fix halt condition")
+
+
+class RunFooter(NamedTuple):
+    """What LAMMPS prints after one run: ``loop_time`` (s), ``nprocs``, ``nsteps``, ``natoms``
+    (the "Loop time" line) and ``sections``, the seconds of each row of the MPI task timing
+    breakdown (``Pair``, ``Neigh``, ``Comm``, ``Modify``, ``Other``...: the average over the
+    ranks; empty if not printed)."""
+    loop_time: float
+    nprocs: int
+    nsteps: int
+    natoms: int
+    sections: dict
+
+
+_SECTION_RE = re.compile(r"^(\w+)\s*\|\s*\S*\s*\|\s*(\S+)\s*\|")    # name | min | avg |
+
+
+def run_footers(text):
+    """The footer of every run in ``text`` (a LAMMPS screen output or log), in order. A run cut
+    before its "Loop time" line has none. Raises ``ValueError`` on a garbled footer."""
+    footers = []
+    lines = text.splitlines()
+    for k, line in enumerate(lines):
+        if not line.startswith(_LOOP):
+            continue
+        m = _LOOP_RE.fullmatch(line)
+        if not m or not _NUM_RE.fullmatch(m.group(1)):
+            raise ValueError(f"<text>:{k + 1}: garbled 'Loop time' line: {_show(line)}")
+        sections = {}
+        for after in lines[k + 1:]:
+            if after.startswith(_LOOP) or after.startswith(_MEMORY):
+                break
+            s = _SECTION_RE.match(after)
+            if s and s.group(1) != "Section" and _NUM_RE.fullmatch(s.group(2)):
+                sections[s.group(1)] = float(s.group(2))
+            elif sections and not after.strip():
+                break
+        footers.append(RunFooter(float(m.group(1)), int(m.group(2)), int(m.group(3)),
+                                 int(m.group(4)), sections))
+    return footers
 
 
 def _is_header(tokens):

@@ -58,6 +58,25 @@ def mpirun_executable():
     return Path(os.environ.get("GRANULAR_WET_MPIRUN") or Path(sys.prefix) / "bin" / "mpirun")
 
 
+def wheel_lmp():
+    """The wheel's own lmp binary, without the launcher (.venv/bin/lmp) and so without the
+    plugin path its entry points add: for runs that choose the plugin themselves
+    (``plugin_env``), such as A/B benchmarks of two builds."""
+    import lammps
+
+    return Path(lammps.__file__).resolve().parent / "lmp"
+
+
+def plugin_env(plugin_dir, env=None):
+    """The environment of a ``wheel_lmp()`` run that loads the plugin of ``plugin_dir``: one
+    OpenMP thread, LAMMPS_PLUGIN_PATH, and the mpich wheel's libmpi on the loader path."""
+    env = dict(os.environ if env is None else env)
+    lib = Path(sys.prefix) / "lib"
+    env.update(OMP_NUM_THREADS="1", LAMMPS_PLUGIN_PATH=str(plugin_dir),
+               LD_LIBRARY_PATH=f"{lib}:{env.get('LD_LIBRARY_PATH', '')}")
+    return env
+
+
 def lmp_command(deck, variables=None, *, nprocs=1, log="none", options=(), executable=None):
     """The argv of ``lmp -in DECK -log LOG [OPTIONS] -var K V ...``, under mpirun -np NPROCS
     when nprocs > 1, with the executables above (or `executable` for lmp)."""

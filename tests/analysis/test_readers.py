@@ -20,7 +20,7 @@ import pytest
 
 from conftest import LMP, REPO
 from granular_wet import readers as R
-from granular_wet.protocols import read_levels, read_series
+from granular_wet.protocols import read_levels, read_model, read_model_line, read_series
 from scenes import WET_FCC_PACKING
 
 # --------------------------------------------------------------------------------------------
@@ -214,6 +214,35 @@ def test_thermo_log_runs_flags_and_values(runs):
     # $(v_phi) in an immediate variable and the thermo v_phi differ in the last bits
     assert np.allclose(printed[:n, 2], th["v_phi"], rtol=1e-15, atol=0)
     assert th["Xy"][-1] > 0.4 and np.all(np.diff(th["Xy"]) >= 0)
+
+
+def test_run_footers_equal_the_thermo_runs_and_add_up(runs):
+    text = (runs / "sheared" / "log.lammps").read_text()
+    footers = R.run_footers(text)
+    complete = [r for r in R.read_thermo_log(runs / "sheared" / "log.lammps") if r.complete]
+    assert [(f.loop_time, f.nprocs, f.nsteps, f.natoms) for f in footers] == \
+        [(r.loop_time, r.nprocs, r.nsteps, r.natoms) for r in complete]
+    # the second run is 'post no': no timing breakdown
+    assert [bool(f.sections) for f in footers] == [True, False, True, True]
+    for f in footers[:1] + footers[2:]:
+        assert {"Pair", "Neigh", "Comm", "Output", "Modify", "Other"} <= set(f.sections)
+        # the rows of the breakdown are the loop time split (printed to 5 significant digits)
+        assert sum(f.sections.values()) == pytest.approx(f.loop_time, rel=1e-3, abs=1e-4)
+    garbled = text.replace("Loop time of ", "Loop time of x", 1)
+    with pytest.raises(ValueError, match="garbled 'Loop time' line"):
+        R.run_footers(garbled)
+
+
+def test_model_of_the_screen_equals_the_model_of_the_outputs(runs, tmp_path):
+    proto = runs / "proto"
+    for log, table in [("sh.log", "sh.series"), ("asm.log", "asm.series"), ("cmp.log", "cmp.levels")]:
+        model = read_model(proto / table)
+        assert model.get("law") == "radius" and "kappa" in model, model
+        assert read_model_line(proto / log) == model, log
+    dry = tmp_path / "dry.txt"
+    dry.write_text("MODEL radius V 0.001\nMODEL dry mu 0.3 kappa 8400\n")
+    assert read_model_line(dry) == {"law": "none", "mu": "0.3", "kappa": "8400"}
+    assert read_model_line(tmp_path / "absent.txt") == {}
 
 
 def test_thermo_log_styles(runs):

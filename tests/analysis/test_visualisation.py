@@ -10,8 +10,9 @@ from pathlib import Path
 import numpy as np
 from scenes import WET_FCC_PACKING
 
+from granular_wet.session import lmp_command
+
 REPO = Path(__file__).resolve().parents[2]
-LMP = Path(os.environ.get("GRANULAR_WET_LMP", REPO / ".venv" / "bin" / "lmp"))
 DOC = REPO / "docs" / "visualisation.md"
 
 SCENE = WET_FCC_PACKING + """
@@ -29,7 +30,7 @@ def test_the_documented_recipes_run(tmp_path):
     # the doc's dump interval, shortened for the test
     deck = SCENE + lammps.replace(" 1000 ", " 100 ") + "run 300\n"
     (tmp_path / "in.scene").write_text(deck)
-    p = subprocess.run([str(LMP), "-in", "in.scene", "-log", "none", "-nocite", "-screen", "none"],
+    p = subprocess.run(lmp_command("in.scene", options=("-nocite", "-screen", "none")),
                        cwd=tmp_path, capture_output=True, text=True, timeout=300,
                        env=dict(os.environ, OMP_NUM_THREADS="1"))
     assert p.returncode == 0, p.stderr

@@ -229,3 +229,21 @@ def test_pairs_local_output(tmp_path):
     assert last[4] == pytest.approx(F0, rel=1e-12)
     assert last[6:8] == [1.0, 1.0]
     assert last[8] == pytest.approx(9e-4) and last[9] == pytest.approx(9e-4)
+
+
+def test_pairs_local_output_of_a_stateless_scene(tmp_path):
+    # dry and frictionless: no state store, the compute walks the neighbour list itself
+    lmp = two_grains("young 1e4 poisson 0.3 friction 0 damping 0", 1.0 - 1e-3)
+    lmp.command("compute pp all granular/wet/pairs")
+    lmp.command(f"dump d all local 1 {tmp_path / 'pairs.txt'} c_pp[1] c_pp[2] c_pp[3] c_pp[4] "
+                "c_pp[5] c_pp[7] c_pp[8]")
+    lmp.command("dump_modify d format float %.17g")
+    lmp.command("run 0")
+    assert not lmp.has_id("fix", "GRANULAR_WET_STATE")
+    lmp.close()
+    lines = (tmp_path / "pairs.txt").read_text().splitlines()
+    start = max(k for k, l in enumerate(lines) if l.startswith("ITEM: ENTRIES")) + 1
+    (row,) = [[float(v) for v in l.split()] for l in lines[start:]]
+    assert sorted(row[:2]) == [1.0, 2.0] and row[2] == pytest.approx(-1e-3)
+    assert row[3] == pytest.approx((1e4 / 0.91) / 3 * 1e-3**1.5, rel=1e-12)
+    assert row[4:7] == [0.0, 0.0, 1.0]    # no capillary force, no bridge, in contact

@@ -4,12 +4,12 @@ import math
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
-from conftest import LMP, MPIRUN, PLUGIN, REPO, VENV
+from conftest import LMP, PLUGIN, VENV
 from helpers import DENSITY, per_atom, two_grains
+from granular_wet.session import lmp_command, wheel_lmp
 
 DECK = """
 units lj
@@ -46,15 +46,8 @@ def _env(**extra):
     return e
 
 
-def _raw_lmp():
-    """The wheel's real binary, bypassing the launcher (and so its entry-point auto-load)."""
-    import lammps
-
-    return Path(lammps.__file__).parent / "lmp"
-
-
 def test_launcher_autoloads_through_entry_point(deck, tmp_path):
-    r = subprocess.run([str(LMP), "-in", str(deck), "-log", "none"], cwd=tmp_path,
+    r = subprocess.run(lmp_command(deck, executable=LMP), cwd=tmp_path,
                        env=_env(), capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     assert f"Loaded 1 plugins from {PLUGIN.parent}" in r.stdout
@@ -62,7 +55,7 @@ def test_launcher_autoloads_through_entry_point(deck, tmp_path):
 
 
 def test_log_cite_lists_the_paper_and_the_package(deck, tmp_path):
-    r = subprocess.run([str(LMP), "-in", str(deck), "-log", "none", "-cite", "cite.txt"], cwd=tmp_path,
+    r = subprocess.run(lmp_command(deck, options=("-cite", "cite.txt"), executable=LMP), cwd=tmp_path,
                        env=_env(), capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     cite = (tmp_path / "cite.txt").read_text()
@@ -72,7 +65,8 @@ def test_log_cite_lists_the_paper_and_the_package(deck, tmp_path):
 
 def test_plugin_path_variable(deck, tmp_path):
     env = _env(LAMMPS_PLUGIN_PATH=str(PLUGIN.parent), LD_LIBRARY_PATH=str(VENV / "lib"))
-    r = subprocess.run([str(_raw_lmp()), "-in", str(deck), "-log", "none"], cwd=tmp_path,
+    # the wheel's real binary, bypassing the launcher (and so its entry-point auto-load)
+    r = subprocess.run(lmp_command(deck, executable=wheel_lmp()), cwd=tmp_path,
                        env=env, capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
     assert _pe(r.stdout)
@@ -82,10 +76,10 @@ def test_plugin_load_line_and_mpirun(deck, tmp_path):
     d = tmp_path / "in.load"
     d.write_text(f"plugin load {PLUGIN}\n" + deck.read_text())
     env = _env(LD_LIBRARY_PATH=str(VENV / "lib"))
-    r1 = subprocess.run([str(_raw_lmp()), "-in", str(d), "-log", "none"], cwd=tmp_path,
+    r1 = subprocess.run(lmp_command(d, executable=wheel_lmp()), cwd=tmp_path,
                         env=env, capture_output=True, text=True)
     assert r1.returncode == 0, r1.stdout + r1.stderr
-    r2 = subprocess.run([str(MPIRUN), "-np", "2", str(LMP), "-in", str(d), "-log", "none"],
+    r2 = subprocess.run(lmp_command(d, nprocs=2, executable=LMP),
                         cwd=tmp_path, env=_env(), capture_output=True, text=True)
     assert r2.returncode == 0, r2.stdout + r2.stderr
     assert _pe(r1.stdout) == _pe(r2.stdout) and _pe(r1.stdout)
@@ -93,7 +87,7 @@ def test_plugin_load_line_and_mpirun(deck, tmp_path):
 
 def test_without_plugin_the_style_is_unknown(deck, tmp_path):
     env = _env(LD_LIBRARY_PATH=str(VENV / "lib"))
-    r = subprocess.run([str(_raw_lmp()), "-in", str(deck), "-log", "none"], cwd=tmp_path,
+    r = subprocess.run(lmp_command(deck, executable=wheel_lmp()), cwd=tmp_path,
                        env=env, capture_output=True, text=True)
     assert r.returncode != 0
     assert "granular/wet" in r.stdout + r.stderr
