@@ -33,7 +33,7 @@ from granular_wet.session import lmp_command, plugin_env, wheel_lmp
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 STYLES = ["dry", "wet", "frictionless", "undamped", "tally", "ledger", "generic", "granular", "hertz",
-          "dry_order1", "wet_order1", "dry_pair", "wet_pair", "viscous"]
+          "dry_order1", "wet_order1", "dry_pair", "wet_pair", "viscous", "tangential"]
 LABELS = {
     "dry": "granular/wet dry (Hertz-Mindlin, damped)",
     "wet": "granular/wet wet (V = 1e-3 a^3, P* = 1)",
@@ -49,6 +49,7 @@ LABELS = {
     "dry_pair": "granular/wet dry, kernel pair (law one pair at a time)",
     "wet_pair": "granular/wet wet, kernel pair",
     "viscous": "granular/wet wet + viscous bridges (viscosity 0.01, h_min 1e-3 a)",
+    "tangential": "granular/wet dry + tangential dashpot (tangential_damping 0.5)",
 }
 
 

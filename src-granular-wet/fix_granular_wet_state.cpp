@@ -384,9 +384,11 @@ int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
 // Version of the per-atom restart record. 2: the pair state keeps K_N (not F_N^e) for the
 // Elata-Berryman rescale; 3: followed by the end-of-step force record (a flag, then f and
 // torque if 1); 4: the record also holds the half-kick of the full-step damping
-// (fix_granular_wet_velocity.h). Files of versions 2 and 3 are read (no force record, no
-// half-kick: the run that wrote them had none); others are refused, never reinterpreted.
-static constexpr int restart_format = 4;
+// (fix_granular_wet_velocity.h); 5: and the spins' half-kick (of the tangential dashpot). Files
+// of versions 2 to 4 are read (no force record, no half-kick, no spin half-kick: the run that
+// wrote them had none); others are refused, never reinterpreted.
+static constexpr int restart_format = 5;
+static constexpr int restart_format_without_spin_kick = 4;
 static constexpr int restart_format_without_kick = 3;
 static constexpr int restart_format_without_force = 2;
 
@@ -421,10 +423,11 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
                "file is corrupt or max_partners was lowered",
                n, atom->tag[nlocal], maxpartner);
   const int partners_size = 3 + n * (1 + record_doubles);
-  // versions 3 and 4: a flag after the partners, then the force record if it is 1
+  // versions 3 to 5: a flag after the partners, then the force record if it is 1
   const bool old = format == restart_format_without_force && size == partners_size;
   const int record_size = format == restart_format ? end_record_doubles
-      : format == restart_format_without_kick ? end_record_doubles - 3 : -1;
+      : format == restart_format_without_spin_kick ? end_record_doubles - 3
+      : format == restart_format_without_kick ? end_record_doubles - 6 : -1;
   const double flag = record_size > 0 && size > partners_size ? rec[partners_size] : -1.0;
   const bool with_force =
       (flag == 0.0 && size == partners_size + 1) || (flag == 1.0 && size == partners_size + 1 + record_size);

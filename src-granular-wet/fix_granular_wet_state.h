@@ -140,7 +140,7 @@ class FixGranularWetState : public Fix {
   int nlocal_built, nghost_built;    // atom counts when the slots were built
 
   // the end-of-step force record of restart N files (fix_granular_wet_state_resume.cpp)
-  static constexpr int end_record_doubles = 9;    // f, torque, the damping's half-kick
+  static constexpr int end_record_doubles = 12;    // f, torque, the half-kick, the spins' half-kick
   double **end_force;       // per-atom: that record of the step the file was written at
   int *has_end_force;       // per-atom: 1 if end_force holds a record not used yet
   bigint resume_step;       // the step of the file read (-1: none pending)

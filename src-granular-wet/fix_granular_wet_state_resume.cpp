@@ -13,8 +13,9 @@
      v(n - 1/2) = v(n) - dt/2 f(n)/m,   omega(n - 1/2) = omega(n) - dt/2 torque(n)/(0.4 m r^2)
    (fix nve/sphere's half-kick, undone), restoring v(n) and omega(n) right after the pair
    compute. With the full-step damping (fix_granular_wet_velocity.h) the record also holds the
-   half-kick dt/2 f(n-1)/m the unbroken run added to v(n - 1/2) for the viscous force of step n,
-   which the setup gives back to that fix. Positions, coefficients and every other force are computed afresh, so a deck that
+   half-kick dt/2 f(n-1)/m the unbroken run added to v(n - 1/2) for the viscous force of step n
+   (and the spins' dt/2 torque(n-1)/I of the tangential dashpot), which the setup gives back to
+   that fix. Positions, coefficients and every other force are computed afresh, so a deck that
    changes something before the run gets that change. write_restart between runs holds no such
    record: 'run A' then 'run B' recompute the forces at the second setup as well.
 ------------------------------------------------------------------------- */
@@ -72,6 +73,7 @@ int FixGranularWetState::pack_end_force(int i, double *buf) const
     buf[1 + d] = atom->f[i][d];
     buf[4 + d] = atom->torque[i][d];
     buf[7 + d] = velocity_fix ? velocity_fix->half_kick()[i][d] : 0.0;
+    buf[10 + d] = velocity_fix ? velocity_fix->spin_half_kick()[i][d] : 0.0;
   }
   return 1 + end_record_doubles;
 }
@@ -111,7 +113,7 @@ void FixGranularWetState::setup_pre_force(int /*vflag*/)
   half_step_velocities = true;
   // the half-kicks of the unbroken run, for the velocity fix's setup to keep
   if (velocity_fix) {
-    const double zero[3] = {0.0, 0.0, 0.0};
+    const double zero[6] = {};
     for (int i = 0; i < nlocal; i++) velocity_fix->restore_half_kick(i, has_end_force[i] ? &end_force[i][6] : zero);
     comm->forward_comm(velocity_fix);
   }

@@ -11,6 +11,10 @@
    of step n - 1 before the integrator kicks (initial_integrate), and sends it to the ghosts
    before the pair compute (pre_force).
 
+   With the tangential dashpot (pair_coeff tangential_damping) the pair style also asks for the
+   spins' half-kicks dt/2 torque(n - 1)/I (with_spins()); other scenes neither compute nor send
+   them.
+
    In a run's setup the velocities are the full-step v(n): the half-kick is zero then, unless
    fix granular/wet/state continues a 'restart N' file, whose force record restores the
    half-step velocities and the half-kick the unbroken run used (restore_half_kick()).
@@ -51,15 +55,24 @@ class FixGranularWetVelocity : public Fix {
 
   // dt/2 f/m of the step before, per local and ghost grain (force x time / mass units of v)
   double **half_kick() const { return kick; }
-  // For the setup of a run continued from a 'restart N' file: grain i's half-kick of the step
-  // the file was written at. The setup then keeps these instead of zeroing them.
+  // dt/2 torque/I of the step before (I = 2/5 m r^2), per local and ghost grain, when the pair
+  // style asked for them (else zero)
+  double **spin_half_kick() const { return spin_kick; }
+  // Whether the spins' half-kicks are kept: set by the pair style at each init, before the
+  // communication buffers are sized.
+  void with_spins(bool on);
+  // For the setup of a run continued from a 'restart N' file: grain i's half-kick and spin
+  // half-kick (6 values) of the step the file was written at. The setup then keeps these
+  // instead of zeroing them.
   void restore_half_kick(int i, const double *value);
 
   static constexpr const char *internal_id = "GRANULAR_WET_VELOCITY";
 
  private:
   double **kick;
+  double **spin_kick;
   bool restored;
+  bool spins;
 };
 
 }    // namespace LAMMPS_NS

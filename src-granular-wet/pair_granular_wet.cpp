@@ -45,8 +45,9 @@ static constexpr double DEFAULT_MAX_OVERLAP = 0.1;
 static constexpr int RESTART_MAGIC = 0x67775754;    // "gwWT"
 // 3: followed by time_order (version 2 files have none: they get the default); 4: then the
 // capillary law, which versions 2 and 3 kept in each type pair's record; 5: the type pairs'
-// records hold the bridge viscosity and h_min (CoefficientTable)
-static constexpr int RESTART_VERSION = 5;
+// records hold the bridge viscosity and h_min (CoefficientTable); 6: and the tangential damping
+static constexpr int RESTART_VERSION = 6;
+static constexpr int RESTART_VERSION_WITHOUT_TANGENTIAL_DAMPING = 5;
 static constexpr int RESTART_VERSION_WITHOUT_VISCOSITY = 4;
 static constexpr int RESTART_VERSION_LAW_PER_PAIR = 3;
 static constexpr int RESTART_VERSION_WITHOUT_TIME_ORDER = 2;
@@ -76,7 +77,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     Pair(lmp), params(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
     second_order(true), block(new ContactBlock{}), pending(new Pending[block_capacity]),
     bridges(new PendingBridge[block_capacity]),
-    block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false), any_viscous(false),
+    block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false), any_viscous(false), any_tangential_damping(false),
     law_in_use(granular_wet::default_bridge_law), store(nullptr), velocity(nullptr), tally_on(false), ledger_on(false)
 {
   single_block = std::make_unique<ContactBlock>();
@@ -246,6 +247,11 @@ void PairGranularWet::check_coeffs(const char *where, const TypePairCoefficients
                m.contact_angle * 180.0 / pi);
   if (m.contact_angle > 0.0 && m.volume == 0.0)
     error->all(FLERR, "{}: keyword 'angle' needs 'capillary GAMMA VOLUME'", where);
+  if (!(m.tangential_damping >= 0.0) || !std::isfinite(m.tangential_damping))
+    error->all(FLERR, "{}: tangential_damping must be finite and >= 0, got {}", where, m.tangential_damping);
+  if (m.tangential_damping > 0.0 && m.friction == 0.0)
+    error->all(FLERR, "{}: keyword 'tangential_damping' needs friction > 0 (the dashpot acts inside "
+               "the Coulomb bound, which is 0 without friction)", where);
   if (!(m.viscosity >= 0.0) || !std::isfinite(m.viscosity))
     error->all(FLERR, "{}: viscosity must be finite and >= 0, got {}", where, m.viscosity);
   if (!(m.min_gap >= 0.0) || !std::isfinite(m.min_gap) || (m.viscosity > 0.0 && m.min_gap == 0.0))
@@ -373,6 +379,9 @@ void PairGranularWet::coeff(int narg, char **arg)
     } else if (strcmp(key, "damping") == 0) {
       m.damping = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
       iarg += 2;
+    } else if (strcmp(key, "tangential_damping") == 0) {
+      m.tangential_damping = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      iarg += 2;
     } else if (strcmp(key, "capillary") == 0) {
       m.surface_tension = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
       m.volume = utils::numeric(FLERR, value(iarg + 2, key), false, lmp);
@@ -395,7 +404,8 @@ void PairGranularWet::coeff(int narg, char **arg)
     } else {
       error->all(FLERR,
                  "Pair coeff granular/wet: unknown keyword '{}' (known: young poisson friction "
-                 "damping capillary angle viscosity hysteresis; the law is a pair_style keyword)",
+                 "damping tangential_damping capillary angle viscosity hysteresis; the law is a "
+                 "pair_style keyword)",
                  key);
     }
   }
@@ -464,7 +474,7 @@ void PairGranularWet::init_style()
   // from an earlier damped run would take them and send them to the ghosts every step for
   // nothing; a run that needs them again starts from a setup, where they are zero anyway)
   velocity = dynamic_cast<FixGranularWetVelocity *>(modify->get_fix_by_id(FixGranularWetVelocity::internal_id));
-  const bool half_kicks = second_order && (any_damping || any_viscous || adapted);
+  const bool half_kicks = second_order && (any_damping || any_viscous || any_tangential_damping || adapted);
   if (half_kicks && velocity == nullptr)
     velocity = dynamic_cast<FixGranularWetVelocity *>(
         modify->add_fix(fmt::format("{} all GRANULAR/WET/VELOCITY", FixGranularWetVelocity::internal_id)));
@@ -472,6 +482,8 @@ void PairGranularWet::init_style()
     modify->delete_fix(FixGranularWetVelocity::internal_id);
     velocity = nullptr;
   }
+  // the spins' half-kicks: for the tangential dashpot only (fix adapt cannot change it)
+  if (velocity) velocity->with_spins(any_tangential_damping);
   // A store left from an earlier, stateful run stays attached. A stateless kernel (dry and
   // frictionless) neither reads nor updates it, so its records are dropped: a bridge must not
   // come back after a dry run (a dry frictional run breaks them at the first update too).
@@ -489,7 +501,7 @@ void PairGranularWet::reinit()
   if ((any_wet || any_friction) && store == nullptr)
     error->all(FLERR, "Pair granular/wet: fix adapt made the scene need per-pair state, which "
                       "was not created at init (internal error)");
-  if ((any_damping || any_viscous) && second_order && velocity == nullptr)
+  if ((any_damping || any_viscous || any_tangential_damping) && second_order && velocity == nullptr)
     error->all(FLERR, "Pair granular/wet: fix adapt made the scene damped, but the half-kick fix "
                       "of the second-order viscous forces was not created at init (internal error)");
 }
@@ -502,13 +514,14 @@ void PairGranularWet::reinit()
 void PairGranularWet::select_features(bool at_init)
 {
   const int ntypes = atom->ntypes;
-  any_wet = any_friction = any_damping = any_viscous = false;
+  any_wet = any_friction = any_damping = any_viscous = any_tangential_damping = false;
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
       mix_params(i, j);
       const PairParams &p = params[i][j];
       any_friction |= p.friction > 0.0;
       any_damping |= p.damping > 0.0;
+      any_tangential_damping |= p.tangential_damping > 0.0;
       if (p.wet()) {
         any_wet = true;
         any_viscous |= p.viscous();
@@ -528,7 +541,7 @@ void PairGranularWet::select_features(bool at_init)
     return a.effective_modulus == b.effective_modulus && a.stiffness_ratio == b.stiffness_ratio &&
         a.friction == b.friction && a.damping == b.damping && a.tension_cos == b.tension_cos &&
         a.rupture_distance == b.rupture_distance && a.volume == b.volume && a.viscosity == b.viscosity &&
-        a.min_gap == b.min_gap;
+        a.min_gap == b.min_gap && a.tangential_damping == b.tangential_damping;
   };
   bool shared = true;
   for (int i = 1; i <= ntypes; i++)
@@ -555,15 +568,24 @@ template <bool W, bool Fr> void PairGranularWet::select_damping()
   }
 }
 
-// (viscous bridges: wet scenes only, each law its own kernel with and without them)
+// (the tangential dashpot: scenes with friction only)
 template <bool W, bool Fr, bool D, bool SO> void PairGranularWet::select_law()
 {
+  if constexpr (Fr) {
+    if (any_tangential_damping) return select_bridge_law<W, Fr, D, SO, true>();
+  }
+  select_bridge_law<W, Fr, D, SO, false>();
+}
+
+// (viscous bridges: wet scenes only, each law its own kernel with and without them)
+template <bool W, bool Fr, bool D, bool SO, bool TD> void PairGranularWet::select_bridge_law()
+{
   if constexpr (!W) {
-    select_ev_tally<Features<W, Fr, D, MaugisRadius, SO>>();    // (a dry scene has no bridge)
+    select_ev_tally<Features<W, Fr, D, MaugisRadius, SO, false, TD>>();    // (a dry scene has no bridge)
   } else {
     with_bridge_law(law_in_use, [this](auto law) {
-      if (any_viscous) select_ev_tally<Features<W, Fr, D, decltype(law), SO, true>>();
-      else select_ev_tally<Features<W, Fr, D, decltype(law), SO, false>>();
+      if (any_viscous) select_ev_tally<Features<W, Fr, D, decltype(law), SO, true, TD>>();
+      else select_ev_tally<Features<W, Fr, D, decltype(law), SO, false, TD>>();
     });
   }
 }
@@ -700,7 +722,20 @@ inline BridgeInput PairGranularWet::bridge_input(int i, int j, double gap, const
 
 PairGranularWet::GrainArrays PairGranularWet::grain_arrays() const
 {
-  return {atom->v, atom->omega, atom->radius, atom->rmass, velocity ? velocity->half_kick() : nullptr};
+  return {atom->v, atom->omega, atom->radius, atom->rmass, velocity ? velocity->half_kick() : nullptr,
+          velocity ? velocity->spin_half_kick() : nullptr};
+}
+
+// The vectors of grains i and j of pair k into the block's six columns of them.
+static inline void put_per_grain(double *xi, double *yi, double *zi, double *xj, double *yj, double *zj,
+                                 int k, const double *of_i, const double *of_j)
+{
+  xi[k] = of_i[0];
+  yi[k] = of_i[1];
+  zi[k] = of_i[2];
+  xj[k] = of_j[0];
+  yj[k] = of_j[1];
+  zj[k] = of_j[2];
 }
 
 // (always inlined: as a call from eval's loop, GCC keeps it out of line and the dry kernel
@@ -719,20 +754,16 @@ PairGranularWet::gather_contact(ContactBlock &b, int k, const GrainArrays &g, in
   b.vx[k] = g.v[i][0] - g.v[j][0];
   b.vy[k] = g.v[i][1] - g.v[j][1];
   b.vz[k] = g.v[i][2] - g.v[j][2];
-  if constexpr (F::friction) {
-    b.wix[k] = g.omega[i][0];
-    b.wiy[k] = g.omega[i][1];
-    b.wiz[k] = g.omega[i][2];
-    b.wjx[k] = g.omega[j][0];
-    b.wjy[k] = g.omega[j][1];
-    b.wjz[k] = g.omega[j][2];
-  }
-  if constexpr (F::damped) b.reduced_mass[k] = g.rmass[i] * g.rmass[j] / (g.rmass[i] + g.rmass[j]);
+  if constexpr (F::friction) put_per_grain(b.wix, b.wiy, b.wiz, b.wjx, b.wjy, b.wjz, k, g.omega[i], g.omega[j]);
+  if constexpr (F::damped || F::tangential_damped)
+    b.reduced_mass[k] = g.rmass[i] * g.rmass[j] / (g.rmass[i] + g.rmass[j]);
   if constexpr (F::full_step_velocity) {
     b.cx[k] = g.kick[i][0] - g.kick[j][0];
     b.cy[k] = g.kick[i][1] - g.kick[j][1];
     b.cz[k] = g.kick[i][2] - g.kick[j][2];
   }
+  if constexpr (F::full_step_spin)
+    put_per_grain(b.sxi, b.syi, b.szi, b.sxj, b.syj, b.szj, k, g.spin_kick[i], g.spin_kick[j]);
 }
 
 template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::eval()
@@ -1050,7 +1081,7 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
   // the force the kernel applied: at the time order it used
   auto with_law = [&](auto order) {
     constexpr bool SO = decltype(order)::value;
-    with_bridge_law(law_in_use, [&](auto law) { run(Features<true, true, true, decltype(law), SO, true>{}); });
+    with_bridge_law(law_in_use, [&](auto law) { run(Features<true, true, true, decltype(law), SO, true, true>{}); });
   };
   if (velocity) with_law(std::true_type{});    // (none at time_order 1)
   else with_law(std::false_type{});
@@ -1123,9 +1154,10 @@ void PairGranularWet::read_restart(FILE *fp)
       MPI_Bcast(&setflag[i][j], 1, MPI_INT, 0, world);
       if (!setflag[i][j]) continue;
       const int nreal = version <= RESTART_VERSION_WITHOUT_VISCOSITY ? CoefficientTable::nreal_before_viscosity
-                                                                     : CoefficientTable::nreal;
+          : version == RESTART_VERSION_WITHOUT_TANGENTIAL_DAMPING ? CoefficientTable::nreal_before_tangential_damping
+                                                                   : CoefficientTable::nreal;
       const int nint = law_per_pair ? CoefficientTable::nint + 1 : CoefficientTable::nint;
-      double d[CoefficientTable::nreal] = {};    // (older versions: no viscosity)
+      double d[CoefficientTable::nreal] = {};    // (older versions: no viscosity, no tangential damping)
       int k[CoefficientTable::nint + 1];
       if (me == 0) {
         utils::sfread(FLERR, d, sizeof(double), nreal, fp, nullptr, error);

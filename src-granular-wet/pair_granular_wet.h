@@ -125,7 +125,7 @@ class PairGranularWet : public Pair {
   // the parameters of every type pair, when they all agree on what the law reads (else nullptr)
   const granular_wet::PairParams *shared_params;
 
-  bool any_wet, any_friction, any_damping, any_viscous;
+  bool any_wet, any_friction, any_damping, any_viscous, any_tangential_damping;
   granular_wet::BridgeLaw law_in_use;    // the capillary law of the scene (pair_style law)
   class FixGranularWetState *store;
   class FixGranularWetVelocity *velocity;    // the half-kicks of the full-step damping, or nullptr
@@ -149,11 +149,12 @@ class PairGranularWet : public Pair {
   template <class F> void apply_grain(const GrainSum &grain);
   // The per-grain arrays the law's inputs come from, read once per kernel call (the loop's
   // loads then do not go through atom->, which the compiler cannot keep in registers across
-  // the block's stores). kick: the half-kicks of the full-step damping, or nullptr.
+  // the block's stores). kick, spin_kick: the half-kicks of the full-step viscous forces, or
+  // nullptr.
   struct GrainArrays {
     double *const *v, *const *omega;
     const double *radius, *rmass;
-    double *const *kick;
+    double *const *kick, *const *spin_kick;
   };
   GrainArrays grain_arrays() const;
   // The law's inputs for the contact of i and j ((dx, dy, dz) = x_j - x_i and its square) into
@@ -192,6 +193,7 @@ class PairGranularWet : public Pair {
   template <class F> void select_ev_tally();
   template <bool W, bool Fr> void select_damping();
   template <bool W, bool Fr, bool D, bool SO> void select_law();
+  template <bool W, bool Fr, bool D, bool SO, bool TD> void select_bridge_law();
 
   void allocate();
   void mix_params(int, int);

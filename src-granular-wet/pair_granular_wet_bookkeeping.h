@@ -96,7 +96,8 @@ PairGranularWet::record_contact(const Pending &e, int k, const PairForce &pf, do
   }
   if constexpr (LEDGER) {
     const PairParams &p = params[atom->type[e.i]][atom->type[e.j]];
-    const TangentialLosses losses{b.loss_stiffness[k], b.loss_sliding[k]};
+    TangentialLosses losses{b.loss_stiffness[k], b.loss_sliding[k]};
+    if constexpr (F::tangential_damped) losses.dashpot = b.loss_dashpot[k];
     const Vec3 n = b.normal(k);
     account_contact<F>(ledger, p, pf, s, losses, b.gap[k], b.radius_i[k], b.radius_j[k],
                        dot(b.relative_velocity(k), n), !had_bridge && s.bridge != 0.0, ledger_dt, weight,

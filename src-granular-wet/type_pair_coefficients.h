@@ -26,13 +26,14 @@ struct TypePairCoefficients {
 class CoefficientTable {
  public:
   // The restart record of one type pair: the reals in the order of real_names, then hysteresis
-  // and whether the pair was given explicitly (the record format since restart version 5;
-  // versions before 5 end the reals at the angle, and versions 2 and 3 held the capillary law
-  // between the two integers, now a pair_style setting).
-  static constexpr int nreal = 9, nint = 2;
+  // and whether the pair was given explicitly (the record format since restart version 6;
+  // version 5 ends the reals at min_gap, versions before 5 at the angle, and versions 2 and 3
+  // held the capillary law between the two integers, now a pair_style setting).
+  static constexpr int nreal = 10, nint = 2;
   static constexpr int nreal_before_viscosity = 7;
+  static constexpr int nreal_before_tangential_damping = 9;
   static constexpr const char *real_names[nreal] = {"young",  "poisson", "friction",  "damping", "surface_tension",
-                                                    "volume", "angle",   "viscosity", "min_gap"};
+                                                    "volume", "angle",   "viscosity", "min_gap", "tangential_damping"};
 
   void allocate(int ntypes)
   {
@@ -92,7 +93,8 @@ class CoefficientTable {
  private:
   static constexpr double Material::*material_field[nreal] = {
       &Material::young,  &Material::poisson,       &Material::friction,  &Material::damping, &Material::surface_tension,
-      &Material::volume, &Material::contact_angle, &Material::viscosity, &Material::min_gap};
+      &Material::volume, &Material::contact_angle, &Material::viscosity, &Material::min_gap,
+      &Material::tangential_damping};
   std::size_t at(int i, int j) const { return static_cast<std::size_t>(i) * n + j; }
 
   int n = 0;

@@ -32,10 +32,13 @@ struct ContactBlock {
   double wix[block_stride], wiy[block_stride], wiz[block_stride];
   double wjx[block_stride], wjy[block_stride], wjz[block_stride];
   double cx[block_stride], cy[block_stride], cz[block_stride];
+  double sxi[block_stride], syi[block_stride], szi[block_stride];    // (F::full_step_spin)
+  double sxj[block_stride], syj[block_stride], szj[block_stride];
   // per-pair parameters, when the pairs of a block do not all share one PairParams
   double modulus[block_stride], stiffness_ratio[block_stride], friction[block_stride];
   double damping[block_stride], tension_cos[block_stride], rupture_distance[block_stride];
   double volume[block_stride], viscosity[block_stride], min_gap[block_stride];    // (F::viscous)
+  double tangential_damping[block_stride];    // (F::tangential_damped)
   // the pair state (PairState), read and advanced in place
   double ftx[block_stride], fty[block_stride], ftz[block_stride];
   double normal_stiffness[block_stride], bridge[block_stride], contact[block_stride];
@@ -49,6 +52,7 @@ struct ContactBlock {
   double tx[block_stride], ty[block_stride], tz[block_stride];
   double lever_i[block_stride], lever_j[block_stride];
   double loss_stiffness[block_stride], loss_sliding[block_stride];
+  double loss_dashpot[block_stride];    // (F::tangential_damped)
 
   bool full() const { return size == block_capacity; }
 
@@ -65,6 +69,7 @@ struct ContactBlock {
       viscosity[k] = p.viscosity;
       min_gap[k] = p.min_gap;
     }
+    if constexpr (F::tangential_damped) tangential_damping[k] = p.tangential_damping;
   }
   // (contact<F>() reads no other field of PairParams)
   template <class F> PairParams params(int k) const
@@ -81,6 +86,7 @@ struct ContactBlock {
       p.viscosity = viscosity[k];
       p.min_gap = min_gap[k];
     }
+    if constexpr (F::tangential_damped) p.tangential_damping = tangential_damping[k];
     return p;
   }
   void set_state(int k, const PairState &s)
@@ -147,6 +153,10 @@ inline void contact_in_block(ContactBlock &b, int k, const PairParams &p, double
     in.omega_j = {b.wjx[k], b.wjy[k], b.wjz[k]};
   }
   if constexpr (F::full_step_velocity) in.full_step_correction = b.full_step_correction(k);
+  if constexpr (F::full_step_spin) {
+    in.spin_correction_i = {b.sxi[k], b.syi[k], b.szi[k]};
+    in.spin_correction_j = {b.sxj[k], b.syj[k], b.szj[k]};
+  }
   in.dt = dt;
   in.damping_dt = damping_dt;
   in.time = time;
@@ -166,6 +176,7 @@ inline void contact_in_block(ContactBlock &b, int k, const PairParams &p, double
   if constexpr (LossesT) {
     b.loss_stiffness[k] = losses.stiffness;
     b.loss_sliding[k] = losses.sliding;
+    if constexpr (F::tangential_damped) b.loss_dashpot[k] = losses.dashpot;
   }
 }
 

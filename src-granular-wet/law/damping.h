@@ -1,4 +1,4 @@
-// GRANULAR-WET: normal viscous damping of a Hertz contact (docs/model.md, section 1).
+// GRANULAR-WET: viscous damping of a Hertz-Mindlin contact (docs/model.md, section 1).
 //
 // F_N^v = 2 zeta sqrt(m* K_N) v_approach, a fraction zeta of the critical damping of the current
 // linearised contact. v_approach = (v_i - v_j).n > 0 when the grains close in; the returned
@@ -6,6 +6,12 @@
 // clipped, so a receding contact feels a small viscous pull; because sqrt(K_N) ~ overlap^(1/4)
 // the restitution coefficient is then independent of the impact speed (Tsuji et al. 1992).
 #pragma once
+
+// The optional tangential dashpot (default off): F_T^v = -2 zeta_t sqrt(m* K_T) u_t on i, u_t the
+// tangential velocity of i's contact point relative to j's, a fraction zeta_t of the critical
+// damping of the tangential spring K_T. It acts in parallel with the spring, and the two in
+// series with the Coulomb slider (law/mindlin.h): a sliding contact's force is mu F_N^e.
+#include "vec3.h"
 
 #include <cmath>
 
@@ -15,6 +21,19 @@ inline double viscous_normal_force(double damping_ratio, double reduced_mass, do
                                    double approach_speed)
 {
   return 2.0 * damping_ratio * std::sqrt(reduced_mass * stiffness) * approach_speed;
+}
+
+inline double tangential_damping_coefficient(double damping_ratio, double reduced_mass,
+                                             double tangential_stiffness)
+{
+  return 2.0 * damping_ratio * std::sqrt(reduced_mass * tangential_stiffness);
+}
+
+inline Vec3 viscous_tangential_force(double damping_ratio, double reduced_mass,
+                                     double tangential_stiffness, Vec3 tangential_velocity)
+{
+  return (-tangential_damping_coefficient(damping_ratio, reduced_mass, tangential_stiffness)) *
+      tangential_velocity;
 }
 
 // The coefficient 2 zeta sqrt(m* K_N), which goes as overlap^(1/4), averaged over the time the

@@ -30,6 +30,10 @@
 //   lubrication  work of the bridges' viscous force (law/lubrication.h), F_k u_k dt with u_k the
 //              approach speed the force used: second order with the full-step velocity, as the
 //              damping's; at time order 1 (u_k the half-step speed) first order
+//   tangential_viscous  the tangential dashpot's loss (law/mindlin.h, TangentialLosses::dashpot):
+//              -F_k . u_k dt sticking, u_k the contact point's tangential velocity the force used;
+//              second order with the full-step velocity and spins, first order at time order 1.
+//              The spring's energy is that of the stored spring force, not of the force felt
 #pragma once
 
 #include "capillary.h"
@@ -49,10 +53,14 @@ struct EnergyLedger {
   double stiffness = 0.0;             // dissipated
   double bridge = 0.0;                // dissipated
   double lubrication = 0.0;           // dissipated
+  double tangential_viscous = 0.0;    // dissipated
 
   void clear_stored() { normal_elastic = tangential_elastic = capillary = 0.0; }
   double stored() const { return normal_elastic + tangential_elastic + capillary; }
-  double dissipated() const { return viscous + sliding + stiffness + bridge + lubrication; }
+  double dissipated() const
+  {
+    return viscous + sliding + stiffness + bridge + lubrication + tangential_viscous;
+  }
 };
 constexpr int energy_ledger_size = sizeof(EnergyLedger) / sizeof(double);
 
@@ -72,7 +80,7 @@ inline void account_contact(EnergyLedger &e, const PairParams &p, const PairForc
   e.normal_elastic += weight * elastic_normal_energy(pf.elastic, -gap);
   if constexpr (F::friction)
     e.tangential_elastic +=
-        weight * tangential_elastic_energy(pf.tangential, p.stiffness_ratio * s.normal_stiffness);
+        weight * tangential_elastic_energy(s.tangential_force, p.stiffness_ratio * s.normal_stiffness);
   double u_cap = 0.0;
   if constexpr (F::wet) {
     if (pf.capillary > 0.0) {
@@ -97,6 +105,7 @@ inline void account_contact(EnergyLedger &e, const PairParams &p, const PairForc
           (F::full_step_velocity ? full_step_approach_speed : approach_speed) * dt;
     e.sliding += weight * losses.sliding;
     e.stiffness += weight * losses.stiffness;
+    if constexpr (F::tangential_damped) e.tangential_viscous += weight * losses.dashpot;
     if (formed) e.bridge -= weight * (u_cap + 0.5 * pf.capillary * approach_speed * dt);
   }
 }

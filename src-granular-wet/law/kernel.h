@@ -37,16 +37,20 @@ namespace granular_wet {
 // K_T at the step's end, as LAMMPS's granular styles do: both are first order.
 // ViscousT (wet scenes only): the bridges' viscous force, whose velocity is the full-step one
 // under SecondOrderT as the damping's (full_step_velocity).
+// TangentialDampedT (with friction only): the tangential dashpot (law/damping.h), at the
+// full-step velocity of the contact point under SecondOrderT, spins included (full_step_spin).
 template <bool WetT, bool FrictionT, bool DampedT, class LawT = MaugisRadius, bool SecondOrderT = false,
-          bool ViscousT = false>
+          bool ViscousT = false, bool TangentialDampedT = false>
 struct Features {
   static constexpr bool wet = WetT;
   static constexpr bool friction = FrictionT;
   static constexpr bool damped = DampedT;
   static constexpr bool second_order = SecondOrderT;
   static constexpr bool viscous = WetT && ViscousT;
+  static constexpr bool tangential_damped = FrictionT && TangentialDampedT;
   static constexpr bool full_step_damping = DampedT && SecondOrderT;
-  static constexpr bool full_step_velocity = SecondOrderT && (DampedT || viscous);
+  static constexpr bool full_step_spin = tangential_damped && SecondOrderT;
+  static constexpr bool full_step_velocity = SecondOrderT && (DampedT || viscous || tangential_damped);
   using Law = LawT;
   // A pair state must be kept from step to step only for bridges or tangential springs.
   static constexpr bool stateful = WetT || FrictionT;
@@ -96,6 +100,9 @@ struct ContactInput {
   // velocity, which is the midpoint of the step it advances.
   Vec3 full_step_correction{};
   double damping_dt = 0.0;    // the step the viscous force acts over (also in setup, where dt = 0)
+  // With the tangential dashpot at second order (F::full_step_spin) the same for the spins:
+  // omega(n) - omega(n - 1/2) of each grain, dt/2 torque/I of step n - 1.
+  Vec3 spin_correction_i{}, spin_correction_j{};
 };
 
 // What the adapter needs of a bridge between separated grains.
@@ -167,12 +174,28 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
       }
       stiffness_time = step_stiffness_time(p.stiffness_ratio * hertz.stiffness, p.stiffness_ratio * before, time);
     }
+    TangentialDashpot dashpot{0.0, vt};
+    if constexpr (F::tangential_damped) {
+      // the velocity of the contact point at the step (full step: the spins' and the centres'
+      // corrections), and the coefficient, ~ overlap^(1/4), averaged over the step as the
+      // normal damping's
+      double factor = 1.0;
+      if constexpr (F::full_step_spin) {
+        const Vec3 u = in.relative_velocity + in.full_step_correction +
+            cross(lever + out.lever_i * in.spin_correction_i + out.lever_j * in.spin_correction_j, in.n);
+        dashpot.velocity = u - dot(u, in.n) * in.n;
+        factor = step_averaged_damping_factor(overlap, std::fabs(dot(u, in.n)) * in.damping_dt);
+      }
+      dashpot.coefficient = factor * tangential_damping_coefficient(p.tangential_damping, in.reduced_mass,
+                                                                    p.stiffness_ratio * hertz.stiffness);
+    }
     const TangentialResult t =
         tangential_force(stored, in.n, vt, rotation, in.dt, p.stiffness_ratio, hertz.stiffness,
-                         previous, hertz.force, p.friction, losses, stiffness_time);
+                         previous, hertz.force, p.friction, losses, stiffness_time,
+                         F::tangential_damped ? &dashpot : nullptr);
     out.tangential = t.force;
     out.sliding = t.sliding;
-    s.tangential_force = t.force;
+    s.tangential_force = t.spring;
   }
 
   if constexpr (F::full_step_damping) {

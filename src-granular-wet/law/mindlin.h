@@ -14,6 +14,23 @@
 //     K_T over the step (step_stiffness_time below), otherwise K_T at the step's end times dt,
 //     which is first order in dt on loading;
 //  4. Coulomb: |F_T| <= mu F_N^e with the ELASTIC normal force only (capillarity not included).
+//     With the optional tangential dashpot (law/damping.h) the contact is a Kelvin-Voigt
+//     element, spring K_T and dashpot gamma in parallel, in series with the Coulomb slider.
+//     Sticking, the element takes the whole slip velocity: F_T = spring - gamma u_t. When
+//     |spring - gamma u_t| exceeds the bound, the slider slips and the element carries
+//     F = mu F_N^e along that trial force; the spring relaxes towards F over the step
+//     (implicit Euler of gamma dxi/dt = F - K_T xi):
+//       spring_new = (gamma spring' + K_T dt F) / (gamma + K_T dt),  spring' = the turned,
+//     rescaled stored force. It is continuous with the sticking update at the bound, is the
+//     plain cap without a dashpot, and stays within the bound: in a long slide the spring tends
+//     to F. (LAMMPS GRANULAR and MercuryDPM store F + gamma u_t instead, which after the onset
+//     of an over-damped slide, gamma |u_t| > mu F_N^e, lies beyond the bound and points along
+//     the slip: the contact gains that spring's energy without work, and gives it back as a
+//     push along the slip when the slide stops.) The force felt is then the bound applied to
+//     spring_new - gamma u_t, which is F (spring_new - gamma u_t is along F when the spring
+//     and the dashpot see the same velocity; at second order the dashpot's full-step velocity
+//     differs slightly, and the part of spring_new across F is dropped so that it still is):
+//     a function of the stored spring, so a setup from it (dt = 0, a restart) gets that force.
 // dt = 0 evaluates the current force without advancing it (used for setup forces).
 #pragma once
 
@@ -73,8 +90,16 @@ inline Vec3 coulomb_limit(Vec3 f, double friction, double elastic_normal_force, 
 }
 
 struct TangentialResult {
-  Vec3 force;      // new tangential force on i
+  Vec3 force;      // new tangential force on i (spring plus dashpot)
+  Vec3 spring;     // the new stored spring force
   bool sliding;    // the Coulomb bound was active
+};
+
+// The tangential dashpot of one update: gamma = 2 zeta_t sqrt(m* K_T) (times the step-averaging
+// factor), and the contact point's tangential velocity it acts on (the full step at second order).
+struct TangentialDashpot {
+  double coefficient;
+  Vec3 velocity;
 };
 
 // Elastic energy of the tangential spring, |F_T|^2 / (2 K_T); a spring with no stiffness (zero
@@ -90,11 +115,16 @@ inline double tangential_elastic_energy(Vec3 force, double tangential_stiffness)
 // balance counts); what is not stored as the change of |F|^2/(2 K_T) is dissipated:
 //   stiffness: the change of K_T at fixed force and the Elata-Berryman rescale (>= 0: no energy
 //              is created when K_N changes, whichever way);
+//   dashpot:   the tangential dashpot's gamma |dxi/dt|^2 dt: gamma |u_t|^2 dt sticking,
+//              |F - spring|^2 dt / gamma slipping (F the force felt);
 //   sliding:   the rest, the Coulomb slip (without slip it is a rounding-size term of second
 //              order in dt, from the turn of the stored force).
+// The dashpot's share of the force felt, force - spring, works with the slip velocity over the
+// whole step (it is a full-step force).
 struct TangentialLosses {
   double stiffness = 0.0;
   double sliding = 0.0;
+  double dashpot = 0.0;
 };
 
 // The integral of K_T over a step, for the second-order increment: `time` is dt, or the time
@@ -111,25 +141,64 @@ inline double step_stiffness_time(double kt_new, double kt_old, double time)
 
 // rotation_rate: the pair's angular velocity, n x dn/dt + spin n. The tangential stiffness is
 // K_T = stiffness_ratio * K_N (new). stiffness_time: the integral of K_T over the step
-// (step_stiffness_time), or < 0 for K_T,new dt (first order).
+// (step_stiffness_time), or < 0 for K_T,new dt (first order). dashpot: the tangential dashpot,
+// or nullptr for none.
 inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_velocity,
                                          Vec3 rotation_rate, double dt, double stiffness_ratio,
                                          double normal_stiffness_new, double normal_stiffness_old,
                                          double elastic_force_new, double friction,
-                                         TangentialLosses *losses = nullptr, double stiffness_time = -1.0)
+                                         TangentialLosses *losses = nullptr, double stiffness_time = -1.0,
+                                         const TangentialDashpot *dashpot = nullptr)
 {
   Vec3 f = turn_with_pair(stored, n, dt * rotation_rate);
   const double kt_old = stiffness_ratio * normal_stiffness_old;
   const double kt_new = stiffness_ratio * normal_stiffness_new;
   f = elata_berryman_factor(normal_stiffness_new, normal_stiffness_old) * f;
   const double rescaled = losses ? tangential_elastic_energy(f, kt_new) : 0.0;
-  f = f - (stiffness_time < 0.0 ? kt_new * dt : stiffness_time) * tangential_velocity;
+  const double kdt = stiffness_time < 0.0 ? kt_new * dt : stiffness_time;
+  const Vec3 turned = f;
+  f = f - kdt * tangential_velocity;
   TangentialResult r;
-  r.force = coulomb_limit(f, friction, elastic_force_new, &r.sliding);
+  if (dashpot) {
+    const Vec3 viscous = (-dashpot->coefficient) * dashpot->velocity;
+    r.spring = f;
+    const Vec3 trial = f + viscous;
+    const double bound = friction * elastic_force_new, size2 = dot(trial, trial);
+    if (dt > 0.0 && size2 > bound * bound) {
+      // slipping: the spring relaxes towards the force felt (Kelvin-Voigt, implicit Euler;
+      // written so that a dashpot of zero gives that force); then the part of spring + dashpot
+      // across the trial force is dropped, which changes nothing when the spring and the
+      // dashpot see the same velocity (first order) and otherwise keeps the felt force a
+      // function of the stored spring alone (below)
+      const Vec3 along = (1.0 / std::sqrt(size2)) * trial;
+      const double total = dashpot->coefficient + kdt;
+      const double keep = total > 0.0 ? dashpot->coefficient / total : 0.0;
+      const Vec3 felt = bound * along;
+      const Vec3 relaxed = felt + keep * (turned - felt);
+      r.spring = dot(relaxed + viscous, along) * along - viscous;
+    }
+    // the force felt is the bound applied to spring + dashpot, from the NEW spring: a setup
+    // (dt = 0) from the stored spring, e.g. after a restart, gets the same force
+    r.force = coulomb_limit(r.spring + viscous, friction, elastic_force_new, &r.sliding);
+  } else {
+    r.force = coulomb_limit(f, friction, elastic_force_new, &r.sliding);
+    r.spring = r.force;
+  }
   if (losses) {
-    const double work = -0.5 * dt * dot(stored + r.force, tangential_velocity);
+    const double work = -0.5 * dt * dot(stored + r.spring, tangential_velocity);
     losses->stiffness = tangential_elastic_energy(stored, kt_old) - rescaled;
-    losses->sliding = work - tangential_elastic_energy(r.force, kt_new) + rescaled;
+    // the dashpot's loss is gamma |dxi/dt|^2 dt = |force - spring|^2 dt / gamma (sticking, force -
+    // spring is the dashpot's force: gamma |u_t|^2 dt), and what the dashpot's share of the
+    // force did beyond it is the slip's (0 sticking, to rounding). One formula for both, with no
+    // select, so that the block law vectorises; a dashpot of zero has no share.
+    double slip = 0.0;
+    if (dashpot) {
+      const Vec3 share = r.force - r.spring;
+      const double coefficient = dashpot->coefficient > DBL_MIN ? dashpot->coefficient : DBL_MIN;
+      losses->dashpot = dot(share, share) * dt / coefficient;
+      slip = -dt * dot(share, dashpot->velocity) - losses->dashpot;
+    }
+    losses->sliding = work - tangential_elastic_energy(r.spring, kt_new) + rescaled + slip;
   }
   return r;
 }

@@ -21,6 +21,7 @@ struct Material {
   double poisson = 0.0;        // nu
   double friction = 0.0;       // Coulomb mu
   double damping = 0.0;        // zeta, fraction of critical normal damping
+  double tangential_damping = 0.0;    // zeta_t, fraction of critical damping of the tangential spring
   double surface_tension = 0.0;  // Gamma (0 = dry)
   double volume = 0.0;         // meniscus volume V (length^3)
   double contact_angle = 0.0;  // theta in radians
@@ -41,6 +42,7 @@ struct PairParams {
   bool hysteresis = true;           // bridge forms on contact only (true) or whenever gap <= D0
   double viscosity = 0.0;           // eta (law/lubrication.h); 0: no viscous bridge force
   double min_gap = 0.0;             // h_min of the viscous force's regularisation
+  double tangential_damping = 0.0;  // zeta_t (law/damping.h); 0: no tangential dashpot
   bool wet() const { return rupture_distance > 0.0; }
   bool viscous() const { return wet() && viscosity > 0.0; }
 };
@@ -65,8 +67,8 @@ inline double rupture_distance(double volume, double contact_angle)
   return std::cbrt(volume) * (1.0 + 0.5 * contact_angle);
 }
 
-// Mixed parameters for a type pair built from two materials. Friction, damping and the liquid
-// (Gamma cos theta, V, eta) are mixed by the geometric mean for friction/damping and the
+// Mixed parameters for a type pair built from two materials. Friction, the dampings and the liquid
+// (Gamma cos theta, V, eta) are mixed by the geometric mean for friction and dampings and the
 // arithmetic mean for the liquid, h_min by the larger of the two; a pair is wet only if both
 // sides are wet.
 inline PairParams mix(const Material &a, const Material &b, bool hysteresis)
@@ -76,6 +78,7 @@ inline PairParams mix(const Material &a, const Material &b, bool hysteresis)
   p.stiffness_ratio = stiffness_ratio(a.young, a.poisson, b.young, b.poisson);
   p.friction = std::sqrt(a.friction * b.friction);
   p.damping = std::sqrt(a.damping * b.damping);
+  p.tangential_damping = std::sqrt(a.tangential_damping * b.tangential_damping);
   p.hysteresis = hysteresis;
   if (a.volume > 0.0 && b.volume > 0.0) {
     p.tension_cos = 0.5 * (a.surface_tension * std::cos(a.contact_angle) +

@@ -16,7 +16,7 @@ newton ${newton}
 boundary p p p
 read_data ${start}
 pair_style granular/wet time_order ${time_order} law ${law}
-pair_coeff * * young 700000 poisson 0.3 friction 0.3 damping 0.5 capillary 0.3183 0.001 viscosity ${viscosity} 0.001
+pair_coeff * * young 700000 poisson 0.3 friction 0.3 damping 0.5 capillary 0.3183 0.001 viscosity ${viscosity} 0.001 tangential_damping ${tangential_damping}
 neighbor 0.1 bin
 neigh_modify every 1 delay 0 check yes
 timestep 5e-4
@@ -37,7 +37,7 @@ fix pm all ave/time 1 1 1 v_power ave running
 variable t0 equal $(time)
 variable W equal f_pm*(time-v_t0+dt)
 if "${ledger} == yes" then &
-  "fix out all print ${every} '$(step) $(v_ket:%.15g) $(c_rot:%.15g) $(c_en[1]:%.15g) $(c_en[2]:%.15g) $(c_en[3]:%.15g) $(c_en[4]:%.15g) $(c_en[5]:%.15g) $(c_en[6]:%.15g) $(c_en[7]:%.15g) $(c_en[8]:%.15g) $(c_en[9]:%.15g) $(c_hertz:%.15g) $(v_W:%.15g) $(c_en[10]:%.15g)' file energy.txt screen no"
+  "fix out all print ${every} '$(step) $(v_ket:%.15g) $(c_rot:%.15g) $(c_en[1]:%.15g) $(c_en[2]:%.15g) $(c_en[3]:%.15g) $(c_en[4]:%.15g) $(c_en[5]:%.15g) $(c_en[6]:%.15g) $(c_en[7]:%.15g) $(c_en[8]:%.15g) $(c_en[9]:%.15g) $(c_hertz:%.15g) $(v_W:%.15g) $(c_en[10]:%.15g) $(c_en[11]:%.15g)' file energy.txt screen no"
 run ${steps}
 write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz modify sort id format float %.17g
 """
@@ -55,7 +55,7 @@ velocity all create 0.05 4 mom yes rot no dist gaussian
 write_data start.data
 """
 COLUMNS = ["step", "ke", "rot", "hertz", "spring", "capillary", "viscous", "sliding", "stiffness",
-           "bridge", "stored", "dissipated", "pe", "work", "lubrication"]
+           "bridge", "stored", "dissipated", "pe", "work", "lubrication", "tangential_viscous"]
 
 
 @pytest.fixture(scope="module")
@@ -68,11 +68,12 @@ def start(tmp_path_factory):
 
 
 def _run(tmp_path, start, nprocs=1, newton="on", gdot=0.0, steps=40000, every=500, ledger="yes",
-         law="paper", deck_text=DECK, time_order=2, viscosity=0):
+         law="paper", deck_text=DECK, time_order=2, viscosity=0, tangential_damping=0):
     deck = tmp_path / "energy.in"
     deck.write_text(deck_text)
     r = run_lmp(deck, {"start": start, "newton": newton, "gdot": gdot, "steps": steps, "every": every,
-                       "ledger": ledger, "law": law, "time_order": time_order, "viscosity": viscosity},
+                       "ledger": ledger, "law": law, "time_order": time_order, "viscosity": viscosity,
+                       "tangential_damping": tangential_damping},
                 nprocs=nprocs, cwd=tmp_path)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     final = np.loadtxt(tmp_path / "final.dump", skiprows=9)
@@ -82,20 +83,22 @@ def _run(tmp_path, start, nprocs=1, newton="on", gdot=0.0, steps=40000, every=50
     return {c: d[:, k] for k, c in enumerate(COLUMNS)}, final
 
 
-@pytest.mark.parametrize("gdot,law,time_order,viscosity", [
-    (0.0, "paper", 2, 0), (0.1, "paper", 2, 0), (0.1, "willett", 2, 0), (0.0, "paper", 1, 0),
-    (0.1, "radius", 2, 0.01)])
+@pytest.mark.parametrize("gdot,law,time_order,viscosity,tangential_damping", [
+    (0.0, "paper", 2, 0, 0), (0.1, "paper", 2, 0, 0), (0.1, "willett", 2, 0, 0), (0.0, "paper", 1, 0, 0),
+    (0.1, "radius", 2, 0.01, 0), (0.1, "radius", 2, 0, 0.5)])
 def test_kinetic_plus_stored_plus_dissipated_minus_work_is_constant(tmp_path, start, gdot, law, time_order,
-                                                                    viscosity):
-    e, _ = _run(tmp_path, start, gdot=gdot, law=law, time_order=time_order, viscosity=viscosity)
+                                                                    viscosity, tangential_damping):
+    e, _ = _run(tmp_path, start, gdot=gdot, law=law, time_order=time_order, viscosity=viscosity,
+                tangential_damping=tangential_damping)
     balance = e["ke"] + e["rot"] + e["stored"] + e["dissipated"] - e["work"]
     scale = max(e["ke"][0], e["dissipated"][-1], abs(e["work"][-1]))
     error = np.max(np.abs(balance - balance[0])) / scale
     print(f"energy balance error {error:.2e} (gdot {gdot}, law {law}, time_order {time_order}, "
-          f"viscosity {viscosity})")    # pytest -s
+          f"viscosity {viscosity}, tangential_damping {tangential_damping})")    # pytest -s
     # measured: time_order 2 1.04e-3 (fixed cell), 5.5e-4 to 6.1e-4 (shear); time_order 1 6.4e-4
     # (fixed cell). Both are second order (next test); the booking F_k u_k dt of the
     # second-order damping differs from velocity Verlet's trapezoid by F_k (a_(k-1) - a_k) dt^2 / 2
+    # With the tangential dashpot (zeta_t 0.5, shear): 6.1e-4, second order too (next test).
     assert error < (1.5e-3 if time_order == 2 else 1e-3)
     # every channel is exercised by this scene, and the kinetic energy really went somewhere
     for c in ("viscous", "sliding", "stiffness", "bridge"):
@@ -103,12 +106,15 @@ def test_kinetic_plus_stored_plus_dissipated_minus_work_is_constant(tmp_path, st
     assert e["dissipated"][-1] > 0.3 * e["ke"][0]
     # dissipation only grows (bridge: each formation adds -U > 0, a rupture takes back at most
     # the energy of the last step)
-    for c in ("viscous", "sliding", "stiffness", "lubrication"):
+    for c in ("viscous", "sliding", "stiffness", "lubrication", "tangential_viscous"):
         assert np.all(np.diff(e[c]) >= -1e-12 * scale), c
-    # the viscous bridges' own channel: part of the dissipated sum, zero without them
+    # the viscous bridges' and the tangential dashpot's own channels: part of the dissipated
+    # sum, zero without them
     assert (e["lubrication"][-1] > 1e-3 * scale) if viscosity else np.all(e["lubrication"] == 0)
+    assert (e["tangential_viscous"][-1] > 1e-3 * scale) if tangential_damping else \
+        np.all(e["tangential_viscous"] == 0)
     np.testing.assert_allclose(e["dissipated"], e["viscous"] + e["sliding"] + e["stiffness"] + e["bridge"]
-                               + e["lubrication"], rtol=1e-12, atol=1e-15)
+                               + e["lubrication"] + e["tangential_viscous"], rtol=1e-12, atol=1e-15)
     assert np.all(e["capillary"] <= 0)
     np.testing.assert_allclose(e["hertz"], e["pe"], rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(e["stored"], e["hertz"] + e["spring"] + e["capillary"], rtol=1e-12, atol=1e-15)
@@ -116,28 +122,35 @@ def test_kinetic_plus_stored_plus_dissipated_minus_work_is_constant(tmp_path, st
         assert e["work"][-1] > 0.1 * e["dissipated"][-1]    # the shear drives the dissipation
 
 
-def test_balance_error_is_second_order_in_dt(tmp_path, start):
+@pytest.mark.parametrize("tangential_damping", [0, 0.5])
+def test_balance_error_is_second_order_in_dt(tmp_path, start, tangential_damping):
     errors = []
     for k, dtfac in enumerate((2.0, 1.0)):
         folder = tmp_path / f"dt{k}"
         folder.mkdir()
         e, _ = _run(folder, start, steps=int(20000 / dtfac), every=int(500 / dtfac),
+                    tangential_damping=tangential_damping,
                     deck_text=DECK.replace("timestep 5e-4", f"timestep {5e-4 * dtfac!r}"))
         b = e["ke"] + e["rot"] + e["stored"] + e["dissipated"] - e["work"]
         errors.append(abs(b[-1] - b[0]) / e["dissipated"][-1])
     assert errors[0] / errors[1] > 3.0, errors
 
 
-@pytest.mark.parametrize("nprocs,newton,viscosity", [(1, "off", 0), (2, "on", 0), (2, "off", 0), (2, "off", 0.01)])
-def test_ledger_identical_across_ranks_and_newton(tmp_path, start, nprocs, newton, viscosity):
+@pytest.mark.parametrize("nprocs,newton,viscosity,tangential_damping",
+                         [(1, "off", 0, 0), (2, "on", 0, 0), (2, "off", 0, 0), (2, "off", 0.01, 0),
+                          (2, "on", 0, 0.5)])
+def test_ledger_identical_across_ranks_and_newton(tmp_path, start, nprocs, newton, viscosity,
+                                                  tangential_damping):
     ref_dir = tmp_path / "ref"
     ref_dir.mkdir()
-    ref, _ = _run(ref_dir, start, gdot=0.1, steps=400, every=100, viscosity=viscosity)
+    ref, _ = _run(ref_dir, start, gdot=0.1, steps=400, every=100, viscosity=viscosity,
+                  tangential_damping=tangential_damping)
     other, _ = _run(tmp_path, start, nprocs=nprocs, newton=newton, gdot=0.1, steps=400, every=100,
-                    viscosity=viscosity)
-    for c in COLUMNS[3:12] + ["lubrication"]:
+                    viscosity=viscosity, tangential_damping=tangential_damping)
+    for c in COLUMNS[3:12] + ["lubrication", "tangential_viscous"]:
         np.testing.assert_allclose(other[c], ref[c], rtol=1e-9, atol=1e-13, err_msg=c)
     assert (ref["lubrication"][-1] > 0) == (viscosity > 0)
+    assert (ref["tangential_viscous"][-1] > 0) == (tangential_damping > 0)
 
 
 def test_keeping_the_ledger_does_not_change_the_dynamics(tmp_path, start):

@@ -74,6 +74,9 @@ write_restart ${{out}}
          "'law' is a pair_style keyword (one capillary law for the whole scene): pair_style granular/wet law willett"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 hysteresis maybe", "maybe"),
         ("young 1e4 poisson 0.3 friction 0.3 viscosity 1e-3 1e-4", "keyword 'viscosity' needs 'capillary GAMMA VOLUME'"),
+        ("young 1e4 poisson 0.3 friction 0.3 tangential_damping -0.5", "tangential_damping must be finite and >= 0, got -0.5"),
+        ("young 1e4 poisson 0.3 friction 0 tangential_damping 0.5", "keyword 'tangential_damping' needs friction > 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 tangential_damping", "missing value after keyword 'tangential_damping'"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity -1 1e-4", "viscosity must be finite and >= 0, got -1"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity 1e-3 0", "the smallest gap h_min must be finite and > 0, got 0"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity 0 -1", "the smallest gap h_min must be finite and > 0, got -1"),
@@ -206,38 +209,41 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     read.write_text("read_restart ${in}\nfix 1 all nve/sphere\nrun 1\n")
     assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
     assert run_lmp(read, {"in": "good.restart"}, cwd=tmp_path).returncode == 0
-    # each grain carries [size 13, format 4, 1 partner, tag, 8 state values, no force record
+    # each grain carries [size 13, format 5, 1 partner, tag, 8 state values, no force record
     # (written between runs)]: set format to 1
     raw = (tmp_path / "good.restart").read_bytes()
-    mark = struct.pack("<ddd", 13.0, 4.0, 1.0)
+    mark = struct.pack("<ddd", 13.0, 5.0, 1.0)
     assert raw.count(mark) == 2
     (tmp_path / "old.restart").write_bytes(raw.replace(mark, struct.pack("<ddd", 13.0, 1.0, 1.0)))
     r = run_lmp(read, {"in": "old.restart"}, cwd=tmp_path)
     assert r.returncode != 0
-    assert "another format than version 4" in r.stdout + r.stderr
-    # format 3 (before the damping's half-kick) is still read
-    (tmp_path / "f3.restart").write_bytes(raw.replace(mark, struct.pack("<ddd", 13.0, 3.0, 1.0)))
-    assert run_lmp(read, {"in": "f3.restart"}, cwd=tmp_path).returncode == 0
+    assert "another format than version 5" in r.stdout + r.stderr
+    # formats 3 (before the damping's half-kick) and 4 (before the spins' half-kick) are still read
+    for fmt in (3.0, 4.0):
+        (tmp_path / "fold.restart").write_bytes(raw.replace(mark, struct.pack("<ddd", 13.0, fmt, 1.0)))
+        assert run_lmp(read, {"in": "fold.restart"}, cwd=tmp_path).returncode == 0, fmt
     # the pair style's settings lead with a magic number and a version: a file without them
     # (written before format 2) is refused before anything is misread
-    head = struct.pack("<iii", 0x67775754, 5, 32)
+    head = struct.pack("<iii", 0x67775754, 6, 32)
     assert raw.count(head) == 1
-    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 5, 32)))
+    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 6, 32)))
     r = run_lmp(read, {"in": "older.restart"}, cwd=tmp_path)
     assert r.returncode != 0
     assert "written by a version older than restart format 2" in r.stdout + r.stderr
-    # versions 4 (7 reals per type pair: no viscosity), 3 (the law in each type pair's record)
-    # and 2 (no time_order either) are read; the law of the wet pairs of 2 and 3 becomes the
-    # scene's: written again, the file says willett (2)
-    layout = "<iiidii i 9d 2i"    # version 5: ..., max_overlap, time_order, law; pair 1 1
+    # versions 5 (9 reals per type pair: no tangential damping), 4 (7 reals: no viscosity), 3
+    # (the law in each type pair's record) and 2 (no time_order either) are read; the law of
+    # the wet pairs of 2 and 3 becomes the scene's: written again, the file says willett (2)
+    layout = "<iiidii i 10d 2i"    # version 6: ..., max_overlap, time_order, law; pair 1 1
     at = raw.index(head)
     v = list(struct.unpack_from(layout, raw, at))
     assert v[3:6] == [0.1, 2, 1] and v[6] == 1    # max_overlap, time_order, law radius; setflag
-    assert v[14:16] == [0.0, 0.0]    # no viscosity
+    assert v[14:17] == [0.0, 0.0, 0.0]    # no viscosity, no tangential damping
     rest = raw[at + struct.calcsize(layout):]
     record = struct.pack("<i7d", *v[6:14])
-    hysteresis, explicit = v[16:18]
-    old = {4: struct.pack("<iiidii", 0x67775754, 4, 32, 0.1, 2, 2) + record + struct.pack("<2i", hysteresis, explicit),
+    hysteresis, explicit = v[17:19]
+    old = {5: struct.pack("<iiidii", 0x67775754, 5, 32, 0.1, 2, 2) + struct.pack("<i9d", *v[6:16])
+              + struct.pack("<2i", hysteresis, explicit),
+           4: struct.pack("<iiidii", 0x67775754, 4, 32, 0.1, 2, 2) + record + struct.pack("<2i", hysteresis, explicit),
            3: struct.pack("<iiidi", 0x67775754, 3, 32, 0.1, 2) + record + struct.pack("<3i", hysteresis, 2, explicit),
            2: struct.pack("<iiid", 0x67775754, 2, 32, 0.1) + record + struct.pack("<3i", hysteresis, 2, explicit)}
     rewrite = tmp_path / "rewrite.in"
@@ -463,6 +469,7 @@ def test_ages_of_a_stateless_pair_style_is_an_error():
     ("hysteresis", 5, "hysteresis must be yes or no, got 5"),
     ("viscosity", -1.0, "restart file, type pair 1 1: viscosity must be finite and >= 0, got -1"),
     ("viscosity", 0.01, "viscosity: the smallest gap h_min must be finite and > 0, got 0"),
+    ("tangential_damping", -1.0, "tangential_damping must be finite and >= 0, got -1"),
     ("time_order", 3, "time_order must be 1 or 2, got 3"),
 ])
 def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, message):
@@ -478,14 +485,14 @@ def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, me
     raw = (tmp_path / "good.restart").read_bytes()
     # the pair style's record: magic, version, max_partners, max_overlap, time_order, law,
     # then for type pair 1 1: setflag, young poisson friction damping gamma volume angle
-    # viscosity min_gap, hysteresis explicit
-    layout = "<iiidii i 9d 2i"
-    head = struct.pack("<iii", 0x67775754, 5, 32)
+    # viscosity min_gap tangential_damping, hysteresis explicit
+    layout = "<iiidii i 10d 2i"
+    head = struct.pack("<iii", 0x67775754, 6, 32)
     at = raw.index(head)
     values = list(struct.unpack_from(layout, raw, at))
     names = ["magic", "version", "max_partners", "max_overlap", "time_order", "law", "setflag", "young",
              "poisson", "friction", "damping", "gamma", "volume", "angle", "viscosity", "min_gap",
-             "hysteresis", "explicit"]
+             "tangential_damping", "hysteresis", "explicit"]
     assert values[names.index("young")] == 1e4 and values[names.index("law")] == 1    # radius
     assert values[names.index("time_order")] == 2
     values[names.index(field)] = value

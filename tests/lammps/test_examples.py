@@ -68,6 +68,18 @@ def test_the_bridge_example_follows_the_law(tmp_path):
     assert np.all(np.array(approach["v_force"], float)[apart] == 0), "no bridge before the first contact"
 
 
+def test_the_tangential_dashpot_example_follows_the_law(tmp_path):
+    """The slide of in.tangential_dashpot: the force on grain 2 is spring plus dashpot, by hand
+    in the deck, and stays at the Coulomb bound once it reaches it."""
+    (slide,) = _run("tangential_dashpot", 1, tmp_path)
+    force, by_hand = (np.array(slide[k], float) for k in ("v_force", "v_by_hand"))
+    moving = np.array(slide["Step"]) > 0
+    np.testing.assert_allclose(force[moving], by_hand[moving], rtol=1e-9)
+    # the dashpot is a good part of the force at first; then the bound, which the sum reaches
+    assert force[0] > 0.1 and force[0] > 0.1 * force.max()
+    assert np.sum(force == force.max()) >= 3 and np.sum(force < 0.99 * force.max()) >= 3
+
+
 def test_the_viscous_bridge_example_follows_the_law(tmp_path):
     """The pull of in.viscous_bridge: the force on grain 2 is the capillary law plus the viscous
     force of the bridge, both by hand in the deck; the viscous part is not negligible."""

@@ -55,11 +55,14 @@ def test_step0_forces_identical_across_ranks_and_newton(prep, nprocs, newton):
     assert np.allclose(g[:6], gref[:6], rtol=0, atol=1e-12 * np.abs(gref[:6]).max())
 
 
-@pytest.mark.parametrize("nprocs,newton,viscosity", [(2, "off", 0), (4, "on", 0), (2, "off", 0.05), (2, "on", 0.05)])
-def test_sheared_trajectories_agree_across_ranks(prep, nprocs, newton, viscosity):
-    ref, gref = _run(prep, f"sh_ref_{viscosity}", nrun=100, motion="shear", viscosity=viscosity)
-    got, g = _run(prep, f"sh_{nprocs}_{newton}_{viscosity}", nprocs=nprocs, newton=newton, nrun=100,
-                  motion="shear", viscosity=viscosity)
+@pytest.mark.parametrize("nprocs,newton,viscosity,tangential_damping",
+                         [(2, "off", 0, 0), (4, "on", 0, 0), (2, "off", 0.05, 0), (2, "on", 0.05, 0),
+                          (2, "off", 0, 0.5), (4, "on", 0, 0.5)])
+def test_sheared_trajectories_agree_across_ranks(prep, nprocs, newton, viscosity, tangential_damping):
+    extra = {"viscosity": viscosity, "tangential_damping": tangential_damping}
+    ref, gref = _run(prep, f"sh_ref_{viscosity}_{tangential_damping}", nrun=100, motion="shear", **extra)
+    got, g = _run(prep, f"sh_{nprocs}_{newton}_{viscosity}_{tangential_damping}", nprocs=nprocs,
+                  newton=newton, nrun=100, motion="shear", **extra)
     pos = lambda a: np.column_stack([a["x"], a["y"], a["z"]])
     assert np.abs(pos(got) - pos(ref)).max() < 1e-8
     assert g[6:8].tolist() == gref[6:8].tolist()
@@ -292,12 +295,15 @@ def _state_after(lmp):
     (37, "young 1e4 poisson 0.3 friction 0.3 damping 0 capillary 0.1 1e-3"),
     (37, "young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3 viscosity 0.05 2e-3"),
     (37, "young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3"),
+    (37, "young 1e4 poisson 0.3 friction 0.3 damping 0.3 tangential_damping 0.5 capillary 0.1 1e-3"),
+    (37, "young 1e4 poisson 0.3 friction 0.3 damping 0 tangential_damping 0.5 capillary 0.1 1e-3"),
 ])
 def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every, coeff):
     """A file written during a run by 'restart N' holds that step's pair states: continued
     from it, the run is the unbroken one (forces at the restored step, then positions), undamped
-    with friction and bridges, and damped without and with viscous bridges (the file also holds
-    the half-kicks of their full-step velocity). The reference is one unbroken run. Every restart step of the run is checked (a step
+    with friction and bridges, and damped without and with viscous bridges and with the
+    tangential dashpot (the file also holds the half-kicks of their full-step velocities and
+    spins). The reference is one unbroken run. Every restart step of the run is checked (a step
     whose pair states were gathered at its own reneighbouring, before its force update, was one
     step behind). Rank count and newton: test_restart_split_on_other_rank_count_matches_unsplit_run."""
     lmp = new_lammps()

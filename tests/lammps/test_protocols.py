@@ -224,7 +224,7 @@ def test_shear_sampled_every_step_and_every_tenth_step_agree(compressed, tmp_pat
 def test_shear_with_viscous_bridges(compressed, tmp_path):
     """-var eta gives the bridges a viscosity (pair_coeff ... viscosity ETA HMIN a), named in the
     MODEL line and the outputs' headers; a liquid this viscous (at I = 0.1) resists the shear:
-    mu* is higher than with eta 0 from the same start under the same imposed motion."""
+    the shear stress is higher than with eta 0 from the same start under the same imposed motion."""
     d, _ = compressed
     common = {"in": d / "cmp.restart", "I": 0.1, "strain": 0.2, "every": 100}
     r = _deck("shear.in", tmp_path, **common, out="visc", eta=0.5, hmin=2e-3)
@@ -235,7 +235,11 @@ def test_shear_with_viscous_bridges(compressed, tmp_path):
     plain = _deck("shear.in", tmp_path, **common, out="plain")
     assert plain.returncode == 0 and "eta 0 hmin 1e-3" in plain.stdout
     a, b = summary_line(r.stdout, "SHEARED"), summary_line(plain.stdout, "SHEARED")
-    assert float(a["mu*"]) > float(b["mu*"])    # the viscous bridges resist the shear
+    # the viscous bridges resist the shear: a higher shear stress tau / P = mu* syy/P (not mu*
+    # itself, whose denominator they can make tensile this early: measured syy/P -0.81 against
+    # 0.99, tau/P 1.63 against 0.58)
+    tau = [float(s["mu*"]) * float(s["syy/P"]) for s in (a, b)]
+    assert tau[0] > tau[1] > 0
 
 
 def test_shear_continues_in_restart_chained_pieces(compressed, tmp_path):

@@ -31,6 +31,7 @@ Case random_case(std::mt19937 &g, bool wet)
   c.p.stiffness_ratio = 0.8 + 0.1 * u(g);
   c.p.friction = 0.3 * pos(g);
   c.p.damping = 0.8 * pos(g);
+  c.p.tangential_damping = 0.5 * pos(g);    // (read by the kernels with the dashpot only)
   if (wet) {
     c.p.tension_cos = 0.3 * (1.0 + pos(g));
     c.p.volume = 1e-3;
@@ -49,6 +50,8 @@ Case random_case(std::mt19937 &g, bool wet)
   c.in.omega_i = {1e-2 * u(g), 1e-2 * u(g), 1e-2 * u(g)};
   c.in.omega_j = {1e-2 * u(g), 1e-2 * u(g), 1e-2 * u(g)};
   c.in.full_step_correction = {1e-4 * u(g), 1e-4 * u(g), 1e-4 * u(g)};
+  c.in.spin_correction_i = {1e-4 * u(g), 1e-4 * u(g), 1e-4 * u(g)};
+  c.in.spin_correction_j = {1e-4 * u(g), 1e-4 * u(g), 1e-4 * u(g)};
   c.in.dt = 0.05;
   c.in.damping_dt = 0.05;
   c.in.time = 7.0;
@@ -67,7 +70,11 @@ Case random_case(std::mt19937 &g, bool wet)
   return c;
 }
 
-void same(const PairForce &a, const PairForce &b, const PairState &sa, const PairState &sb)
+// spring_rtol: the stored spring's tolerance relative to the tangential force; with the
+// tangential dashpot a slipping spring is taken through spring + dashpot, so its rounding is the
+// dashpot force's, which may be larger than the force felt
+void same(const PairForce &a, const PairForce &b, const PairState &sa, const PairState &sb,
+          double spring_rtol = rtol)
 {
   CHECK_NEAR(a.elastic, b.elastic, rtol, 0.0);
   CHECK_NEAR(a.viscous, b.viscous, rtol, 1e-300);
@@ -79,9 +86,9 @@ void same(const PairForce &a, const PairForce &b, const PairState &sa, const Pai
   CHECK_NEAR(a.tangential.z, b.tangential.z, 0.0, rtol * scale);
   CHECK_NEAR(a.lever_i, b.lever_i, rtol, 0.0);
   CHECK_NEAR(a.lever_j, b.lever_j, rtol, 0.0);
-  CHECK_NEAR(sa.tangential_force.x, sb.tangential_force.x, 0.0, rtol * scale);
-  CHECK_NEAR(sa.tangential_force.y, sb.tangential_force.y, 0.0, rtol * scale);
-  CHECK_NEAR(sa.tangential_force.z, sb.tangential_force.z, 0.0, rtol * scale);
+  CHECK_NEAR(sa.tangential_force.x, sb.tangential_force.x, 0.0, spring_rtol * scale);
+  CHECK_NEAR(sa.tangential_force.y, sb.tangential_force.y, 0.0, spring_rtol * scale);
+  CHECK_NEAR(sa.tangential_force.z, sb.tangential_force.z, 0.0, spring_rtol * scale);
   CHECK_NEAR(sa.normal_stiffness, sb.normal_stiffness, rtol, 0.0);
   CHECK(sa.bridge == sb.bridge);
   CHECK(sa.contact == sb.contact);
@@ -115,6 +122,8 @@ template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int s
     b.wjx[k] = c.in.omega_j.x, b.wjy[k] = c.in.omega_j.y, b.wjz[k] = c.in.omega_j.z;
     b.cx[k] = c.in.full_step_correction.x, b.cy[k] = c.in.full_step_correction.y;
     b.cz[k] = c.in.full_step_correction.z;
+    b.sxi[k] = c.in.spin_correction_i.x, b.syi[k] = c.in.spin_correction_i.y, b.szi[k] = c.in.spin_correction_i.z;
+    b.sxj[k] = c.in.spin_correction_j.x, b.syj[k] = c.in.spin_correction_j.y, b.szj[k] = c.in.spin_correction_j.z;
     b.set_params<F>(k, c.p);
     b.set_state(k, c.s);
   }
@@ -130,11 +139,18 @@ template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int s
     c.in.gap = b.gap[k];
     TangentialLosses losses;
     const PairForce want = contact<F>(c.p, c.in, c.s, Losses ? &losses : nullptr);
-    same(b.force<F>(k), want, b.state(k), c.s);
+    same(b.force<F>(k), want, b.state(k), c.s, F::tangential_damped ? 1e-9 : rtol);
     if (Losses) {
-      const double scale = std::fabs(losses.stiffness) + std::fabs(losses.sliding) + 1e-300;
+      // the losses are differences of spring energies: their rounding is that of the energy
+      const double scale = std::fabs(losses.stiffness) + std::fabs(losses.sliding) + 1e-300 +
+          1e-2 * tangential_elastic_energy(c.s.tangential_force, c.p.stiffness_ratio * c.s.normal_stiffness);
       CHECK_NEAR(b.loss_stiffness[k], losses.stiffness, 0.0, 1e-10 * scale);
       CHECK_NEAR(b.loss_sliding[k], losses.sliding, 0.0, 1e-10 * scale);
+      if constexpr (F::tangential_damped) {
+        CHECK(losses.dashpot >= 0.0);
+        // (|force - spring|^2: a difference, rounded at the scale of the force)
+        CHECK_NEAR(b.loss_dashpot[k], losses.dashpot, 1e-8, 1e-10 * scale);
+      }
     }
   }
 }
@@ -163,6 +179,11 @@ int main()
     all_kinds<Features<true, true, true, MaugisRadius, true, true>>(g);    // viscous bridges
     all_kinds<Features<true, true, false, MaugisRadius, true, true>>(g);
     all_kinds<Features<true, false, false, Willett, false, true>>(g);
+    // the tangential dashpot, at both orders, with and without the normal damping
+    all_kinds<Features<false, true, true, MaugisRadius, true, false, true>>(g);
+    all_kinds<Features<false, true, false, MaugisRadius, true, false, true>>(g);
+    all_kinds<Features<false, true, true, MaugisRadius, false, false, true>>(g);
+    all_kinds<Features<true, true, true, MaugisRadius, true, true, true>>(g);
   }
   // the block changes nothing it was not asked to: a sticking pair that did not move keeps its
   // force exactly (no rounding from the vector path)
@@ -186,6 +207,10 @@ int main()
     b.vx[0] = b.vy[0] = b.vz[0] = b.wix[0] = b.wiy[0] = b.wiz[0] = b.wjx[0] = b.wjy[0] = b.wjz[0] = 0.0;
     b.cx[0] = b.cy[0] = b.cz[0] = 0.0;
     b.set_state(0, c.s);
+    // one step stores the block's own K_N of this geometry (a K_N computed here could differ
+    // in the last bit and rescale the force); the next must keep the force as it is
+    contact_block<F, false>(b, &c.p, c.in.dt, c.in.damping_dt, c.in.time);
+    b.ftx[0] = 1e-6, b.fty[0] = b.ftz[0] = 0.0;
     contact_block<F, false>(b, &c.p, c.in.dt, c.in.damping_dt, c.in.time);
     CHECK(b.ftx[0] == 1e-6 && b.fty[0] == 0.0 && b.ftz[0] == 0.0);
   }

@@ -1,6 +1,7 @@
 // Incremental Mindlin tangential spring with Coulomb bound and Elata-Berryman rescale
 // (law/mindlin.h and the friction branch of contact() in law/kernel.h), docs/model.md, section 1.
 #include "check.h"
+#include "law/damping.h"
 #include "law/kernel.h"
 #include "law/mindlin.h"
 
@@ -81,19 +82,72 @@ struct Path {
   }
 };
 
+// A tangential oscillation at a fixed overlap (the normal motion held, friction large): two
+// equal spheres (R 0.5, m 1, I 0.4 m R^2) at overlap 1e-3, their contact points slipping at
+// 0.05 along y at the start, integrated with velocity Verlet over `duration` (in units of the
+// period of the contact's tangential mode) with `steps_per_period` steps per period; the
+// tangential dashpot gets the full-step corrections at second order. Returns the slip velocity
+// of the contact points at the end, over its start value.
+template <class F> double tangential_ringdown(double steps_per_period, double zeta_t, double duration = 3.0)
+{
+  PairParams p;
+  p.effective_modulus = 1.0e6;
+  p.stiffness_ratio = 1.4 / 1.7;
+  p.friction = 10.0;
+  p.tangential_damping = zeta_t;
+  const double R = 0.5, m = 1.0, I = 0.4 * m * R * R, d = 1e-3, w0 = 0.05;
+  // the mode: K_T against the effective mass m* / (1 + 2 m* R^2 / I) of the contact points
+  const double KT = p.stiffness_ratio * 2.0 * p.effective_modulus * std::sqrt(0.25 * d);
+  const double period = 2.0 * pi / std::sqrt(KT * (1.0 + 2.0 * 0.5 * R * R / I) / 0.5);
+  const double dt = period / steps_per_period;
+  const Vec3 n{1, 0, 0};
+  Vec3 vi{0, 0.5 * w0, 0}, vj{0, -0.5 * w0, 0}, oi, oj, fi, ti, tj;
+  PairState s;
+  auto slip = [&]() { return (vi - vj + cross(R * oi + R * oj, n)).y; };
+  const int nsteps = static_cast<int>(std::lround(duration * steps_per_period));
+  for (int k = 0; k < nsteps; ++k) {
+    vi = vi + (0.5 * dt / m) * fi;
+    vj = vj - (0.5 * dt / m) * fi;
+    oi = oi + (0.5 * dt / I) * ti;
+    oj = oj + (0.5 * dt / I) * tj;
+    ContactInput in{n, -d, R, R, 0.5 * m, vi - vj, oi, oj, k ? dt : 0.0, 0.0};
+    if constexpr (F::full_step_velocity) {
+      in.full_step_correction = (dt / m) * fi;
+      in.damping_dt = dt;
+    }
+    if constexpr (F::full_step_spin) {
+      in.spin_correction_i = (0.5 * dt / I) * ti;
+      in.spin_correction_j = (0.5 * dt / I) * tj;
+    }
+    const PairForce f = contact<F>(p, in, s);
+    fi = f.tangential;    // (the normal force is held by the constraint)
+    ti = f.lever_i * cross(n, f.tangential);
+    tj = f.lever_j * cross(n, f.tangential);
+    vi = vi + (0.5 * dt / m) * fi;
+    vj = vj - (0.5 * dt / m) * fi;
+    oi = oi + (0.5 * dt / I) * ti;
+    oj = oj + (0.5 * dt / I) * tj;
+  }
+  return slip() / w0;
+}
+
 }    // namespace
 
 // An oblique impact of two equal spheres (R 0.5, m 1, moment of inertia 0.4 m R^2), head-on
 // speed 0.1 along x and a tangential speed 0.05 along y, undamped, sticking (MU large),
 // integrated with velocity Verlet as in LAMMPS (forces from the half-step velocities).
 // Returns the tangential velocity of i's contact point relative to j's after the impact, over
-// its value before it. F: the kernel's features (first or second order in dt).
-template <class F> double tangential_restitution(double steps_per_contact)
+// its value before it. F: the kernel's features (first or second order in dt); zeta_t the
+// tangential dashpot (F::tangential_damped), which at second order gets the full-step
+// corrections of the velocities and the spins from the forces and torques of the step before,
+// as the pair style gives them.
+template <class F> double tangential_restitution(double steps_per_contact, double zeta_t = 0.0)
 {
   PairParams p;
   p.effective_modulus = 1.0e6;
   p.stiffness_ratio = 1.4 / 1.7;
   p.friction = 10.0;
+  p.tangential_damping = zeta_t;
   const double R = 0.5, m = 1.0, I = 0.4 * m * R * R, v0 = 0.1, w0 = 0.05;
   const double tc = 2.87 * std::pow(0.25 / (0.25 * 1e12 * v0), 0.2);
   const double dt = tc / steps_per_contact;
@@ -116,10 +170,19 @@ template <class F> double tangential_restitution(double steps_per_contact)
     const Vec3 d = xj - xi;
     const double r = std::sqrt(dot(d, d));
     const Vec3 n = (1.0 / r) * d;
+    const Vec3 f_before = fi, ti_before = ti, tj_before = tj;
     fi = ti = tj = Vec3{};
     if (r - 2 * R <= 0.0) {
       touched = true;
-      const ContactInput in{n, r - 2 * R, R, R, 0.5 * m, vi - vj, oi, oj, dt, 0.0};
+      ContactInput in{n, r - 2 * R, R, R, 0.5 * m, vi - vj, oi, oj, dt, 0.0};
+      if constexpr (F::full_step_velocity) {
+        in.full_step_correction = (dt / m) * f_before;    // dt/2 (f_i/m - f_j/m), f_j = -f_i
+        in.damping_dt = dt;
+      }
+      if constexpr (F::full_step_spin) {
+        in.spin_correction_i = (0.5 * dt / I) * ti_before;
+        in.spin_correction_j = (0.5 * dt / I) * tj_before;
+      }
       const PairForce f = contact<F>(p, in, s);
       fi = f.normal() * n + f.tangential;
       ti = f.lever_i * cross(n, f.tangential);
@@ -435,6 +498,135 @@ int main()
                1e-14, 0.0);
     CHECK(step_stiffness_time(k0, k1, 0.5) == 0.5 * k0);    // unloading: K_T,new time
     CHECK_NEAR(step_stiffness_time(3.0, 0.0, 0.5), 1.0, 1e-15, 0.0);    // from the touch: (2/3) K time
+  }
+  // --- the tangential dashpot (law/damping.h) inside the Coulomb bound ----------------------
+  {
+    using Dashpot = Features<false, true, false, MaugisRadius, false, false, true>;
+    PairParams p = params();
+    p.tangential_damping = 0.3;
+    const double d = 1e-3, dt = 1e-6, mstar = 0.25, KT = ratio * hertz_stiffness(d);
+    CHECK_NEAR(norm(viscous_tangential_force(0.3, mstar, KT, t1)), 0.6 * std::sqrt(mstar * KT), 1e-15, 0.0);
+    // sticking: the force felt is spring + dashpot, the stored spring is the spring alone, and
+    // the dashpot's work gamma |v_t|^2 dt is booked apart from the spring's losses
+    const Vec3 v = 1e-3 * t1;
+    PairState s, plain;
+    advance<Dashpot>(p, s, d, {}, 0.0);
+    advance<Dry>(p, plain, d, {}, 0.0);
+    const ContactInput in{n, -d, R, R, mstar, v, {}, {}, dt, 0.0};
+    TangentialLosses losses, plain_losses;
+    const PairForce f = contact<Dashpot>(p, in, s, &losses);
+    const PairForce g = contact<Dry>(p, in, plain, &plain_losses);
+    const double gamma = 2.0 * 0.3 * std::sqrt(mstar * KT);
+    CHECK(!f.sliding);
+    CHECK_NEAR(dot(f.tangential, t1), -KT * 1e-3 * dt - gamma * 1e-3, 1e-12, 0.0);
+    CHECK_NEAR(norm(f.tangential - (-gamma) * v - g.tangential), 0.0, 0.0, 1e-12 * norm(f.tangential));
+    // (spring = (spring + dashpot) - dashpot: equal to the rounding of the sum)
+    CHECK_NEAR(norm(s.tangential_force - plain.tangential_force), 0.0, 0.0, 1e-12 * norm(f.tangential));
+    CHECK_NEAR(losses.dashpot, gamma * 1e-6 * dt, 1e-12, 0.0);
+    CHECK(losses.stiffness == plain_losses.stiffness);
+    CHECK_NEAR(losses.sliding, plain_losses.sliding, 0.0, 1e-9 * losses.dashpot);
+    // sliding, over-damped (gamma |v_t| > mu F_N^e): the force felt is mu F_N^e along the trial
+    // force; the spring relaxes towards it, (gamma spring + K_T dt F) / (gamma + K_T dt), and
+    // stays within the bound; the dashpot's loss is gamma |dxi/dt|^2 dt, and the slip's >= 0
+    const Vec3 fast = 50.0 * t2;
+    CHECK(gamma * 50.0 > 2.0 * mu * hertz_force(d));
+    const ContactInput slide{n, -d, R, R, mstar, fast, {}, {}, dt, 0.0};
+    const Vec3 spring = s.tangential_force;
+    const Vec3 trial = spring - KT * dt * fast - gamma * fast;
+    const PairForce h = contact<Dashpot>(p, slide, s, &losses);
+    CHECK(h.sliding);
+    CHECK_NEAR(norm(h.tangential), mu * hertz_force(d), 1e-12, 0.0);
+    CHECK_NEAR(norm(h.tangential - (mu * hertz_force(d) / norm(trial)) * trial), 0.0, 0.0,
+               1e-9 * norm(h.tangential));
+    const Vec3 relaxed = (1.0 / (gamma + KT * dt)) * (gamma * spring + KT * dt * h.tangential);
+    // (to the rounding of the dashpot's force, which the spring is taken through)
+    CHECK_NEAR(norm(s.tangential_force - relaxed), 0.0, 0.0, 1e-14 * (norm(relaxed) + gamma * norm(fast)));
+    CHECK(norm(s.tangential_force) <= mu * hertz_force(d) + 1e-14 * gamma * norm(fast));
+    const Vec3 rate = (1.0 / (gamma + KT * dt)) * (h.tangential - spring);
+    CHECK_NEAR(losses.dashpot, gamma * dot(rate, rate) * dt, 1e-12, 0.0);
+    CHECK(losses.sliding > 0.0);
+    // the slide goes on for 5 relaxation times gamma / K_T: the spring tends to the force felt,
+    // within the bound throughout
+    const int relax = static_cast<int>(5.0 * gamma / (KT * dt));
+    for (int k = 0; k < relax; ++k) {
+      const PairForce g = contact<Dashpot>(p, slide, s, &losses);
+      CHECK(g.sliding && norm(s.tangential_force) <= mu * hertz_force(d) + 1e-14 * gamma * norm(fast));
+    }
+    CHECK_NEAR(norm(s.tangential_force), mu * hertz_force(d), 0.0, 0.01 * mu * hertz_force(d));
+    // the force felt is a function of the stored spring: evaluated again from it without
+    // advancing (dt = 0, as the setup after a restart does, with the same velocities), a
+    // sticking or slipping step gives the same force (to the rounding of the spring's turn into
+    // the tangent plane, as without the dashpot), at second order too,
+    // where the dashpot's full-step velocity is not the spring's half-step one
+    {
+      using Second = Features<false, true, false, MaugisRadius, true, false, true>;
+      PairState q;
+      advance<Second>(p, q, d, {}, 0.0);
+      for (int k = 0; k < 40; ++k) {
+        const double speed = k < 10 ? 1e-3 : k < 30 ? 50.0 : 0.0;
+        ContactInput step{n, -d * (1.0 + 0.002 * (k % 4)), R, R, mstar, speed * t2 + 0.3 * speed * t1, {}, {}, dt, 0.0};
+        step.full_step_correction = 1e-2 * (speed + 1e-3) * (t1 - 2.0 * t2);
+        step.damping_dt = dt;
+        step.spin_correction_i = (1e-2 * (speed + 1e-3)) * n;
+        step.spin_correction_j = (3e-3 * (speed + 1e-3)) * t1;
+        const PairForce f1 = contact<Second>(p, step, q);
+        PairState again = q;
+        ContactInput setup = step;
+        setup.dt = 0.0;
+        const PairForce f2 = contact<Second>(p, setup, again);
+        // (the rounding of the dashpot's force, which the spring is taken through)
+        const double scale = norm(f1.tangential) + 2.0 * gamma * speed;
+        CHECK_NEAR(norm(f1.tangential - f2.tangential), 0.0, 0.0, 1e-14 * scale);
+        CHECK_NEAR(norm(again.tangential_force - q.tangential_force), 0.0, 0.0, 1e-14 * scale);
+        if (k == 20) CHECK(f1.sliding);
+      }
+    }
+    // a dashpot of zero is the kernel without it, to rounding (the compiler may fuse the
+    // spring's increment into a multiply-add in one kernel and not in the other)
+    PairParams none = params();
+    PairState a, b;
+    for (int k = 0; k < 50; ++k) {
+      const Vec3 w = (k % 7 - 3.0) * 1e-1 * t1 + (k % 5 - 2.0) * 1e-1 * t2;
+      const PairForce fa = advance<Dashpot>(none, a, d * (1.0 + 0.01 * (k % 3)), w, k ? dt : 0.0);
+      const PairForce fb = advance<Dry>(none, b, d * (1.0 + 0.01 * (k % 3)), w, k ? dt : 0.0);
+      CHECK(fa.sliding == fb.sliding);
+      CHECK_NEAR(norm(fa.tangential - fb.tangential), 0.0, 0.0, 1e-12 * norm(fb.tangential));
+      CHECK_NEAR(norm(a.tangential_force - b.tangential_force), 0.0, 0.0, 1e-12 * norm(b.tangential_force));
+    }
+  }
+
+  // --- the dashpot takes energy from an oblique impact; its ring-down converges as dt^2 at order 2
+  {
+    using First = Features<false, true, false, MaugisRadius, false, false, true>;
+    using Second = Features<false, true, false, MaugisRadius, true, false, true>;
+    const double zeta_t = 0.05;
+    const double undamped = tangential_restitution<Second>(20000);
+    const double impact = tangential_restitution<Second>(20000, zeta_t);
+    CHECK_NEAR(tangential_restitution<First>(20000, zeta_t), impact, 0.0, 2e-4);
+    CHECK(impact < undamped - 0.1);
+    // the ring-down of the tangential mode: undamped it keeps its amplitude; damped it decays
+    // by exp(-zeta_t omega t) nearly (an underdamped oscillator)
+    const double ref = tangential_ringdown<Second>(20000, zeta_t);
+    CHECK(std::fabs(tangential_ringdown<Second>(20000, 0.0) - 1.0) < 1e-3);
+    CHECK(std::fabs(ref) < 0.6 && std::fabs(ref) > 0.1);
+    CHECK_NEAR(tangential_ringdown<First>(20000, zeta_t), ref, 0.0, 1e-3);
+    const double steps[3] = {25, 50, 100};
+    double first[3], second[3];
+    for (int k = 0; k < 3; ++k) {
+      first[k] = std::fabs(tangential_ringdown<First>(steps[k], zeta_t) - ref);
+      second[k] = std::fabs(tangential_ringdown<Second>(steps[k], zeta_t) - ref);
+    }
+    std::printf("oblique impact, tangential restitution with zeta_t %g: %.6f (without: %.6f); "
+                "ring-down %.6f, its error at 25, 50, 100 steps per period: first order %.3g %.3g %.3g, "
+                "second order %.3g %.3g %.3g\n", zeta_t, impact, undamped, ref, first[0], first[1],
+                first[2], second[0], second[1], second[2]);
+    for (int k = 0; k < 2; ++k) {
+      CHECK_NEAR(first[k] / first[k + 1], 2.0, 0.3, 0.0);
+      CHECK(second[k] / second[k + 1] > 3.5);
+    }
+    // (measured: 0.0129 0.00354 0.000927 against 0.00722 0.00358 0.00179: second order wins
+    // from about 50 steps per period of the tangential mode on)
+    CHECK(second[2] < 0.6 * first[2]);
   }
   return check::report("mindlin");
 }

@@ -1,7 +1,8 @@
 // The pair_coeff table of pair style granular/wet (type_pair_coefficients.h): what is set is
-// what is read back, field by field; the restart record has the layout of restart version 5
-// (9 reals in the order young, poisson, friction, damping, surface tension, volume, angle,
-// viscosity, min_gap; then hysteresis, explicit); and the arrays fix adapt writes through are
+// what is read back, field by field; the restart record has the layout of restart version 6
+// (10 reals in the order young, poisson, friction, damping, surface tension, volume, angle,
+// viscosity, min_gap, tangential damping; then hysteresis, explicit); and the arrays fix adapt
+// writes through are
 // the table's own storage.
 #include "check.h"
 #include "type_pair_coefficients.h"
@@ -24,6 +25,7 @@ TypePairCoefficients sample(double scale)
   c.material.contact_angle = 0.2 * scale;
   c.material.viscosity = 1e-3 * scale;
   c.material.min_gap = 1e-4 * scale;
+  c.material.tangential_damping = 0.5 * scale;
   c.hysteresis = 0;
   return c;
 }
@@ -34,7 +36,7 @@ bool same(const TypePairCoefficients &a, const TypePairCoefficients &b)
   return m.young == n.young && m.poisson == n.poisson && m.friction == n.friction &&
       m.damping == n.damping && m.surface_tension == n.surface_tension && m.volume == n.volume &&
       m.contact_angle == n.contact_angle && m.viscosity == n.viscosity && m.min_gap == n.min_gap &&
-      a.hysteresis == b.hysteresis;
+      m.tangential_damping == n.tangential_damping && a.hysteresis == b.hysteresis;
 }
 
 }    // namespace
@@ -59,15 +61,16 @@ int main()
   CHECK(t.is_explicit(1, 2) && !t.is_explicit(3, 3));
   CHECK(!same(t.get(2, 1), a));    // (the table does not mirror: the pair style mixes [i][j], i <= j)
 
-  // the restart record: the layout of restart version 4 (the law is a pair_style setting), and
+  // the restart record: the layout of restart version 6 (the law is a pair_style setting), and
   // it round-trips
   double d[CoefficientTable::nreal];
   int k[CoefficientTable::nint];
   t.record(1, 2, d, k);
-  const double want[9] = {1e4, 0.3, 0.4, 0.8, 0.07, 1e-3, 0.2, 1e-3, 1e-4};
-  for (int f = 0; f < 9; f++) CHECK_NEAR(d[f], want[f], 0.0, 0.0);
+  const double want[10] = {1e4, 0.3, 0.4, 0.8, 0.07, 1e-3, 0.2, 1e-3, 1e-4, 0.5};
+  for (int f = 0; f < 10; f++) CHECK_NEAR(d[f], want[f], 0.0, 0.0);
   CHECK(k[0] == 0 && k[1] == 1);
-  CHECK(CoefficientTable::nreal == 9 && CoefficientTable::nint == 2 && CoefficientTable::nreal_before_viscosity == 7);
+  CHECK(CoefficientTable::nreal == 10 && CoefficientTable::nint == 2 &&
+        CoefficientTable::nreal_before_viscosity == 7 && CoefficientTable::nreal_before_tangential_damping == 9);
   CoefficientTable u;
   u.allocate(3);
   u.set_record(2, 2, d, k);
@@ -82,7 +85,7 @@ int main()
   const Material m = t.get(1, 3).material;
   CHECK(m.young == 42.0 && m.poisson == 42.0 && m.friction == 42.0 && m.damping == 42.0 &&
         m.surface_tension == 42.0 && m.volume == 42.0 && m.contact_angle == 42.0 &&
-        m.viscosity == 42.0 && m.min_gap == 42.0);
+        m.viscosity == 42.0 && m.min_gap == 42.0 && m.tangential_damping == 42.0);
   CHECK(t.field("hysteresis") == nullptr && t.field("") == nullptr);
   CoefficientTable one;
   one.allocate(1);
