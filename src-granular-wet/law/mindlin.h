@@ -14,26 +14,13 @@
 //     K_T over the step (step_stiffness_time below), otherwise K_T at the step's end times dt,
 //     which is first order in dt on loading;
 //  4. Coulomb: |F_T| <= mu F_N^e with the ELASTIC normal force only (capillarity not included).
-//     With the optional tangential dashpot (law/damping.h) the contact is a Kelvin-Voigt
-//     element, spring K_T and dashpot gamma in parallel, in series with the Coulomb slider.
-//     Sticking, the element takes the whole slip velocity: F_T = spring - gamma u_t. When
-//     |spring - gamma u_t| exceeds the bound, the slider slips and the element carries
-//     F = mu F_N^e along that trial force; the spring relaxes towards F over the step
-//     (implicit Euler of gamma dxi/dt = F - K_T xi):
-//       spring_new = (gamma spring' + K_T dt F) / (gamma + K_T dt),  spring' = the turned,
-//     rescaled stored force. It is continuous with the sticking update at the bound, is the
-//     plain cap without a dashpot, and stays within the bound: in a long slide the spring tends
-//     to F. (LAMMPS GRANULAR and MercuryDPM store F + gamma u_t instead, which after the onset
-//     of an over-damped slide, gamma |u_t| > mu F_N^e, lies beyond the bound and points along
-//     the slip: the contact gains that spring's energy without work, and gives it back as a
-//     push along the slip when the slide stops.) The force felt is then the bound applied to
-//     spring_new - gamma u_t, which is F (spring_new - gamma u_t is along F when the spring
-//     and the dashpot see the same velocity; at second order the dashpot's full-step velocity
-//     differs slightly, and the part of spring_new across F is dropped so that it still is):
-//     a function of the stored spring, so a setup from it (dt = 0, a restart) gets that force.
+//     With the optional tangential dashpot (law/damping.h) the contact is a spring and a
+//     dashpot in parallel, in series with the Coulomb slider (law/slider.h: the bound is on the
+//     force felt, spring plus dashpot; slipping, the spring relaxes towards the force felt).
 // dt = 0 evaluates the current force without advancing it (used for setup forces).
 #pragma once
 
+#include "slider.h"
 #include "vec3.h"
 
 #include <cfloat>
@@ -75,20 +62,6 @@ inline double elata_berryman_factor(double normal_stiffness_new, double normal_s
   return normal_stiffness_new / larger;
 }
 
-// Step 4: returns the force clipped to the Coulomb cone; *sliding tells whether it was.
-inline Vec3 coulomb_limit(Vec3 f, double friction, double elastic_normal_force, bool *sliding)
-{
-  const double bound = friction * elastic_normal_force;
-  const double f2 = dot(f, f);
-  if (f2 <= bound * bound) {
-    *sliding = false;
-    return f;
-  }
-  *sliding = true;
-  if (f2 == 0.0) return f;
-  return (bound / std::sqrt(f2)) * f;
-}
-
 struct TangentialResult {
   Vec3 force;      // new tangential force on i (spring plus dashpot)
   Vec3 spring;     // the new stored spring force
@@ -115,12 +88,9 @@ inline double tangential_elastic_energy(Vec3 force, double tangential_stiffness)
 // balance counts); what is not stored as the change of |F|^2/(2 K_T) is dissipated:
 //   stiffness: the change of K_T at fixed force and the Elata-Berryman rescale (>= 0: no energy
 //              is created when K_N changes, whichever way);
-//   dashpot:   the tangential dashpot's gamma |dxi/dt|^2 dt: gamma |u_t|^2 dt sticking,
-//              |F - spring|^2 dt / gamma slipping (F the force felt);
+//   dashpot:   the tangential dashpot's gamma |dxi/dt|^2 dt (law/slider.h);
 //   sliding:   the rest, the Coulomb slip (without slip it is a rounding-size term of second
 //              order in dt, from the turn of the stored force).
-// The dashpot's share of the force felt, force - spring, works with the slip velocity over the
-// whole step (it is a full-step force).
 struct TangentialLosses {
   double stiffness = 0.0;
   double sliding = 0.0;
@@ -160,26 +130,11 @@ inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_ve
   f = f - kdt * tangential_velocity;
   TangentialResult r;
   if (dashpot) {
-    const Vec3 viscous = (-dashpot->coefficient) * dashpot->velocity;
-    r.spring = f;
-    const Vec3 trial = f + viscous;
-    const double bound = friction * elastic_force_new, size2 = dot(trial, trial);
-    if (dt > 0.0 && size2 > bound * bound) {
-      // slipping: the spring relaxes towards the force felt (Kelvin-Voigt, implicit Euler;
-      // written so that a dashpot of zero gives that force); then the part of spring + dashpot
-      // across the trial force is dropped, which changes nothing when the spring and the
-      // dashpot see the same velocity (first order) and otherwise keeps the felt force a
-      // function of the stored spring alone (below)
-      const Vec3 along = (1.0 / std::sqrt(size2)) * trial;
-      const double total = dashpot->coefficient + kdt;
-      const double keep = total > 0.0 ? dashpot->coefficient / total : 0.0;
-      const Vec3 felt = bound * along;
-      const Vec3 relaxed = felt + keep * (turned - felt);
-      r.spring = dot(relaxed + viscous, along) * along - viscous;
-    }
-    // the force felt is the bound applied to spring + dashpot, from the NEW spring: a setup
-    // (dt = 0) from the stored spring, e.g. after a restart, gets the same force
-    r.force = coulomb_limit(r.spring + viscous, friction, elastic_force_new, &r.sliding);
+    const SliderResult t = slider_update(turned, f, dashpot->coefficient, dashpot->velocity,
+                                         friction * elastic_force_new, kdt, dt);
+    r.force = t.felt;
+    r.spring = t.spring;
+    r.sliding = t.slipping;
   } else {
     r.force = coulomb_limit(f, friction, elastic_force_new, &r.sliding);
     r.spring = r.force;
@@ -187,16 +142,12 @@ inline TangentialResult tangential_force(Vec3 stored, Vec3 n, Vec3 tangential_ve
   if (losses) {
     const double work = -0.5 * dt * dot(stored + r.spring, tangential_velocity);
     losses->stiffness = tangential_elastic_energy(stored, kt_old) - rescaled;
-    // the dashpot's loss is gamma |dxi/dt|^2 dt = |force - spring|^2 dt / gamma (sticking, force -
-    // spring is the dashpot's force: gamma |u_t|^2 dt), and what the dashpot's share of the
-    // force did beyond it is the slip's (0 sticking, to rounding). One formula for both, with no
-    // select, so that the block law vectorises; a dashpot of zero has no share.
     double slip = 0.0;
     if (dashpot) {
-      const Vec3 share = r.force - r.spring;
-      const double coefficient = dashpot->coefficient > DBL_MIN ? dashpot->coefficient : DBL_MIN;
-      losses->dashpot = dot(share, share) * dt / coefficient;
-      slip = -dt * dot(share, dashpot->velocity) - losses->dashpot;
+      const SliderLosses l = slider_losses({r.force, r.spring, r.sliding}, dashpot->coefficient,
+                                           dashpot->velocity, dt);
+      losses->dashpot = l.dashpot;
+      slip = l.slip;
     }
     losses->sliding = work - tangential_elastic_energy(r.spring, kt_new) + rescaled + slip;
   }
