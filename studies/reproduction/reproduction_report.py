@@ -29,11 +29,19 @@ def rerun_summary(rows):
 
 # ---------------------------------------------------------------- the document
 def _walls(done):
-    """stage -> the wall seconds of its finished runs."""
+    """stage -> the wall seconds of its finished runs, each per grain and times 4000 (the cost
+    of a run scales with N; the campaign's runs are N = 4000 unless stated)."""
     walls = {}
     for r, f in done:
-        walls.setdefault(r.stage, []).append(json.loads((f / "done.json").read_text())["wall_seconds"])
+        seconds = json.loads((f / "done.json").read_text())["wall_seconds"]
+        walls.setdefault(r.stage, []).append(seconds * 4000 / float(r.params.get("N", 4000)))
     return walls
+
+
+def _n_scale(run):
+    """The factor N/4000 of `run`, and its note in the cost's source."""
+    scale = float(run.params.get("N", 4000)) / 4000
+    return scale, (" × N/4000" if scale != 1 else "")
 
 
 def _shear_minutes_per_strain(done):
@@ -55,19 +63,19 @@ def _stage_cost(run, walls, rate, reference=None):
     per-strain `rate` of ``_shear_minutes_per_strain`` scaled to its I and strain; (None, why)
     when there is nothing to go on."""
     like = RERUN_STAGES.get(run.stage)
+    scale, note = _n_scale(run)
     if run.stage in walls:
-        return np.mean(walls[run.stage]) / 60, "the finished runs of this stage"
+        return np.mean(walls[run.stage]) / 60 * scale, "the finished runs of this stage, per grain" + note
     if like in walls:
-        return np.mean(walls[like]) / 60, f"the runs of `{like}`, which it repeats"
+        return np.mean(walls[like]) / 60 * scale, f"the runs of `{like}`, which it repeats, per grain" + note
     if reference and run.stage in reference[1] and run.deck != "shear.in":
-        return (np.mean(reference[1][run.stage]) / 60,
-                f"the runs of this stage in `{reference[0]}`, with its protocol")
+        return (np.mean(reference[1][run.stage]) / 60 * scale,
+                f"the runs of this stage in `{reference[0]}`, with its protocol" + note)
     if rate and run.deck == "shear.in":
         slowest, per_strain, source = rate
-        scale = float(run.params.get("N", 4000)) / 4000
         minutes = per_strain * slowest / float(run.params["I"]) * _strain(run) * scale
         return minutes, (f"strain {_strain(run):g} at the {per_strain:.1f} min per unit strain of the finished "
-                         f"I = {slowest:.3g} runs{source}, × {slowest:.3g}/I" + (" × N/4000" if scale != 1 else ""))
+                         f"I = {slowest:.3g} runs{source}, × {slowest:.3g}/I" + note)
     return None, "no run of this stage has finished yet"
 
 

@@ -515,3 +515,19 @@ def test_the_study_scripts_explain_their_use():
     for script in ("reproduction.py", "band_noise.py"):
         r = subprocess.run([sys.executable, str(study / script), "--help"], capture_output=True, text=True)
         assert r.returncode == 0 and "usage" in r.stdout, r.stderr
+
+
+def test_a_stage_not_run_at_another_size_is_costed_per_grain():
+    """A size series' run still to do (N 8000) costs its finished N 1000 run's wall time x 8,
+    not the same time: the cost of a run scales with N."""
+    import types
+
+    import reproduction_report
+
+    finished = types.SimpleNamespace(stage="shear_size", deck="shear.in", params={"N": 1000, "I": 0.01})
+    todo = types.SimpleNamespace(stage="shear_size", deck="shear.in", params={"N": 8000, "I": 0.01})
+    walls = {"shear_size": [300.0 * 4000 / 1000]}    # (as _walls keeps them: per grain, x 4000)
+    minutes, source = reproduction_report._stage_cost(todo, walls, None)
+    assert minutes == pytest.approx(8 * 300.0 / 60) and "N/4000" in source
+    minutes, _ = reproduction_report._stage_cost(finished, walls, None)
+    assert minutes == pytest.approx(300.0 / 60)
