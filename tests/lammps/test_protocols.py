@@ -242,6 +242,26 @@ def test_shear_with_viscous_bridges(compressed, tmp_path):
     assert tau[0] > tau[1] > 0
 
 
+def test_shear_with_a_tangential_dashpot(compressed, tmp_path):
+    """-var zeta_t gives the contacts a tangential dashpot (pair_coeff ... tangential_damping),
+    named in the MODEL line and the outputs' headers only when it is on; it reaches the pair
+    style (the run leaves the one without it from the same start); without friction it is an
+    error that names it."""
+    d, _ = compressed
+    common = {"in": d / "cmp.restart", "I": 0.1, "strain": 0.05, "every": 100}
+    r = _deck("shear.in", tmp_path, **common, out="td", zeta_t=0.5)
+    assert r.returncode == 0, r.stdout[-3000:]
+    model = [l for l in r.stdout.splitlines() if l.startswith("MODEL ")][-1]
+    assert model.endswith("zeta_t 0.5")
+    assert "zeta_t 0.5" in (tmp_path / "td.series").read_text().splitlines()[0]
+    plain = _deck("shear.in", tmp_path, **common, out="plain")
+    assert plain.returncode == 0 and "zeta_t" not in plain.stdout
+    with_dashpot, without = read_series(tmp_path / "td.series"), read_series(tmp_path / "plain.series")
+    assert not np.array_equal(with_dashpot["mu"], without["mu"])
+    bad = _deck("shear.in", tmp_path, **common, out="bad", zeta_t=0.5, mu=0)
+    assert bad.returncode != 0 and "-var zeta_t needs friction" in bad.stdout
+
+
 def test_shear_continues_in_restart_chained_pieces(compressed, tmp_path):
     """Two pieces of strain 0.2 (-var continue yes) against one of 0.4: the second piece goes on
     with the first one's velocities, strain and pair ages, so it follows the unbroken run until
