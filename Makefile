@@ -91,8 +91,10 @@ campaign: build
 	$(PY) -m granular_wet campaign run $(STUDY)/campaign.toml
 	$(REPRO_ROUND2)
 
-# tables, figures and the reports of both rounds again from the committed archives (seconds)
+# tables, figures and the reports of both rounds (with the open-questions study's section)
+# again from the committed archives (seconds)
 reproduction: venv
+	$(PY) studies/open_questions/open_questions.py
 	$(REPRO_ROUND2)
 	$(REPRO_ROUND1)
 

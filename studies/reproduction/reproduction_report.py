@@ -11,8 +11,26 @@ from granular_wet.results import continues
 
 from reproduction_common import (
     LAMBDA_RANGE, NOT_RUN_REASON, PUBLISHED_SHEAR_I, REPO, RERUN_QUANTITIES, RERUN_STAGES,
-    SHEAR_STAGES, STEEPEST_WINDOW, STEEP_FRACTION, _curves, _fmt, _pstar_label, _strain,
+    SHEAR_STAGES, STEEPEST_WINDOW, STEEP_FRACTION, _curves, _fmt, _pstar_key, _pstar_label, _strain,
 )
+
+
+OPEN_QUESTIONS = REPO / "studies" / "open_questions" / "report.md"
+
+
+def open_questions_section(report=OPEN_QUESTIONS):
+    """The section on the options beyond the model: the body of the open-questions study's own
+    report (studies/open_questions/open_questions.py writes it), its headings one level down."""
+    t = ["## Beyond the reference model: its open questions", "",
+         "The options of the pair style that Than et al. (2017) do not have (viscous bridges, the "
+         "tangential dashpot), used on the questions they leave open. From "
+         "`studies/open_questions/report.md`; rolling resistance and a conserved liquid volume are "
+         "not in the pair style yet.", ""]
+    if not report.exists():
+        return t + ["Not run yet.", ""]
+    body = report.read_text().splitlines()
+    first = next((k for k, line in enumerate(body) if line.startswith("## ")), len(body))
+    return t + [("#" + line if line.startswith("## ") else line) for line in body[first:]] + [""]
 
 
 def rerun_summary(rows):
@@ -375,13 +393,16 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                           ("z_d", "z_d"), ("beta", "β")])]
     else:
         t += ["No shear run has finished yet.", ""]
-    t += ["## Sensitivity (P* = 1, I = 0.0316)", ""]
+    t += ["## Sensitivity, seeds and system size", "",
+          "Each variation against the reference run of the campaign's defaults at its P* and I.", ""]
     if ref or sens:
-        t.append(_table(ref + sens, [("case", "case"), (("mu", "mu_err"), "μ*"), (("phi", "phi_err"), "Φ"),
+        rows = sorted(ref + sens, key=lambda r: (-_pstar_key(r["Pstar"]), r["I"], not r["case"].startswith("reference")))
+        t.append(_table(rows, [("Pstar", "P*"), ("I", "I"), ("case", "case"), (("mu", "mu_err"), "μ*"), (("phi", "phi_err"), "Φ"),
                                      (("z_c", "z_c_err"), "z_c"), (("z_d", "z_d_err"), "z_d"),
                                      (("beta", "beta_err"), "β"), ("unsteady", "still drifting")]))
     else:
         t += ["Not run yet.", ""]
+    t += open_questions_section()
     missing = [r for r in runs if not r.complete and not (r.folder / "failed.json").exists()]
     failed = [r for r in runs if not r.complete and (r.folder / "failed.json").exists()]
     t += ["## Not run, and why", ""]
