@@ -4,20 +4,25 @@ For every run: wall time per unit strain (sum of the LAMMPS loop times / strain)
 steady-state mu*, Phi and z_c with their correlated-error bars (granular_wet.results). Errors
 are differences to a reference run of the same group, with the two error bars combined, so a
 systematic error can be told from noise:
-  wet_dt, dry_dt   reference: the smallest dtfrac of the group
-  *_dt_order1      the first-order integrator; reference: the smallest dtfrac of wet_dt/dry_dt
+  *_dt (wet_dt, dry_dt, wet436_dt, ...)  reference: the smallest dtfrac of the group from the
+                   same assembly (seed): the deviation is then a time-step error, not seed scatter
+  *_dt_order1      the first-order integrator; reference: the smallest dtfrac of its *_dt group,
+                   same seed
   wet_kappa        reference: the stiffest grains (largest kappa, wet_kappa or wet_dt default)
   wet_skin         reference: the default skin (wet_dt at dtfrac 0.02); skin changes only speed
 The replicas (wet_replica, dry_replica: the default settings from other assemblies) and the skin
 runs give the run-to-run scatter of a single run, printed as the standard deviation over them
 and the default run, and drawn as a line: a deviation below it is not a resolved systematic
 error.
-Prints a table, writes it as CSV and draws wall time against |error| (PNG and SVG).
+With several seeds, a second table gives each setting's mean deviation over the seeds and its
+standard error (from the seeds' spread; with one seed, that run's combined error bar).
+Prints the tables, writes the first as CSV and draws wall time against |error| (PNG and SVG).
 """
 
 import argparse
 import json
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -46,6 +51,10 @@ def summarize(root):
             continue
         r = summarize_shear(folder)
         r["stage"] = stage
+        # the assembly a run starts from: its seed, inherited or in the folder's name
+        named = re.search(r"(?:^|__)seed([^_]+)", folder.name)
+        r.setdefault("seed", named.group(1) if named else "")
+        r["seed"] = str(r["seed"])
         r["dtfrac"] = float(r.get("dtfrac", DEFAULTS["dtfrac"]))
         r["kappa"] = float(r.get("kappa", DEFAULTS["kappa"]))
         r["skin"] = r.get("skin", "auto")
@@ -61,9 +70,10 @@ def _reference(rows, r):
         cands = [c for c in cands if key(c) is not None]
         return fn(cands, key=key) if cands else None
 
-    if r["stage"] in ("wet_dt", "dry_dt", "wet_dt_order1", "dry_dt_order1"):
-        group = r["stage"].removesuffix("_order1")
-        return pick([c for c in rows if c["stage"] == group], lambda c: c["dtfrac"], min)
+    group = r["stage"].removesuffix("_order1")
+    if group.endswith("_dt"):
+        return pick([c for c in rows if c["stage"] == group and c.get("seed") == r.get("seed")],
+                    lambda c: c["dtfrac"], min)
     default_wet = [c for c in rows if c["stage"] == "wet_dt" and c["dtfrac"] == DEFAULTS["dtfrac"]]
     if r["stage"] == "wet_kappa":
         return pick([c for c in rows if c["stage"] == "wet_kappa"] + default_wet,
@@ -100,13 +110,47 @@ def add_errors(rows):
     return rows
 
 
+def over_seeds(rows):
+    """One row per (stage, dtfrac) of the time-step groups that are not their reference: the
+    number of seeds, and per quantity the mean deviation over them with its standard error (the
+    seeds' spread over sqrt(n); one seed: its combined error bar)."""
+    groups = {}
+    for r in rows:
+        if (r["stage"].removesuffix("_order1").endswith("_dt") and r["reference"]
+                and r["reference"] != f"{r['stage']}/{r['run']}"):
+            groups.setdefault((r["stage"], r["dtfrac"]), []).append(r)
+    out = []
+    for (stage, dtfrac), g in sorted(groups.items()):
+        row = {"stage": stage, "dtfrac": dtfrac, "seeds": len(g),
+               "seconds_per_strain": float(np.mean([r["seconds_per_strain"] for r in g]))}
+        for q, _ in QUANTITIES:
+            devs = np.array([r[q + "_dev"] for r in g])
+            row[q + "_dev"] = float(devs.mean())
+            row[q + "_dev_err"] = (float(devs.std(ddof=1) / math.sqrt(devs.size)) if devs.size > 1
+                                   else float(g[0][q + "_dev_err"]))
+        out.append(row)
+    return out
+
+
+def print_over_seeds(rows, out=sys.stdout):
+    head = f"{'group':13s} {'dtfrac':>7s} {'seeds':>5s} {'s/strain':>9s}"
+    for _, name in QUANTITIES:
+        head += f" {'d' + name:>17s}"
+    print(head, file=out)
+    for r in rows:
+        line = f"{r['stage']:13s} {r['dtfrac']:7.3f} {r['seeds']:5d} {r['seconds_per_strain']:9.1f}"
+        for q, _ in QUANTITIES:
+            line += f" {r[q + '_dev']:+9.4f}±{r[q + '_dev_err']:.4f}"
+        print(line, file=out)
+
+
 def print_table(rows, out=sys.stdout):
-    head = f"{'group':13s} {'dtfrac':>7s} {'kappa':>7s} {'skin':>5s} {'s/strain':>9s}"
+    head = f"{'group':13s} {'seed':>5s} {'dtfrac':>7s} {'kappa':>7s} {'skin':>5s} {'s/strain':>9s}"
     for _, name in QUANTITIES:
         head += f" {name:>17s} {'d' + name:>17s}"
     print(head + "  steady", file=out)
     for r in rows:
-        line = (f"{r['stage']:13s} {r['dtfrac']:7.3f} {r['kappa']:7.0f} {str(r['skin']):>5s} "
+        line = (f"{r['stage']:13s} {str(r.get('seed', '')):>5s} {r['dtfrac']:7.3f} {r['kappa']:7.0f} {str(r['skin']):>5s} "
                 f"{r['seconds_per_strain']:9.1f}")
         for q, _ in QUANTITIES:
             line += (f" {r[q]:9.4f}±{r[q + '_err']:.4f} {r[q + '_dev']:+9.4f}±{r[q + '_dev_err']:.4f}")
@@ -174,8 +218,12 @@ def main(argv=None):
     scatter = replica_scatter(rows)
     print_table([r for r in rows if not r["stage"].endswith("_replica")])
     print_scatter(scatter)
+    seeds = over_seeds(rows)
+    if any(r["seeds"] > 1 for r in seeds):
+        print("\nmean deviation over the seeds:")
+        print_over_seeds(seeds)
     if a.csv:
-        keys = ["stage", "run", "dtfrac", "kappa", "skin", "strain", "seconds_per_strain", "steady",
+        keys = ["stage", "run", "seed", "dtfrac", "kappa", "skin", "strain", "seconds_per_strain", "steady",
                 "reference"] + [k for q, _ in QUANTITIES for k in (q, q + "_err", q + "_dev", q + "_dev_err")]
         write_table(a.csv, rows, keys)
         print(f"wrote {a.csv}")

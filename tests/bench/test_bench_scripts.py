@@ -80,3 +80,31 @@ def test_ab_refuses_a_missing_plugin(tmp_path):
 def test_boundary_shear_names_the_missing_state():
     r = subprocess.run([PY, str(REPO / "bench" / "boundary_shear.py"), "--pstar", "7"], capture_output=True, text=True)
     assert r.returncode != 0 and "no prepared state for P* 7" in r.stderr and "give --state" in r.stderr
+
+
+def test_pareto_pairs_each_run_with_the_reference_of_its_own_seed():
+    """With several assemblies, a time step's deviation is taken against the smallest step of the
+    same seed (seed scatter is not a time-step error), and the mean over the seeds comes with the
+    standard error of the seeds' deviations."""
+    sys.path.insert(0, str(REPO / "bench"))
+    import pareto
+
+    def row(stage, seed, dtfrac, mu):
+        r = {"stage": stage, "run": f"dtfrac{dtfrac}__seed{seed}", "seed": str(seed), "dtfrac": dtfrac,
+             "seconds_per_strain": 1.0 / dtfrac}
+        for q in ("mu", "phi", "z_c"):
+            r[q], r[q + "_err"] = (mu, 0.001) if q == "mu" else (0.5, 0.001)
+        return r
+
+    # seed 12 sits 0.05 above seed 11 at every step; the step error is -0.01 and -0.03 per seed
+    rows = [row("dry_dt", 11, 0.01, 0.30), row("dry_dt", 11, 0.04, 0.29),
+            row("dry_dt", 12, 0.01, 0.35), row("dry_dt", 12, 0.04, 0.32),
+            row("dry_dt_order1", 12, 0.04, 0.34)]
+    pareto.add_errors(rows)
+    devs = {(r["stage"], r["seed"], r["dtfrac"]): r["mu_dev"] for r in rows}
+    assert devs[("dry_dt", "11", 0.04)] == pytest.approx(-0.01)
+    assert devs[("dry_dt", "12", 0.04)] == pytest.approx(-0.03)
+    assert devs[("dry_dt_order1", "12", 0.04)] == pytest.approx(-0.01)
+    (mean,) = [r for r in pareto.over_seeds(rows) if r["stage"] == "dry_dt"]
+    assert mean["seeds"] == 2 and mean["mu_dev"] == pytest.approx(-0.02)
+    assert mean["mu_dev_err"] == pytest.approx(0.01)    # std of (-0.01, -0.03) / sqrt(2)
