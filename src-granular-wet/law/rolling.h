@@ -29,6 +29,8 @@
 namespace granular_wet {
 
 // The spring-dashpot-slider coefficients of one contact's rolling and twisting at one step.
+// The *_old stiffnesses are the last step's (the new ones at a contact's first step): a stored
+// moment with a zero old stiffness would book a negative stiffness loss.
 struct RotationalSprings {
   double rolling_stiffness = 0.0, rolling_stiffness_old = 0.0;
   double rolling_damping = 0.0, rolling_bound = 0.0;

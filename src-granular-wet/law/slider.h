@@ -9,8 +9,9 @@
 // carries the bound along the trial loaded + viscous; the spring relaxes towards that value
 // over the step (implicit Euler of gamma dxi/dt = F - k xi):
 //   spring = F + gamma / (gamma + k dt) (turned - F),
-// continuous with sticking at the bound, the plain cap without a dashpot, never beyond the
-// bound. The value felt is then the bound applied to spring + viscous, from the NEW spring, so
+// continuous with sticking at the bound and the plain cap without a dashpot; the spring stays
+// within max(bound, |turned|) (|turned| exceeds the bound only where the bound fell faster than
+// the rescale of the spring, on unloading) and the value felt within the bound. The value felt is then the bound applied to spring + viscous, from the NEW spring, so
 // that it is a function of the stored spring: an evaluation without advancing (dt = 0, the
 // setup after a restart) gets the value the run had. For that, the part of spring + viscous
 // across the trial is dropped from the spring: none when the spring and the dashpot see the
@@ -22,7 +23,6 @@
 
 #include "vec3.h"
 
-#include <cfloat>
 #include <cmath>
 
 namespace granular_wet {
@@ -88,9 +88,10 @@ struct SliderLosses {
 inline SliderLosses slider_losses(const SliderResult &r, double gamma, Vec3 rate, double dt)
 {
   const Vec3 share = r.felt - r.spring;
-  const double coefficient = gamma > DBL_MIN ? gamma : DBL_MIN;
+  // (without a dashpot the share is the rounding of the cap, which must not be divided by ~0)
+  const double inverse = gamma > 0.0 ? 1.0 / gamma : 0.0;
   SliderLosses l;
-  l.dashpot = dot(share, share) * dt / coefficient;
+  l.dashpot = dot(share, share) * dt * inverse;
   l.slip = -dt * dot(share, rate) - l.dashpot;
   return l;
 }

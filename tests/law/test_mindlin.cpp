@@ -581,21 +581,33 @@ int main()
         if (k == 20) CHECK(f1.sliding);
       }
     }
-    // a dashpot of zero is the kernel without it, to rounding (the compiler may fuse the
-    // spring's increment into a multiply-add in one kernel and not in the other)
+    // a dashpot of zero (a type pair without it in a scene with it) is the kernel without it,
+    // to rounding (the compiler may fuse the spring's increment into a multiply-add in one
+    // kernel and not in the other), and books no dashpot loss: slipping in generic directions,
+    // the cap's rounding must not be divided by the zero coefficient
     PairParams none = params();
     PairState a, b;
+    int slipped = 0;
     for (int k = 0; k < 50; ++k) {
-      const Vec3 w = (k % 7 - 3.0) * 1e-1 * t1 + (k % 5 - 2.0) * 1e-1 * t2;
-      const PairForce fa = advance<Dashpot>(none, a, d * (1.0 + 0.01 * (k % 3)), w, k ? dt : 0.0);
-      const PairForce fb = advance<Dry>(none, b, d * (1.0 + 0.01 * (k % 3)), w, k ? dt : 0.0);
+      const Vec3 w = 1e3 * ((k % 7 - 3.0) * 1e-1 * t1 + (k % 5 - 2.0) * 1e-1 * t2 + 0.0137 * k * t2);
+      const double overlap = d * (1.0 + 0.01 * (k % 3));
+      const ContactInput ia{n, -overlap, R, R, 0.25, w, {}, {}, k ? dt : 0.0, 0.0};
+      TangentialLosses la, lb;
+      const PairForce fa = contact<Dashpot>(none, ia, a, &la);
+      const PairForce fb = contact<Dry>(none, ia, b, &lb);
       CHECK(fa.sliding == fb.sliding);
+      slipped += fa.sliding;
+      CHECK(la.dashpot == 0.0);
+      // (a loss is a difference of spring energies: its rounding is the energy's)
+      const double energy = tangential_elastic_energy(b.tangential_force, ratio * hertz_stiffness(overlap));
+      CHECK_NEAR(la.sliding, lb.sliding, 0.0, 1e-9 * (std::fabs(lb.sliding) + energy));
       CHECK_NEAR(norm(fa.tangential - fb.tangential), 0.0, 0.0, 1e-12 * norm(fb.tangential));
       CHECK_NEAR(norm(a.tangential_force - b.tangential_force), 0.0, 0.0, 1e-12 * norm(b.tangential_force));
     }
+    CHECK(slipped > 10);
   }
 
-  // --- the dashpot takes energy from an oblique impact; its ring-down converges as dt^2 at order 2
+  // --- the dashpot takes energy from an oblique impact; the ring-down converges as dt^2 at order 2
   {
     using First = Features<false, true, false, MaugisRadius, false, false, true>;
     using Second = Features<false, true, false, MaugisRadius, true, false, true>;

@@ -44,7 +44,8 @@ double rolled_by_torque(double torque, const RotationalSprings &k, double I, dou
     oi = oi + (0.5 * dt / I) * (mi + torque * t1);
     oj = oj + (0.5 * dt / I) * (-1.0 * mi - torque * t1);
     angle += dt * dot(oi - oj, t1);
-    mi = rotational_moments(k, n, oi - oj, 0.5 * (oi + oj), dt, s).moment;
+    // (the normal does not turn: the pair rotates about n only)
+    mi = rotational_moments(k, n, oi - oj, (0.5 * dot(oi + oj, n)) * n, dt, s).moment;
     oi = oi + (0.5 * dt / I) * (mi + torque * t1);
     oj = oj + (0.5 * dt / I) * (-1.0 * mi - torque * t1);
   }
@@ -77,7 +78,8 @@ int main()
     Vec3 before;
     const Vec3 spin = w * t1 + 0.5 * w * n;    // rolling about t1, twisting about n
     int first_slip = -1;
-    for (int step = 1; step <= 100; ++step) {
+    int first_twist_slip = -1;
+    for (int step = 1; step <= 150; ++step) {
       const RotationalResult r = rotational_moments(ks, n, spin, Vec3{}, dt, s, &losses);
       work += -0.5 * dt * dot(before + r.moment, spin);
       before = r.moment;
@@ -88,13 +90,16 @@ int main()
         CHECK_NEAR(dot(r.moment, n), -0.5 * k * 0.5 * w * step * dt, 1e-12, 0.0);
       }
       if (r.rolling_slips && first_slip < 0) first_slip = step;
+      if (r.twisting_slips && first_twist_slip < 0) first_twist_slip = step;
     }
-    // the rolling bound is reached at k w t = bound (step 50), the twisting one at step 80; then
-    // the moments hold the bounds
+    // the rolling bound is reached at k w t = bound (step 50), the twisting one at
+    // (k/2)(w/2) t = bound/2 (step 100); then the moments hold the bounds
     CHECK(first_slip == 51 || first_slip == 50);
+    CHECK(first_twist_slip == 101 || first_twist_slip == 100);
     CHECK_NEAR(dot(before, t1), -bound, 1e-12, 0.0);
     CHECK_NEAR(dot(before, n), -0.5 * bound, 1e-12, 0.0);
     CHECK_NEAR(norm(s.rolling), bound, 1e-12, 0.0);
+    CHECK_NEAR(s.twisting, -0.5 * bound, 1e-12, 0.0);
     // work = springs' energy + slip losses (no dashpot, no stiffness change)
     const double stored = 0.5 * dot(s.rolling, s.rolling) / k + 0.5 * s.twisting * s.twisting / (0.5 * k);
     CHECK(losses.slip > 0.0 && losses.dashpot == 0.0 && losses.stiffness == 0.0);
@@ -103,6 +108,27 @@ int main()
     const RotationalResult back = rotational_moments(ks, n, -1.0 * spin, Vec3{}, dt, s, &losses);
     CHECK(!back.rolling_slips && !back.twisting_slips);
     CHECK_NEAR(dot(back.moment, t1), -bound + k * w * dt, 1e-12, 0.0);
+  }
+
+  // --- slipping in a generic direction without a dashpot: no dashpot loss (the cap's rounding
+  // must not be divided by the zero coefficient); a softening spring scales its moment by
+  // k_new / k_old and books that as a stiffness loss >= 0
+  {
+    RotationalSprings ks = springs(2.0, 1e-3);
+    RotationalState s;
+    RotationalLosses losses;
+    for (int step = 0; step < 200; ++step) {
+      const Vec3 spin = 0.1 * std::cos(0.05 * step) * t1 + 0.1 * std::sin(0.05 * step) * t2 + 0.03 * n;
+      rotational_moments(ks, n, spin, Vec3{}, 1e-4, s, &losses);
+    }
+    CHECK(losses.dashpot == 0.0 && losses.slip > 0.0);
+    const Vec3 before = s.rolling;
+    ks.rolling_stiffness = 0.5 * ks.rolling_stiffness_old;
+    RotationalLosses soft;
+    rotational_moments(ks, n, Vec3{}, Vec3{}, 1e-4, s, &soft);
+    CHECK_NEAR(norm(s.rolling - 0.5 * before), 0.0, 0.0, 1e-12 * norm(before));
+    // |M|^2/(2 k): before 1/(2 k_old) |M|^2, after (|M|/2)^2 / k_old = half of it: the other half lost
+    CHECK_NEAR(soft.stiffness, 0.25 * dot(before, before) / ks.rolling_stiffness_old, 1e-12, 0.0);
   }
 
   // --- a pair rolled by a torque -----------------------------------------------------------
