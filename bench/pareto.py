@@ -22,7 +22,6 @@ Prints the tables, writes the first as CSV and draws wall time against |error| (
 import argparse
 import json
 import math
-import re
 import sys
 from pathlib import Path
 
@@ -30,6 +29,7 @@ import numpy as np
 
 from granular_wet.figures import _plt, _save
 from granular_wet.readers import run_footers
+from granular_wet.campaign import unpacked
 from granular_wet.results import summarize_shear, write_table
 
 QUANTITIES = [("mu", "mu*"), ("phi", "Phi"), ("z_c", "z_c")]
@@ -38,23 +38,35 @@ DEFAULTS = {"dtfrac": 0.02, "kappa": 8400.0}
 
 def loop_seconds(folder):
     """Sum of the 'Loop time' of every run in a LAMMPS output."""
-    return sum(f.loop_time for f in run_footers((Path(folder) / "stdout.txt").read_text()))
+    return sum(f.loop_time for f in run_footers((unpacked(folder) / "stdout.txt").read_text()))
+
+
+def _seed(record, root):
+    """The seed of the assembly a run starts from: its own parameter, or its parent run's (the
+    folder its restart_in file is in, under root), or '' when neither says."""
+    if "seed" in record.get("params", {}):
+        return str(record["params"]["seed"])
+    start = record.get("restart_in")
+    if start:
+        parent = Path(root) / Path(start).parent.parent.name / Path(start).parent.name / "done.json"
+        if parent.exists():
+            return str(json.loads(parent.read_text()).get("params", {}).get("seed", ""))
+    return ""
 
 
 def summarize(root):
-    """One dict per finished shear run under root (stage folders of bench/pareto.toml)."""
+    """One dict per finished shear run under root (stage folders of bench/pareto.toml; a run
+    folder of the campaign, or its archive with gzipped outputs)."""
     rows = []
     for done in sorted(Path(root).glob("*/*/done.json")):
         folder = done.parent
         stage = folder.parent.name
-        if json.loads(done.read_text()).get("deck") != "shear.in":
+        record = json.loads(done.read_text())
+        if record.get("deck") != "shear.in":
             continue
-        r = summarize_shear(folder)
+        r = summarize_shear(unpacked(folder))
         r["stage"] = stage
-        # the assembly a run starts from: its seed, inherited or in the folder's name
-        named = re.search(r"(?:^|__)seed([^_]+)", folder.name)
-        r.setdefault("seed", named.group(1) if named else "")
-        r["seed"] = str(r["seed"])
+        r["seed"] = _seed(record, root)
         r["dtfrac"] = float(r.get("dtfrac", DEFAULTS["dtfrac"]))
         r["kappa"] = float(r.get("kappa", DEFAULTS["kappa"]))
         r["skin"] = r.get("skin", "auto")
@@ -101,8 +113,11 @@ def add_errors(rows):
     for r in rows:
         ref = _reference(rows, r)
         r["reference"] = f"{ref['stage']}/{ref['run']}" if ref else ""
+        unreferenced = ref is None and r["stage"].removesuffix("_order1").endswith("_dt")
         for q, _ in QUANTITIES:
-            if ref is None or ref is r:    # the reference itself, or a replica
+            if unreferenced:    # a time step whose seed has no run of its group: no deviation
+                r[q + "_dev"], r[q + "_dev_err"] = float("nan"), float("nan")
+            elif ref is None or ref is r:    # the reference itself, or a replica
                 r[q + "_dev"], r[q + "_dev_err"] = 0.0, r[q + "_err"]
             else:
                 r[q + "_dev"] = r[q] - ref[q]
@@ -121,13 +136,19 @@ def over_seeds(rows):
             groups.setdefault((r["stage"], r["dtfrac"]), []).append(r)
     out = []
     for (stage, dtfrac), g in sorted(groups.items()):
+        g = [r for r in g if not math.isnan(r["mu_dev"])]
+        if not g:
+            continue
         row = {"stage": stage, "dtfrac": dtfrac, "seeds": len(g),
                "seconds_per_strain": float(np.mean([r["seconds_per_strain"] for r in g]))}
         for q, _ in QUANTITIES:
             devs = np.array([r[q + "_dev"] for r in g])
+            # the seeds' spread over sqrt(n), but not below what the runs' own error bars give
+            # (two or three seeds make a spread with one or two degrees of freedom)
+            own = math.sqrt(sum(r[q + "_dev_err"] ** 2 for r in g)) / devs.size
             row[q + "_dev"] = float(devs.mean())
-            row[q + "_dev_err"] = (float(devs.std(ddof=1) / math.sqrt(devs.size)) if devs.size > 1
-                                   else float(g[0][q + "_dev_err"]))
+            row[q + "_dev_err"] = (max(float(devs.std(ddof=1) / math.sqrt(devs.size)), own)
+                                   if devs.size > 1 else own)
         out.append(row)
     return out
 
@@ -170,6 +191,7 @@ def figure_pareto(rows, path, scatter=None):
     style = {"wet_dt": ("o", "C0", "wet, dt"), "dry_dt": ("s", "C1", "dry, dt"),
              "wet_dt_order1": ("o", "C4", "wet, dt, time_order 1"),
              "dry_dt_order1": ("s", "C5", "dry, dt, time_order 1"),
+             "wet436_dt": ("v", "C6", "wet P* 0.436, dt"),
              "wet_kappa": ("^", "C2", "wet, kappa"), "wet_skin": ("D", "C3", "wet, skin")}
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.2))
     for ax, (q, name) in zip(axes, QUANTITIES):
@@ -183,7 +205,7 @@ def figure_pareto(rows, path, scatter=None):
                         yerr=[np.minimum(err, 0.9 * y), err], fmt=m, color=c, label=label,
                         capsize=3, ls="none")
             for p in pts:
-                tag = {"wet_dt": f"{p['dtfrac']:g}", "dry_dt": f"{p['dtfrac']:g}",
+                tag = {"wet_dt": f"{p['dtfrac']:g}", "dry_dt": f"{p['dtfrac']:g}", "wet436_dt": f"{p['dtfrac']:g}",
                        "wet_dt_order1": f"{p['dtfrac']:g}", "dry_dt_order1": f"{p['dtfrac']:g}",
                        "wet_kappa": f"{p['kappa']:g}", "wet_skin": f"{p['skin']}"}[stage]
                 ax.annotate(tag, (p["seconds_per_strain"], abs(p[q + "_dev"])), fontsize=7,

@@ -668,7 +668,8 @@ def build(archive=None, out=None, docs=None, figures=None, campaign_file=CAMPAIG
 
     text = _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
                      mu0_inf, mohr, figs, docs, study / "notes.md", out, figures, runs_table, shared, mohr_shared,
-                     reruns, reference)
+                     reruns, reference,
+                     with_open_questions=Path(campaign_file).resolve() == Path(CAMPAIGN).resolve())
     Path(docs).write_text(text)
     return {"tables": tables, "figures": figs, "docs": Path(docs)}
 

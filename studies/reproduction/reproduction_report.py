@@ -22,10 +22,10 @@ def open_questions_section(report=OPEN_QUESTIONS):
     """The section on the options beyond the model: the body of the open-questions study's own
     report (studies/open_questions/open_questions.py writes it), its headings one level down."""
     t = ["## Beyond the reference model: its open questions", "",
-         "The options of the pair style that Than et al. (2017) do not have (viscous bridges, the "
-         "tangential dashpot), used on the questions they leave open. From "
-         "`studies/open_questions/report.md`; rolling resistance and a conserved liquid volume are "
-         "not in the pair style yet.", ""]
+         "The options of the pair style that Than et al. (2017) do not have, used on the questions "
+         "they leave open: so far viscous bridges (the tangential dashpot is in the pair style, no "
+         "study uses it yet; rolling resistance and a conserved liquid volume are not in it yet). "
+         "From `studies/open_questions/report.md`.", ""]
     if not report.exists():
         return t + ["Not run yet.", ""]
     body = report.read_text().splitlines()
@@ -83,7 +83,7 @@ def _stage_cost(run, walls, rate, reference=None):
     like = RERUN_STAGES.get(run.stage)
     scale, note = _n_scale(run)
     if run.stage in walls:
-        return np.mean(walls[run.stage]) / 60 * scale, "the finished runs of this stage, per grain" + note
+        return np.mean(walls[run.stage]) / 60 * scale, "the finished runs of this stage, per grain (roughly)" + note
     if like in walls:
         return np.mean(walls[like]) / 60 * scale, f"the runs of `{like}`, which it repeats, per grain" + note
     if reference and run.stage in reference[1] and run.deck != "shear.in":
@@ -153,7 +153,7 @@ def _rel(path, docs):
 
 def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, sens, ref, ages, beta_rows,
               mu0_inf, mohr, figs, docs, notes, tables_dir, figures_dir, runs_table=(), shared=None, mohr_shared=None, reruns=(),
-              reference=None):
+              reference=None, with_open_questions=False):
     n_done = len(done)
     by_commit = {}
     for row in runs_table:
@@ -402,7 +402,8 @@ def _document(settings, runs, done, incomplete, asm, levels, lam, shear, fits, s
                                      (("beta", "beta_err"), "β"), ("unsteady", "still drifting")]))
     else:
         t += ["Not run yet.", ""]
-    t += open_questions_section()
+    if with_open_questions:
+        t += open_questions_section()
     missing = [r for r in runs if not r.complete and not (r.folder / "failed.json").exists()]
     failed = [r for r in runs if not r.complete and (r.folder / "failed.json").exists()]
     t += ["## Not run, and why", ""]

@@ -68,12 +68,31 @@ def test_the_table_gives_the_mean_over_seeds_and_its_error(tmp_path):
     # two seeds: their mean, and the standard error of the mean (|difference| / 2)
     assert rows[5.4e-3]["mu"] == pytest.approx(0.61 + 2 * 5.4e-3, rel=1e-3)
     assert rows[5.4e-3]["mu_err"] == pytest.approx(0.01, rel=0.05)
-    # one seed: that run's own steady-state error, far below the seeds' scatter
+    # one seed: that run's own steady-state error (no seed scatter in it), and the difference
+    # to eta 0 of the same seed, where the seed offset cancels: 2 x 0.054
     assert 0 < rows[5.4e-2]["mu_err"] < 1e-3
+    assert rows[5.4e-2]["dmu"] == pytest.approx(2 * 5.4e-2, rel=2e-2)
+    # two seeds: the difference is the same for both, so its error is the runs' own, not 0
+    assert rows[5.4e-3]["dmu"] == pytest.approx(2 * 5.4e-3, rel=0.1)
+    assert 0 < rows[5.4e-3]["dmu_err"] < 1e-3
+    assert math.isnan(rows[0.0]["dmu"])
     assert not math.isnan(rows[0.0]["phi"])
     doc = res["report"].read_text()
-    assert "| 0.054 | 1 |" in doc
+    assert "| 0.054 | 1 |" in doc and "Δμ*" in doc
     assert "- `viscous`: 1 run(s), about 2 min each on one core: `eta0.054__seed22`" in doc
+
+
+def test_an_unreadable_run_is_named_not_fatal(tmp_path):
+    spec = tmp_path / "oq.toml"
+    spec.write_text(CAMPAIGN)
+    _, runs = campaign.load(spec)
+    for r in runs:
+        r.archive.mkdir(parents=True, exist_ok=True)
+        (r.archive / "done.json").write_text(json.dumps({"params": r.params, "wall_seconds": 60.0}))
+        if r.stage == "viscous":
+            (r.archive / "state.series").write_text("not a series\n")
+    res = open_questions.build(spec, tmp_path)
+    assert res["rows"] == [] and "could not be read" in res["report"].read_text()
 
 
 def test_the_script_explains_its_use():
