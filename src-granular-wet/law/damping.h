@@ -10,8 +10,7 @@
 // The optional tangential dashpot (default off): F_T^v = -2 zeta_t sqrt(m* K_T) u_t on i, u_t the
 // tangential velocity of i's contact point relative to j's, a fraction zeta_t of the critical
 // damping of the tangential spring K_T. It acts in parallel with the spring, and the two in
-// series with the Coulomb slider (law/mindlin.h): a sliding contact's force is mu F_N^e.
-#include "vec3.h"
+// series with the Coulomb slider (law/slider.h): a sliding contact's force is mu F_N^e.
 
 #include <cmath>
 
@@ -27,13 +26,6 @@ inline double tangential_damping_coefficient(double damping_ratio, double reduce
                                              double tangential_stiffness)
 {
   return 2.0 * damping_ratio * std::sqrt(reduced_mass * tangential_stiffness);
-}
-
-inline Vec3 viscous_tangential_force(double damping_ratio, double reduced_mass,
-                                     double tangential_stiffness, Vec3 tangential_velocity)
-{
-  return (-tangential_damping_coefficient(damping_ratio, reduced_mass, tangential_stiffness)) *
-      tangential_velocity;
 }
 
 // The coefficient 2 zeta sqrt(m* K_N), which goes as overlap^(1/4), averaged over the time the

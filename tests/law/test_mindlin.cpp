@@ -505,7 +505,7 @@ int main()
     PairParams p = params();
     p.tangential_damping = 0.3;
     const double d = 1e-3, dt = 1e-6, mstar = 0.25, KT = ratio * hertz_stiffness(d);
-    CHECK_NEAR(norm(viscous_tangential_force(0.3, mstar, KT, t1)), 0.6 * std::sqrt(mstar * KT), 1e-15, 0.0);
+    CHECK_NEAR(tangential_damping_coefficient(0.3, mstar, KT), 0.6 * std::sqrt(mstar * KT), 1e-15, 0.0);
     // sticking: the force felt is spring + dashpot, the stored spring is the spring alone, and
     // the dashpot's work gamma |v_t|^2 dt is booked apart from the spring's losses
     const Vec3 v = 1e-3 * t1;
