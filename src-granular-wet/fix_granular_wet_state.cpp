@@ -30,22 +30,22 @@ static constexpr int record_doubles = pair_state_size;
 /* ---------------------------------------------------------------------- */
 
 FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), npartner(nullptr), partner(nullptr), record(nullptr), owner(nullptr), list(nullptr),
-    valid(false), per_atom_current(true), nlocal_built(0), nghost_built(0), end_force(nullptr),
+    Fix(lmp, narg, arg), partner_limit(0), npartner(nullptr), row(nullptr), owner(nullptr), longest_row(0),
+    list(nullptr), valid(false), per_atom_current(true), nlocal_built(0), nghost_built(0), end_force(nullptr),
     has_end_force(nullptr), resume_step(-1), half_step_velocities(false), velocity_fix(nullptr)
 {
-  if (narg != 4) error->all(FLERR, "Illegal fix {} command: expected one argument (max_partners)", style);
-  maxpartner = utils::inumeric(FLERR, arg[3], false, lmp);
-  if (maxpartner < 1) error->all(FLERR, "Fix {} max_partners must be >= 1", style);
+  if (narg != 3) error->all(FLERR, "Illegal fix {} command: it takes no arguments", style);
 
   restart_peratom = 1;
   create_attribute = 1;
-  maxexchange = 2 + maxpartner * (1 + record_doubles) + 1 + end_record_doubles;
+  maxexchange_dynamic = 1;
+  update_exchange_size();
 
   grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
   for (int i = 0; i < atom->nmax; i++) npartner[i] = 0;
+  for (int i = 0; i < atom->nmax; i++) row[i] = 0;
   for (int i = 0; i < atom->nmax; i++) owner[i] = 0;
   for (int i = 0; i < atom->nmax; i++) has_end_force[i] = 0;
 }
@@ -57,8 +57,7 @@ FixGranularWetState::~FixGranularWetState()
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(npartner);
   memory->destroy(owner);
-  memory->destroy(partner);
-  memory->destroy(record);
+  memory->destroy(row);
   memory->destroy(end_force);
   memory->destroy(has_end_force);
 }
@@ -80,21 +79,87 @@ void FixGranularWetState::end_of_step()
 }
 
 /* ----------------------------------------------------------------------
-   slots -> per-atom lists. Both grains of every non-empty pair get a copy; with newton_pair on
-   a ghost partner's copy is appended to the ghost and reverse-communicated to its owner.
+   The rows of the pool
 ------------------------------------------------------------------------- */
 
-void FixGranularWetState::append(int i, tagint other, const PairState &s)
+void FixGranularWetState::check_partner_count(int i, int n) const
 {
-  if (npartner[i] >= maxpartner)
+  if (partner_limit > 0 && n > partner_limit)
     granular_wet::rank_error(lmp, FLERR,
-               "Pair granular/wet: atom {} has more than {} bridged or touching partners; "
-               "raise 'pair_style granular/wet max_partners N'",
-               atom->tag[i], maxpartner);
-  const int k = npartner[i]++;
-  partner[i][k] = other;
-  std::memcpy(&record[i][k * record_doubles], &s, sizeof(PairState));
+                             "Pair granular/wet: atom {} has {} bridged or touching partners, more than "
+                             "max_partners {}: raise it or remove the limit (pair_modify max_partners none)",
+                             atom->tag[i], n, partner_limit);
 }
+
+bigint FixGranularWetState::new_row(int i, int n)
+{
+  row[i] = static_cast<bigint>(pool_tag.size());
+  npartner[i] = n;
+  pool_tag.resize(pool_tag.size() + n);
+  pool_record.resize(pool_record.size() + n);
+  if (n > longest_row) {
+    longest_row = n;
+    update_exchange_size();
+  }
+  return row[i];
+}
+
+bigint FixGranularWetState::extend_row(int i, int n)
+{
+  const int had = npartner[i];
+  const bigint end = static_cast<bigint>(pool_tag.size());
+  if (had > 0 && row[i] + had == end) {
+    pool_tag.resize(end + n);
+    pool_record.resize(end + n);
+  } else {
+    const bigint from = row[i];
+    new_row(i, had);
+    std::copy_n(pool_tag.begin() + from, had, pool_tag.begin() + row[i]);
+    std::copy_n(pool_record.begin() + from, had, pool_record.begin() + row[i]);
+    pool_tag.resize(pool_tag.size() + n);
+    pool_record.resize(pool_record.size() + n);
+  }
+  npartner[i] = had + n;
+  if (npartner[i] > longest_row) {
+    longest_row = npartner[i];
+    update_exchange_size();
+  }
+  return row[i] + had;
+}
+
+void FixGranularWetState::compact()
+{
+  const int nlocal = atom->nlocal;
+  bigint live = 0;
+  for (int i = 0; i < nlocal; i++) live += npartner[i];
+  std::vector<tagint> tags;
+  std::vector<PairState> records;
+  tags.reserve(live);
+  records.reserve(live);
+  longest_row = 0;
+  for (int i = 0; i < nlocal; i++) {
+    const bigint from = row[i];
+    row[i] = static_cast<bigint>(tags.size());
+    tags.insert(tags.end(), pool_tag.begin() + from, pool_tag.begin() + from + npartner[i]);
+    records.insert(records.end(), pool_record.begin() + from, pool_record.begin() + from + npartner[i]);
+    longest_row = std::max(longest_row, npartner[i]);
+  }
+  pool_tag.swap(tags);
+  pool_record.swap(records);
+  update_exchange_size();
+}
+
+// the most values pack_exchange writes for an atom of this rank
+void FixGranularWetState::update_exchange_size()
+{
+  maxexchange = 2 + longest_row * (1 + record_doubles) + 1 + end_record_doubles;
+}
+
+/* ----------------------------------------------------------------------
+   slots -> per-atom lists. Both grains of every non-empty pair get a copy; with newton_pair on
+   a ghost partner's copy goes to the ghost's row and is reverse-communicated to its owner.
+   The pool is refilled: a pass counts each grain's partners, a second writes the rows.
+------------------------------------------------------------------------- */
 
 void FixGranularWetState::pre_exchange()
 {
@@ -108,6 +173,7 @@ void FixGranularWetState::pre_exchange()
 void FixGranularWetState::setup_pre_exchange()
 {
   if (valid && !per_atom_current) gather();
+  else compact();
   valid = false;
 }
 
@@ -123,25 +189,35 @@ void FixGranularWetState::gather()
                style);
   const int nall = nlocal + atom->nghost;
   const int newton_pair = force->newton_pair;
-  tagint *tag = atom->tag;
+  const tagint *tag = atom->tag;
   for (int i = 0; i < nall; i++) npartner[i] = 0;
-
-  const int inum = list->inum;
-  int *ilist = list->ilist;
-  int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    const int *jlist = firstneigh[i];
-    const PairState *s = slots_of(i);
-    for (int jj = 0; jj < numneigh[i]; jj++) {
-      if (s[jj].empty()) continue;
-      const int j = jlist[jj] & NEIGHMASK;
-      append(i, tag[j], s[jj]);
-      if (j < nlocal || newton_pair) append(j, tag[i], granular_wet::swapped(s[jj]));
-    }
+  for_each_slot([&](int i, int j, const PairState &) {
+    npartner[i]++;
+    if (j < nlocal || newton_pair) npartner[j]++;
+  });
+  bigint total = 0;
+  longest_row = 0;
+  for (int i = 0; i < nall; i++) {
+    row[i] = total;
+    total += npartner[i];
+    longest_row = std::max(longest_row, npartner[i]);
+    npartner[i] = 0;
   }
+  pool_tag.resize(total);
+  pool_record.resize(total);
+  for_each_slot([&](int i, int j, const PairState &s) {
+    const bigint ki = row[i] + npartner[i]++;
+    pool_tag[ki] = tag[j];
+    pool_record[ki] = s;
+    if (j < nlocal || newton_pair) {
+      const bigint kj = row[j] + npartner[j]++;
+      pool_tag[kj] = tag[i];
+      pool_record[kj] = granular_wet::swapped(s);
+    }
+  });
   if (newton_pair) comm->reverse_comm_variable(this);
+  for (int i = 0; i < nlocal; i++) check_partner_count(i, npartner[i]);
+  update_exchange_size();
   for (int i = 0; i < nlocal; i++) owner[i] = tag[i];
   per_atom_current = true;
 }
@@ -194,16 +270,15 @@ void FixGranularWetState::follow_renumbering()
   for (int i = 0; i < nlocal; i++) {
     int kept = 0;
     for (int k = 0; k < npartner[i]; k++) {
-      const auto it = renamed.find(partner[i][k]);
+      const bigint at = row[i] + k;
+      const auto it = renamed.find(pool_tag[at]);
       if (it == renamed.end()) {
         dropped_here++;
         continue;
       }
-      moved_here += it->second != partner[i][k];
-      partner[i][kept] = it->second;
-      if (kept != k)
-        std::memmove(&record[i][kept * record_doubles], &record[i][k * record_doubles],
-                     sizeof(double) * record_doubles);
+      moved_here += it->second != pool_tag[at];
+      pool_tag[row[i] + kept] = it->second;
+      pool_record[row[i] + kept] = pool_record[at];
       kept++;
     }
     npartner[i] = kept;
@@ -251,8 +326,8 @@ void FixGranularWetState::post_neighbor()
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const tagint tj = tag[jlist[jj] & NEIGHMASK];
       for (int k = 0; k < n; k++) {
-        if (partner[i][k] == tj) {
-          std::memcpy(static_cast<void *>(&s[jj]), &record[i][k * record_doubles], sizeof(PairState));
+        if (partner_tag(i, k) == tj) {
+          s[jj] = partner_record(i, k);
           break;
         }
       }
@@ -283,7 +358,7 @@ const PairState *FixGranularWetState::find(int i, int j) const
   }
   const tagint tj = atom->tag[j];
   for (int k = 0; k < npartner[i]; k++)
-    if (partner[i][k] == tj) return reinterpret_cast<const PairState *>(&record[i][k * record_doubles]);
+    if (partner_tag(i, k) == tj) return &partner_record(i, k);
   return nullptr;
 }
 
@@ -291,6 +366,8 @@ void FixGranularWetState::clear_records()
 {
   std::fill(slots.begin(), slots.end(), PairState{});
   for (int i = 0; i < atom->nmax; i++) npartner[i] = 0;
+  pool_tag.clear();
+  pool_record.clear();
 }
 
 bigint FixGranularWetState::count_partners() const
@@ -307,7 +384,8 @@ bigint FixGranularWetState::count_partners() const
 double FixGranularWetState::memory_usage()
 {
   const double nmax = atom->nmax;
-  double bytes = nmax * (sizeof(int) + sizeof(tagint) + maxpartner * (sizeof(tagint) + record_doubles * sizeof(double)));
+  double bytes = nmax * (sizeof(int) + sizeof(bigint) + sizeof(tagint));
+  bytes += pool_tag.capacity() * sizeof(tagint) + pool_record.capacity() * sizeof(PairState);
   bytes += slots.capacity() * sizeof(PairState) + first_slot.capacity() * sizeof(bigint);
   return bytes;
 }
@@ -316,8 +394,7 @@ void FixGranularWetState::grow_arrays(int nmax)
 {
   memory->grow(owner, nmax, "granular/wet/state:owner");
   memory->grow(npartner, nmax, "granular/wet/state:npartner");
-  memory->grow(partner, nmax, maxpartner, "granular/wet/state:partner");
-  memory->grow(record, nmax, maxpartner * record_doubles, "granular/wet/state:record");
+  memory->grow(row, nmax, "granular/wet/state:row");
   grow_end_force(nmax);
 }
 
@@ -325,10 +402,10 @@ void FixGranularWetState::copy_arrays(int i, int j, int /*delflag*/)
 {
   valid = false;    // atom indices change: the slots no longer match
 
+  // the row stays where it is: atom i is gone or overwritten after this
   npartner[j] = npartner[i];
+  row[j] = row[i];
   owner[j] = owner[i];
-  for (int k = 0; k < npartner[i]; k++) partner[j][k] = partner[i][k];
-  std::memcpy(record[j], record[i], sizeof(double) * npartner[i] * record_doubles);
   has_end_force[j] = has_end_force[i];
   std::memcpy(end_force[j], end_force[i], sizeof(double) * end_record_doubles);
 }
@@ -341,13 +418,25 @@ void FixGranularWetState::set_arrays(int i)
   has_end_force[i] = 0;
 }
 
-static int pack_partners(int n, const tagint *tags, const double *rec, double *buf)
+int FixGranularWetState::pack_partners(int i, double *buf) const
 {
   int m = 0;
-  buf[m++] = n;
+  buf[m++] = npartner[i];
+  for (int k = 0; k < npartner[i]; k++) {
+    buf[m++] = ubuf(partner_tag(i, k)).d;
+    std::memcpy(&buf[m], &partner_record(i, k), sizeof(PairState));
+    m += record_doubles;
+  }
+  return m;
+}
+
+// n partners from buf into atom i's row from position at on
+int FixGranularWetState::unpack_partners(int n, bigint at, const double *buf)
+{
+  int m = 0;
   for (int k = 0; k < n; k++) {
-    buf[m++] = ubuf(tags[k]).d;
-    std::memcpy(&buf[m], &rec[k * record_doubles], sizeof(double) * record_doubles);
+    pool_tag[at + k] = static_cast<tagint>(ubuf(buf[m++]).i);
+    std::memcpy(static_cast<void *>(&pool_record[at + k]), &buf[m], sizeof(PairState));
     m += record_doubles;
   }
   return m;
@@ -356,7 +445,7 @@ static int pack_partners(int n, const tagint *tags, const double *rec, double *b
 int FixGranularWetState::pack_exchange(int i, double *buf)
 {
   buf[0] = ubuf(owner[i]).d;
-  int m = 1 + pack_partners(npartner[i], partner[i], record[i], buf + 1);
+  int m = 1 + pack_partners(i, buf + 1);
   buf[m++] = has_end_force[i];
   if (has_end_force[i])
     for (int d = 0; d < end_record_doubles; d++) buf[m++] = end_force[i][d];
@@ -368,13 +457,7 @@ int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
   int m = 0;
   owner[nlocal] = static_cast<tagint>(ubuf(buf[m++]).i);
   const int n = static_cast<int>(buf[m++]);
-  if (n > maxpartner) granular_wet::rank_error(lmp, FLERR, "Fix {}: received more partners than max_partners", style);
-  npartner[nlocal] = n;
-  for (int k = 0; k < n; k++) {
-    partner[nlocal][k] = static_cast<tagint>(ubuf(buf[m++]).i);
-    std::memcpy(&record[nlocal][k * record_doubles], &buf[m], sizeof(double) * record_doubles);
-    m += record_doubles;
-  }
+  m += unpack_partners(n, new_row(nlocal, n), buf + m);
   has_end_force[nlocal] = static_cast<int>(buf[m++]);
   if (has_end_force[nlocal])
     for (int d = 0; d < end_record_doubles; d++) end_force[nlocal][d] = buf[m++];
@@ -402,7 +485,7 @@ int FixGranularWetState::pack_restart(int i, double *buf)
                              "new IDs, then write_restart", atom->tag[i], owner[i]);
   // first value is the count of values LAMMPS skips over for this fix
   buf[1] = restart_format;
-  int m = 2 + pack_partners(npartner[i], partner[i], record[i], buf + 2);
+  int m = 2 + pack_partners(i, buf + 2);
   m += pack_end_force(i, buf + m);
   buf[0] = m;
   return m;
@@ -417,12 +500,11 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
   const int size = static_cast<int>(rec[0]);
   const double format = rec[1];
   const int n = static_cast<int>(rec[2]);
-  if (n < 0 || n > maxpartner)
-    granular_wet::rank_error(lmp, FLERR,
-               "Restart file holds {} granular/wet partners for atom {} (max_partners {}): "
-               "file is corrupt or max_partners was lowered",
-               n, atom->tag[nlocal], maxpartner);
   const int partners_size = 3 + n * (1 + record_doubles);
+  if (n < 0 || partners_size > size)
+    granular_wet::rank_error(lmp, FLERR,
+               "Restart file holds {} granular/wet partners for atom {} in a record of {} values: "
+               "the file is corrupt", n, atom->tag[nlocal], size);
   // versions 3 to 5: a flag after the partners, then the force record if it is 1
   const bool old = format == restart_format_without_force && size == partners_size;
   const int record_size = format == restart_format ? end_record_doubles
@@ -437,14 +519,8 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
                "of this build (written by an older version, or corrupt): start from a data file "
                "or rerun with the version that wrote it",
                restart_format);
-  npartner[nlocal] = n;
   owner[nlocal] = atom->tag[nlocal];
-  int k0 = 3;
-  for (int k = 0; k < n; k++) {
-    partner[nlocal][k] = static_cast<tagint>(ubuf(rec[k0++]).i);
-    std::memcpy(&record[nlocal][k * record_doubles], &rec[k0], sizeof(double) * record_doubles);
-    k0 += record_doubles;
-  }
+  unpack_partners(n, new_row(nlocal, n), rec + 3);
   has_end_force[nlocal] = flag == 1.0;
   if (has_end_force[nlocal]) {
     for (int d = 0; d < end_record_doubles; d++)
@@ -458,9 +534,13 @@ int FixGranularWetState::size_restart(int i)
   return 3 + npartner[i] * (1 + record_doubles) + (update->whichflag == 0 ? 1 : 1 + end_record_doubles);
 }
 
+// (collective, as LAMMPS calls it on every rank: the file holds one bound for all atoms)
 int FixGranularWetState::maxsize_restart()
 {
-  return 3 + maxpartner * (1 + record_doubles) + 1 + end_record_doubles;
+  int longest = 0, longest_all = 0;
+  for (int i = 0; i < atom->nlocal; i++) longest = std::max(longest, npartner[i]);
+  MPI_Allreduce(&longest, &longest_all, 1, MPI_INT, MPI_MAX, world);
+  return 3 + longest_all * (1 + record_doubles) + 1 + end_record_doubles;
 }
 
 /* ----------------------------------------------------------------------
@@ -477,7 +557,7 @@ int FixGranularWetState::pack_reverse_comm_size(int n, int first)
 int FixGranularWetState::pack_reverse_comm(int n, int first, double *buf)
 {
   int m = 0;
-  for (int i = first; i < first + n; i++) m += pack_partners(npartner[i], partner[i], record[i], buf + m);
+  for (int i = first; i < first + n; i++) m += pack_partners(i, buf + m);
   return m;
 }
 
@@ -487,12 +567,6 @@ void FixGranularWetState::unpack_reverse_comm(int n, int *list_, double *buf)
   for (int ii = 0; ii < n; ii++) {
     const int j = list_[ii];
     const int count = static_cast<int>(buf[m++]);
-    for (int k = 0; k < count; k++) {
-      const tagint other = static_cast<tagint>(ubuf(buf[m++]).i);
-      PairState s;
-      std::memcpy(static_cast<void *>(&s), &buf[m], sizeof(PairState));
-      m += record_doubles;
-      append(j, other, s);
-    }
+    if (count > 0) m += unpack_partners(count, extend_row(j, count), buf + m);
   }
 }

@@ -11,7 +11,10 @@
        communication when newton_pair is on). These per-atom lists migrate with the atoms, go
        into restart files, and are read back into the slots once the new list exists.
    Only pairs holding a bridge or a contact are kept, so the per-atom list length is the number
-   of bridged/touching partners (bounded by pair_style granular/wet max_partners).
+   of bridged/touching partners. The lists are rows of one pool, packed in list order at every
+   gather (a row per grain, no fixed capacity); an atom that arrives by migration or from a
+   restart file gets a row at the pool's end, and copying an atom copies its row's position, as
+   LAMMPS's FixNeighHistory does with its pages: rows left behind are dropped at the next gather.
    A restart file written during a run also holds each grain's force and torque of that step
    (and the half-kick of the full-step damping), with which the next run's setup computes the
    pair forces as the unbroken run did (fix_granular_wet_state_resume.cpp).
@@ -91,7 +94,9 @@ class FixGranularWetState : public Fix {
   // slots during a run, from the per-atom lists between runs.
   const granular_wet::PairState *find(int i, int j) const;
   void attach_list(class NeighList *l) { list = l; }
-  int max_partners() const { return maxpartner; }
+  // The most bridged or touching partners a grain may have (0: no limit); more stop the run
+  // with an error naming the grain.
+  void set_partner_limit(int limit) { partner_limit = limit; }
   // Calls fn(i, partner tag, state) for every non-empty record of local grain i: the slots
   // during a run, the per-atom lists between runs (a pair may then be seen from both grains).
   template <class Fn> void for_each_record(Fn fn) const
@@ -101,9 +106,7 @@ class FixGranularWetState : public Fix {
       for_each_slot([&](int i, int j, const granular_wet::PairState &s) { fn(i, tag[j], s); });
     } else {
       for (int i = 0; i < atom->nlocal; i++)
-        for (int k = 0; k < npartner[i]; k++)
-          fn(i, partner[i][k],
-             *reinterpret_cast<const granular_wet::PairState *>(&record[i][k * granular_wet::pair_state_size]));
+        for (int k = 0; k < npartner[i]; k++) fn(i, partner_tag(i, k), partner_record(i, k));
     }
   }
   // Calls fn(i, j, state) for every non-empty slot: local grain i and its neighbour j (local
@@ -127,11 +130,14 @@ class FixGranularWetState : public Fix {
   void clear_records();
 
  private:
-  int maxpartner;          // capacity of each per-atom partner list
+  int partner_limit;       // most partners of a grain (0: no limit)
   int *npartner;           // per-atom: number of stored partners
-  tagint **partner;        // per-atom: partner tags
-  double **record;         // per-atom: maxpartner * pair_state_size doubles
+  bigint *row;             // per-atom: position of its first partner in the pool
   tagint *owner;           // per-atom: the atom's own tag when its list was written (0: none)
+  // the pool of rows: a partner's tag and its record (seen from the row's grain)
+  std::vector<tagint> pool_tag;
+  std::vector<granular_wet::PairState> pool_record;
+  int longest_row;         // the most partners of a row made on this rank since the last gather
   class NeighList *list;   // the pair style's list the slots are aligned with
   std::vector<granular_wet::PairState> slots;
   std::vector<bigint> first_slot;
@@ -151,7 +157,19 @@ class FixGranularWetState : public Fix {
   void grow_end_force(int nmax);
   int pack_end_force(int i, double *buf) const;
 
-  void append(int i, tagint other, const granular_wet::PairState &s);
+  tagint partner_tag(int i, int k) const { return pool_tag[row[i] + k]; }
+  const granular_wet::PairState &partner_record(int i, int k) const { return pool_record[row[i] + k]; }
+  // a row of n partners at the pool's end for atom i (its old row is left behind)
+  bigint new_row(int i, int n);
+  // room for n more partners in atom i's row (moved to the pool's end unless it is there)
+  bigint extend_row(int i, int n);
+  void check_partner_count(int i, int n) const;
+  void update_exchange_size();
+  // the pool holding only the rows of the local atoms now (at each run's setup: rows left behind
+  // by migrations and ghosts since the last gather go)
+  void compact();
+  int pack_partners(int i, double *buf) const;
+  int unpack_partners(int n, bigint at, const double *buf);
   void follow_renumbering();
   void gather();
 };

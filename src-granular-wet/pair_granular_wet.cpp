@@ -37,7 +37,7 @@ using namespace granular_wet;
 
 static constexpr char STATE_FIX_ID[] = "GRANULAR_WET_STATE";
 static constexpr char PLACEHOLDER_FIX_ID[] = "GRANULAR_WET_STATE_PLACEHOLDER";
-static constexpr int DEFAULT_MAX_PARTNERS = 32;
+static constexpr int DEFAULT_MAX_PARTNERS = 0;    // no limit
 // An overlap beyond this fraction of the smaller diameter stops the run: Hertz contact is long
 // invalid there, and it is what a too large time step (or overlapping input) produces first.
 static constexpr double DEFAULT_MAX_OVERLAP = 0.1;
@@ -182,24 +182,23 @@ void PairGranularWet::modify_params(int narg, char **arg)
   log_law_change(law_before);
 }
 
-void PairGranularWet::parse_settings(int narg, char **arg, const char *command, bool with_capacity)
+void PairGranularWet::parse_settings(int narg, char **arg, const char *command, bool in_pair_style)
 {
   for (int iarg = 0; iarg < narg; iarg += 2) {
     const std::string key = arg[iarg];
     if (!is_setting_keyword(key))
       error->all(FLERR, "{}: unknown keyword '{}' (known: law, max_partners, max_overlap, "
                  "time_order, kernel{})", command, key,
-                 with_capacity ? "" : "; LAMMPS's pair_modify keywords in a command of their own");
+                 in_pair_style ? "" : "; LAMMPS's pair_modify keywords in a command of their own");
     if (iarg + 1 >= narg) error->all(FLERR, "{}: missing value after keyword {}", command, key);
     const std::string value = arg[iarg + 1];
     if (key == "law") {
       if (!bridge_law_from_name(value, law_in_use))
         error->all(FLERR, "{}: unknown law '{}' ({})", command, value, bridge_law_choices());
     } else if (key == "max_partners") {
-      if (!with_capacity)
-        error->all(FLERR, "{}: max_partners is the capacity of the state store, fixed when it is "
-                   "created: set it in pair_style", command);
-      max_partners = utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      max_partners = value == "none" ? 0 : utils::inumeric(FLERR, arg[iarg + 1], false, lmp);
+      if (max_partners < 1 && value != "none")
+        error->all(FLERR, "{}: max_partners must be >= 1 or none, got {}", command, value);
     } else if (key == "max_overlap") {
       max_overlap = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
     } else if (key == "kernel") {
@@ -218,8 +217,8 @@ void PairGranularWet::parse_settings(int narg, char **arg, const char *command, 
 // The checks of every pair_style value, for the command and for a restart file alike.
 void PairGranularWet::check_settings(const char *where) const
 {
-  if (max_partners < 1)
-    error->all(FLERR, "{}: max_partners must be >= 1, got {}", where, max_partners);
+  if (max_partners < 0)
+    error->all(FLERR, "{}: max_partners must be >= 1 or none (0), got {}", where, max_partners);
   if (!(max_overlap > 0.0 && max_overlap <= 1.0))
     error->all(FLERR, "{}: max_overlap must be in (0, 1] (a fraction of the smaller diameter), got {}",
                where, max_overlap);
@@ -460,16 +459,12 @@ void PairGranularWet::init_style()
   const bool stateful = any_wet || any_friction || adapted;
   store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(STATE_FIX_ID));
   if (stateful && store == nullptr) {
-    const std::string cmd = fmt::format("{} all GRANULAR/WET/STATE {}", STATE_FIX_ID, max_partners);
+    const std::string cmd = fmt::format("{} all GRANULAR/WET/STATE", STATE_FIX_ID);
     store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(PLACEHOLDER_FIX_ID)
                                                     ? modify->replace_fix(PLACEHOLDER_FIX_ID, cmd)
                                                     : modify->add_fix(cmd));
   }
-  if (store && store->max_partners() != max_partners)
-    error->all(FLERR,
-               "Pair granular/wet: max_partners changed from {} to {} after the state store was "
-               "created; set it in the first pair_style command",
-               store->max_partners(), max_partners);
+  if (store) store->set_partner_limit(max_partners);
   // The half-kicks of the second-order damping, kept only while a kernel can use them (one left
   // from an earlier damped run would take them and send them to the ghosts every step for
   // nothing; a run that needs them again starts from a setup, where they are zero anyway)

@@ -94,7 +94,7 @@ class PairGranularWet : public Pair {
   granular_wet::CoefficientTable coeffs;    // pair_coeff as given, per type pair (i <= j)
   granular_wet::PairParams **params;   // mixed, per type pair
   std::vector<double> maxrad;          // largest radius of each type at init
-  int max_partners;
+  int max_partners;    // most partners per grain (0: no limit)
   double max_overlap;       // largest overlap allowed, as a fraction of the smaller diameter
   bool second_order;        // time_order 2 (law/kernel.h, fix_granular_wet_velocity.h)
 
@@ -201,7 +201,7 @@ class PairGranularWet : public Pair {
   void check_settings(const char *where) const;
   void check_coeffs(const char *where, const granular_wet::TypePairCoefficients &c) const;
   granular_wet::BridgeLaw law_of_restart(int number) const;
-  void parse_settings(int narg, char **arg, const char *command, bool with_capacity);
+  void parse_settings(int narg, char **arg, const char *command, bool in_pair_style);
   void log_law_change(granular_wet::BridgeLaw before) const;
   int restart_version = 0;    // of the restart file whose settings were read last
 };

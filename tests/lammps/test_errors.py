@@ -151,8 +151,7 @@ run 10
 """.replace("processors 2 1 1", "processors 2 1 1\nnewton off" if nprocs == 2 else ""))
     r = run_lmp(deck, cwd=tmp_path, nprocs=nprocs)
     assert r.returncode != 0
-    assert "more than 4 bridged or touching partners" in r.stdout + r.stderr
-    assert "max_partners" in r.stdout + r.stderr
+    assert "bridged or touching partners, more than max_partners 4" in r.stdout + r.stderr
 
 
 @pytest.mark.parametrize("eta,warned", [(0.001, False), (5.0, True)])
@@ -224,7 +223,7 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
         assert run_lmp(read, {"in": "fold.restart"}, cwd=tmp_path).returncode == 0, fmt
     # the pair style's settings lead with a magic number and a version: a file without them
     # (written before format 2) is refused before anything is misread
-    head = struct.pack("<iii", 0x67775754, 6, 32)
+    head = struct.pack("<iii", 0x67775754, 6, 0)    # max_partners none
     assert raw.count(head) == 1
     (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 6, 32)))
     r = run_lmp(read, {"in": "older.restart"}, cwd=tmp_path)
@@ -255,8 +254,9 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
         assert r.returncode == 0, r.stdout[-2000:]
         assert run_lmp(rewrite, {"in": f.name}, cwd=tmp_path).returncode == 0
         again = (tmp_path / "again.restart").read_bytes()
-        w = struct.unpack_from(layout, again, again.index(head))
+        w = struct.unpack_from(layout, again, again.index(struct.pack("<ii", 0x67775754, 6)))
         assert w[4:6] == (2, 2), (version, w[4:6])    # time_order 2 (v2: the default), willett
+        assert w[2] == 32    # the old files' capacity is kept as a limit: they run as before
 
 
 @pytest.mark.parametrize("args,message", [
@@ -471,6 +471,7 @@ def test_ages_of_a_stateless_pair_style_is_an_error():
     ("viscosity", 0.01, "viscosity: the smallest gap h_min must be finite and > 0, got 0"),
     ("tangential_damping", -1.0, "tangential_damping must be finite and >= 0, got -1"),
     ("time_order", 3, "time_order must be 1 or 2, got 3"),
+    ("max_partners", -3, "max_partners must be >= 1 or none (0), got -3"),
 ])
 def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, message):
     """Every value read from a restart file is checked as the input commands check it: a
@@ -487,7 +488,7 @@ def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, me
     # then for type pair 1 1: setflag, young poisson friction damping gamma volume angle
     # viscosity min_gap tangential_damping, hysteresis explicit
     layout = "<iiidii i 10d 2i"
-    head = struct.pack("<iii", 0x67775754, 6, 32)
+    head = struct.pack("<iii", 0x67775754, 6, 0)    # max_partners none
     at = raw.index(head)
     values = list(struct.unpack_from(layout, raw, at))
     names = ["magic", "version", "max_partners", "max_overlap", "time_order", "law", "setflag", "young",

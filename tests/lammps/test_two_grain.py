@@ -96,7 +96,7 @@ def test_willett_law_after_contact():
 
 def test_pair_modify_changes_the_law_and_keeps_the_bridge():
     """pair_modify law: the new law's force at once on the bridge formed in contact, and back;
-    max_partners (the store's capacity) cannot change; LAMMPS's own keywords still work."""
+    max_partners (a limit, not a capacity) can change; LAMMPS's own keywords still work."""
     lmp = two_grains(WET + " damping 0", 1.0 - 1e-4, style="time_order 1")
     lmp.command("run 1")
     lmp.command("set atom 2 x 1.03")
@@ -109,8 +109,11 @@ def test_pair_modify_changes_the_law_and_keeps_the_bridge():
     lmp.command("pair_modify law radius")
     lmp.command("run 0")
     assert fx1(lmp) == pytest.approx(maugis(0.03, 4 * VOL / math.pi), rel=1e-12)
-    with pytest.raises(Exception, match="max_partners is the capacity of the state store"):
-        lmp.command("pair_modify max_partners 64")
+    lmp.command("pair_modify max_partners 1")
+    lmp.command("run 1")
+    lmp.command("pair_modify max_partners none")
+    with pytest.raises(Exception, match="max_partners must be >= 1 or none, got 0"):
+        lmp.command("pair_modify max_partners 0")
     with pytest.raises(Exception, match=r"unknown law 'maugis' \(paper, radius or willett\)"):
         lmp.command("pair_modify law maugis")
     lmp.command("pair_modify shift no")    # LAMMPS's own keyword, in a command of its own
