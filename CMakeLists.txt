@@ -58,6 +58,7 @@ set(GRANULAR_WET_SOURCES
   src-granular-wet/fix_granular_wet_servo.cpp
   src-granular-wet/fix_granular_wet_shear.cpp
   src-granular-wet/fix_granular_wet_velocity.cpp
+  src-granular-wet/fix_granular_wet_wall.cpp
   src-granular-wet/compute_granular_wet_stress.cpp
   src-granular-wet/compute_granular_wet_coordination.cpp
   src-granular-wet/compute_granular_wet_energy.cpp

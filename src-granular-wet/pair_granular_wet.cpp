@@ -18,6 +18,7 @@
 #include "error.h"
 #include "fix_granular_wet_state.h"
 #include "fix_granular_wet_velocity.h"
+#include "fix_granular_wet_wall.h"
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
@@ -350,17 +351,37 @@ void PairGranularWet::coeff(int narg, char **arg)
   utils::bounds(FLERR, arg[1], 1, atom->ntypes, jlo, jhi, error);
 
   TypePairCoefficients c;
+  parse_coefficients(narg, arg, 2, c, "Pair coeff granular/wet", false);
+
+  int count = 0;
+  for (int i = ilo; i <= ihi; i++) {
+    for (int j = std::max(jlo, i); j <= jhi; j++) {
+      coeffs.set(i, j, c, true);
+      setflag[i][j] = 1;
+      count++;
+    }
+  }
+  if (count == 0) error->all(FLERR, "Pair coeff granular/wet: no type pair matches '{} {}'", arg[0], arg[1]);
+}
+
+// pair_coeff's keywords from arg[first] on into c, checked (where names the command in errors).
+// With stop_at_unknown the first other word ends them (a fix's own keywords follow); else it is
+// an error. Returns the index of that word (narg at the end).
+int PairGranularWet::parse_coefficients(int narg, char **arg, int first, TypePairCoefficients &c,
+                                        const char *where, bool stop_at_unknown) const
+{
+  c = TypePairCoefficients{};
   Material &m = c.material;
   m.damping = DEFAULT_DAMPING;
   bool have_young = false, have_poisson = false, have_friction = false;
 
   auto value = [&](int iarg, const char *key) -> const char * {
     if (iarg >= narg)
-      error->all(FLERR, "Pair coeff granular/wet: missing value after keyword '{}'", key);
+      error->all(FLERR, "{}: missing value after keyword '{}'", where, key);
     return arg[iarg];
   };
 
-  int iarg = 2;
+  int iarg = first;
   while (iarg < narg) {
     const char *key = arg[iarg];
     if (strcmp(key, "young") == 0) {
@@ -385,7 +406,7 @@ void PairGranularWet::coeff(int narg, char **arg)
       m.surface_tension = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
       m.volume = utils::numeric(FLERR, value(iarg + 2, key), false, lmp);
       if (!(m.volume > 0.0))
-        error->all(FLERR, "Pair coeff granular/wet: capillary volume must be finite and > 0, got {}", m.volume);
+        error->all(FLERR, "{}: capillary volume must be finite and > 0, got {}", where, m.volume);
       iarg += 3;
     } else if (strcmp(key, "viscosity") == 0) {
       m.viscosity = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
@@ -398,30 +419,24 @@ void PairGranularWet::coeff(int narg, char **arg)
       c.hysteresis = utils::logical(FLERR, value(iarg + 1, key), false, lmp);
       iarg += 2;
     } else if (strcmp(key, "law") == 0) {
-      error->all(FLERR, "Pair coeff granular/wet: 'law' is a pair_style keyword (one capillary law "
-                 "for the whole scene): pair_style granular/wet law {}", value(iarg + 1, key));
+      error->all(FLERR, "{}: 'law' is a pair_style keyword (one capillary law "
+                 "for the whole scene): pair_style granular/wet law {}", where, value(iarg + 1, key));
+    } else if (stop_at_unknown) {
+      break;
     } else {
       error->all(FLERR,
-                 "Pair coeff granular/wet: unknown keyword '{}' (known: young poisson friction "
+                 "{}: unknown keyword '{}' (known: young poisson friction "
                  "damping tangential_damping capillary angle viscosity hysteresis; the law is a "
                  "pair_style keyword)",
-                 key);
+                 where, key);
     }
   }
-  if (!have_young) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'young'");
-  if (!have_poisson) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'poisson'");
-  if (!have_friction) error->all(FLERR, "Pair coeff granular/wet: missing required keyword 'friction'");
-  check_coeffs("Pair coeff granular/wet", c);
+  if (!have_young) error->all(FLERR, "{}: missing required keyword 'young'", where);
+  if (!have_poisson) error->all(FLERR, "{}: missing required keyword 'poisson'", where);
+  if (!have_friction) error->all(FLERR, "{}: missing required keyword 'friction'", where);
+  check_coeffs(where, c);
+  return iarg;
 
-  int count = 0;
-  for (int i = ilo; i <= ihi; i++) {
-    for (int j = std::max(jlo, i); j <= jhi; j++) {
-      coeffs.set(i, j, c, true);
-      setflag[i][j] = 1;
-      count++;
-    }
-  }
-  if (count == 0) error->all(FLERR, "Pair coeff granular/wet: no type pair matches '{} {}'", arg[0], arg[1]);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -469,7 +484,14 @@ void PairGranularWet::init_style()
   // from an earlier damped run would take them and send them to the ghosts every step for
   // nothing; a run that needs them again starts from a setup, where they are zero anyway)
   velocity = dynamic_cast<FixGranularWetVelocity *>(modify->get_fix_by_id(FixGranularWetVelocity::internal_id));
-  const bool half_kicks = second_order && (any_damping || any_viscous || any_tangential_damping || adapted);
+  bool walls_viscous = false, walls_tangential = false;
+  for (FixGranularWetWall *w : walls) {
+    w->mix_with(*this);
+    walls_viscous |= w->has_velocity_forces();
+    walls_tangential |= w->has_tangential_damping();
+  }
+  const bool half_kicks =
+      second_order && (any_damping || any_viscous || any_tangential_damping || adapted || walls_viscous);
   if (half_kicks && velocity == nullptr)
     velocity = dynamic_cast<FixGranularWetVelocity *>(
         modify->add_fix(fmt::format("{} all GRANULAR/WET/VELOCITY", FixGranularWetVelocity::internal_id)));
@@ -478,7 +500,7 @@ void PairGranularWet::init_style()
     velocity = nullptr;
   }
   // the spins' half-kicks: for the tangential dashpot only (fix adapt cannot change it)
-  if (velocity) velocity->with_spins(any_tangential_damping);
+  if (velocity) velocity->with_spins(any_tangential_damping || walls_tangential);
   // A store left from an earlier, stateful run stays attached. A stateless kernel (dry and
   // frictionless) neither reads nor updates it, so its records are dropped: a bridge must not
   // come back after a dry run (a dry frictional run breaks them at the first update too).
@@ -603,13 +625,20 @@ void PairGranularWet::init_list(int id, NeighList *ptr)
   if (store) store->attach_list(ptr);
 }
 
-PairGranularWet *PairGranularWet::in_use(LAMMPS *lmp, const char *who)
+PairGranularWet *PairGranularWet::in_use(LAMMPS *lmp, const char *who, const char *kind)
 {
   auto *p = dynamic_cast<PairGranularWet *>(lmp->force->pair_match("granular/wet", 1, 0));
   if (!p)
-    lmp->error->all(FLERR, "Compute {} requires pair style granular/wet (the pair style now is {})", who,
+    lmp->error->all(FLERR, "{} {} requires pair style granular/wet (the pair style now is {})", kind, who,
                     lmp->force->pair_style ? lmp->force->pair_style : "none");
   return p;
+}
+
+TypePairCoefficients PairGranularWet::type_coefficients(int type) const
+{
+  if (!allocated || !setflag[type][type])
+    error->all(FLERR, "Pair granular/wet: grains of type {} need pair_coeff {} {} (their material)", type, type, type);
+  return coeffs.get(type, type);
 }
 
 const char *PairGranularWet::bridge_law_name() const
@@ -684,6 +713,7 @@ void PairGranularWet::compute(int eflag, int vflag)
   if (do_ledger) ledger.clear_stored();
   (this->*kernel[evflag ? 1 : 0][do_tally][do_ledger])();
   if (vflag_fdotr) virial_fdotr_compute();
+  for (FixGranularWetWall *w : walls) w->apply(*this);
 }
 
 double PairGranularWet::approach_speed(int i, int j, const Vec3 &n) const
@@ -1092,6 +1122,9 @@ void PairGranularWet::find_clients()
   const bool ledger_was_on = ledger_on;
   ledger_on = !modify->get_compute_by_style("granular/wet/energy").empty();
   if (ledger_on && !ledger_was_on) ledger = EnergyLedger{};
+  walls.clear();
+  for (Fix *f : modify->get_fix_by_style("^granular/wet/wall$"))
+    if (auto *w = dynamic_cast<FixGranularWetWall *>(f)) walls.push_back(w);
   lifetime_sinks.clear();
   for (Compute *c : modify->get_compute_by_style("granular/wet/lifetimes"))
     if (auto *sink = dynamic_cast<LifetimeSink *>(c)) lifetime_sinks.push_back(sink);

@@ -35,7 +35,7 @@ class PairGranularWet : public Pair {
   // The pair style granular/wet in use now, or an ERROR naming `who` (a compute style). The
   // computes look it up at every invocation instead of keeping the pointer: pair_style may
   // replace the style between runs, and a compute invoked then would read a deleted object.
-  static PairGranularWet *in_use(class LAMMPS *lmp, const char *who);
+  static PairGranularWet *in_use(class LAMMPS *lmp, const char *who, const char *kind = "Compute");
   ~PairGranularWet() override;
 
   void compute(int, int) override;
@@ -89,6 +89,18 @@ class PairGranularWet : public Pair {
   const Tally &tally() const { return tallies; }
   const char *bridge_law_name() const;
   class FixGranularWetState *state_store() const { return store; }
+  // What fix granular/wet/wall shares with the grains: pair_coeff's keywords (parsed and checked
+  // as pair_coeff does), the material of type t's grains (pair_coeff t t), the scene's law and
+  // time order, the half-kicks of the full-step viscous forces (or nullptr), max_overlap, and
+  // the energy ledger the walls add to (nullptr while no compute granular/wet/energy exists).
+  int parse_coefficients(int narg, char **arg, int first, granular_wet::TypePairCoefficients &c,
+                         const char *where, bool stop_at_unknown) const;
+  granular_wet::TypePairCoefficients type_coefficients(int type) const;
+  granular_wet::BridgeLaw bridge_law() const { return law_in_use; }
+  bool is_second_order() const { return second_order; }
+  const class FixGranularWetVelocity *half_kicks() const { return velocity; }
+  double overlap_limit() const { return max_overlap; }
+  granular_wet::EnergyLedger *ledger_in_use() { return ledger_on ? &ledger : nullptr; }
 
  protected:
   granular_wet::CoefficientTable coeffs;    // pair_coeff as given, per type pair (i <= j)
@@ -133,6 +145,7 @@ class PairGranularWet : public Pair {
   Tally tallies;
   granular_wet::EnergyLedger ledger;
   std::vector<LifetimeSink *> lifetime_sinks;
+  std::vector<class FixGranularWetWall *> walls;    // applied at the end of compute()
   void report_endings(const granular_wet::PairState &before, const granular_wet::PairState &after,
                       double time, double weight) const;
   [[noreturn]] void overlap_too_large(int i, int j, double overlap, double diameter) const;

@@ -17,6 +17,7 @@
 #include "compute_granular_wet_stress.h"
 #include "fix_granular_wet_pbc.h"
 #include "fix_granular_wet_servo.h"
+#include "fix_granular_wet_wall.h"
 #include "fix_granular_wet_shear.h"
 #include "fix_granular_wet_state.h"
 #include "fix_granular_wet_velocity.h"
@@ -69,6 +70,11 @@ static void *create_servo_fix(void *lmp, int argc, char **argv)
   return new FixGranularWetServo(static_cast<LAMMPS *>(lmp), argc, argv);
 }
 
+static void *create_wall_fix(void *lmp, int argc, char **argv)
+{
+  return new FixGranularWetWall(static_cast<LAMMPS *>(lmp), argc, argv);
+}
+
 static void *create_state_fix(void *lmp, int argc, char **argv)
 {
   return new FixGranularWetState(static_cast<LAMMPS *>(lmp), argc, argv);
@@ -102,6 +108,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "GRANULAR/WET/VELOCITY";
   plugin.info = "GRANULAR-WET: half-kicks for the full-step damping (internal to granular/wet)";
   plugin.creator.v2 = &create_velocity_fix;
+  (*reg)(&plugin, lmp);
+
+  plugin.name = "granular/wet/wall";
+  plugin.info = "GRANULAR-WET: plane walls with the grains' contact law and capillary bridges";
+  plugin.creator.v2 = &create_wall_fix;
   (*reg)(&plugin, lmp);
 
   plugin.name = "granular/wet/pbc";

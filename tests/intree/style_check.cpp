@@ -16,6 +16,7 @@
 #include "fix_granular_wet_shear.h"
 #include "fix_granular_wet_state.h"
 #include "fix_granular_wet_velocity.h"
+#include "fix_granular_wet_wall.h"
 #include "pair_granular_wet.h"
 
 #include <map>
@@ -50,6 +51,7 @@ std::map<std::string, FixCreator> in_tree_fix_styles()
 #include "fix_granular_wet_shear.h"
 #include "fix_granular_wet_state.h"
 #include "fix_granular_wet_velocity.h"
+#include "fix_granular_wet_wall.h"
 #undef FixStyle
 #undef FIX_CLASS
   return m;

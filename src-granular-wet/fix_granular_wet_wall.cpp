@@ -1,0 +1,344 @@
+/* ----------------------------------------------------------------------
+   GRANULAR-WET package: fix granular/wet/wall (see the header).
+------------------------------------------------------------------------- */
+
+#include "fix_granular_wet_wall.h"
+
+#include "fix_granular_wet_velocity.h"
+#include "pair_granular_wet.h"
+#include "rank_error.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "memory.h"
+#include "update.h"
+#include "utils.h"
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using namespace granular_wet;
+
+static const char *const USAGE =
+    "fix ID group granular/wet/wall xplane|yplane|zplane LO HI young E poisson NU friction MU "
+    "[damping ZETA] [tangential_damping ZETA_T] [capillary GAMMA V] [angle THETA] [viscosity ETA HMIN] "
+    "[hysteresis yes|no] [shear x|y|z VSHEAR]";
+static constexpr const char *WHERE = "Fix granular/wet/wall";
+// version of the per-atom restart record (the PairStates of the walls)
+static constexpr int restart_format = 1;
+
+FixGranularWetWall::FixGranularWetWall(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), record(nullptr), record_doubles(0), force_on_wall{}, contacts{}, bridges{},
+    work(0.0), reduced_step(-1), reduced{}
+{
+  if (narg < 6) error->all(FLERR, "{}: too few arguments: {}", WHERE, USAGE);
+  const std::string style_word = arg[3];
+  int axis = -1;
+  if (style_word == "xplane") axis = 0;
+  else if (style_word == "yplane") axis = 1;
+  else if (style_word == "zplane") axis = 2;
+  else error->all(FLERR, "{}: unknown wall style '{}' (xplane, yplane or zplane): {}", WHERE, style_word, USAGE);
+  if (axis == 2 && domain->dimension == 2) error->all(FLERR, "{}: no zplane in a 2d simulation", WHERE);
+  if (domain->periodicity[axis])
+    error->all(FLERR, "{}: the box is periodic along {}: a {} wall needs a non-periodic boundary there",
+               WHERE, "xyz"[axis], style_word);
+  for (int side = 0; side < 2; side++) {
+    const std::string word = arg[4 + side];
+    if (word == "NULL") continue;
+    PlaneWall w;
+    w.axis = axis;
+    w.position = utils::numeric(FLERR, arg[4 + side], false, lmp);
+    if (!std::isfinite(w.position)) error->all(FLERR, "{}: wall position must be finite, got {}", WHERE, word);
+    w.side = side == 0 ? 1 : -1;
+    planes.push_back(w);
+    plane_is_upper.push_back(side);
+  }
+  if (planes.empty()) error->all(FLERR, "{}: both walls are NULL: {}", WHERE, USAGE);
+  if (planes.size() == 2 && !(planes[0].position < planes[1].position))
+    error->all(FLERR, "{}: the lower wall ({}) must be below the upper one ({})", WHERE, arg[4], arg[5]);
+
+  const PairGranularWet *pair = PairGranularWet::in_use(lmp, "granular/wet/wall", "Fix");
+  int iarg = pair->parse_coefficients(narg, arg, 6, wall, WHERE, true);
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (key == "shear") {
+      if (iarg + 2 >= narg) error->all(FLERR, "{}: shear needs a direction and a speed: {}", WHERE, USAGE);
+      const std::string dim = arg[iarg + 1];
+      const int d = dim == "x" ? 0 : dim == "y" ? 1 : dim == "z" ? 2 : -1;
+      if (d < 0) error->all(FLERR, "{}: shear direction must be x, y or z, got '{}'", WHERE, dim);
+      if (d == axis)
+        error->all(FLERR, "{}: shear {} moves a {} wall along its normal: a shear is in the wall's plane",
+                   WHERE, dim, style_word);
+      const double speed = utils::numeric(FLERR, arg[iarg + 2], false, lmp);
+      if (!std::isfinite(speed)) error->all(FLERR, "{}: shear speed must be finite, got {}", WHERE, arg[iarg + 2]);
+      for (PlaneWall &w : planes) {
+        w.velocity = Vec3{};
+        (d == 0 ? w.velocity.x : d == 1 ? w.velocity.y : w.velocity.z) = speed;
+      }
+      iarg += 3;
+    } else {
+      error->all(FLERR,
+                 "{}: unknown keyword '{}' (known: young poisson friction damping tangential_damping "
+                 "capillary angle viscosity hysteresis shear)", WHERE, key);
+    }
+  }
+
+  record_doubles = static_cast<int>(planes.size()) * pair_state_size;
+  restart_peratom = 1;
+  create_attribute = 1;
+  maxexchange = record_doubles;
+  vector_flag = 1;
+  size_vector = nvector;
+  global_freq = 1;
+  extvector = 1;
+
+  grow_arrays(atom->nmax);
+  atom->add_callback(Atom::GROW);
+  atom->add_callback(Atom::RESTART);
+  for (int i = 0; i < atom->nmax; i++) set_arrays(i);
+}
+
+FixGranularWetWall::~FixGranularWetWall()
+{
+  if (copymode) return;
+  atom->delete_callback(id, Atom::GROW);
+  atom->delete_callback(id, Atom::RESTART);
+  memory->destroy(record);
+}
+
+// (no hook of its own: the pair style applies the walls in its force computation)
+int FixGranularWetWall::setmask() { return 0; }
+
+void FixGranularWetWall::init()
+{
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    error->all(FLERR, "{} requires atom_style sphere", WHERE);
+  PairGranularWet::in_use(lmp, "granular/wet/wall", "Fix");
+  if (params.size() != static_cast<size_t>(atom->ntypes + 1))
+    error->all(FLERR, "{}: the pair style did not take this wall into account at its init "
+               "(internal error)", WHERE);
+}
+
+void FixGranularWetWall::mix_with(const PairGranularWet &pair)
+{
+  params.assign(atom->ntypes + 1, PairParams{});
+  for (int t = 1; t <= atom->ntypes; t++)
+    params[t] = mix(pair.type_coefficients(t).material, wall.material, wall.hysteresis != 0);
+}
+
+bool FixGranularWetWall::has_velocity_forces() const
+{
+  for (const PairParams &p : params)
+    if (p.damping > 0.0 || p.viscous() || p.tangential_damping > 0.0) return true;
+  return false;
+}
+
+bool FixGranularWetWall::has_tangential_damping() const
+{
+  for (const PairParams &p : params)
+    if (p.tangential_damping > 0.0) return true;
+  return false;
+}
+
+/* ----------------------------------------------------------------------
+   the walls' forces on the local grains of the group, called at the end of the pair compute
+------------------------------------------------------------------------- */
+
+void FixGranularWetWall::apply(PairGranularWet &pair)
+{
+  // Every law of the kernel, switched by the parameters: a wall's few contacts do not need the
+  // scene's compile-time feature set (friction 0, damping 0 or a dry wall give zero terms).
+  with_bridge_law(pair.bridge_law(), [&](auto law) {
+    using Law = decltype(law);
+    if (pair.is_second_order()) apply_features<Features<true, true, true, Law, true, true, true>>(pair);
+    else apply_features<Features<true, true, true, Law, false, true, true>>(pair);
+  });
+}
+
+static Vec3 row(const double *a) { return Vec3{a[0], a[1], a[2]}; }
+
+template <class F> void FixGranularWetWall::apply_features(PairGranularWet &pair)
+{
+  const bool advance = !update->setupflag;
+  const double dt = advance ? update->dt : 0.0;
+  const double ledger_dt = advance && update->whichflag == 1 ? update->dt : 0.0;
+  const double time = pair.current_time();
+  const double overlap_factor = 2.0 * pair.overlap_limit();
+  EnergyLedger *ledger = pair.ledger_in_use();
+  const FixGranularWetVelocity *half_kicks = pair.half_kicks();
+  double *const *kick = half_kicks && F::full_step_velocity ? half_kicks->half_kick() : nullptr;
+  double *const *spin_kick = half_kicks && F::full_step_spin ? half_kicks->spin_half_kick() : nullptr;
+
+  double **x = atom->x, **v = atom->v, **omega = atom->omega, **f = atom->f, **torque = atom->torque;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *type = atom->type, *mask = atom->mask;
+  std::memset(force_on_wall, 0, sizeof(force_on_wall));
+  contacts[0] = contacts[1] = bridges[0] = bridges[1] = 0.0;
+  reduced_step = -1;
+
+  for (int i = 0; i < atom->nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const double r = radius[i], m = rmass[i];
+    const Vec3 centre = row(x[i]), velocity = row(v[i]), spin = row(omega[i]);
+    const Vec3 correction = kick ? row(kick[i]) : Vec3{};
+    const Vec3 spin_correction = spin_kick ? row(spin_kick[i]) : Vec3{};
+    const PairParams &p = params[type[i]];
+    for (size_t k = 0; k < planes.size(); k++) {
+      const PlaneWall &w = planes[k];
+      const WallGap g = wall_gap(w, centre, r);
+      double *stored = record[i] + k * pair_state_size;
+      PairState s;
+      std::memcpy(static_cast<void *>(&s), stored, sizeof(PairState));
+      const PairState before = s;
+      const double approach = dot(velocity - w.velocity, g.n);
+      const Category c = classify<F>(p, g.gap, s);
+      if (c == Category::None) {
+        if (advance && !s.empty()) {
+          if (ledger && ledger_dt > 0.0) {
+            ledger->stiffness += stored_spring_energy(p, s);
+            if (s.contact != 0.0) ledger->viscous += contact_end_viscous<F>(p, m, s.normal_stiffness, approach, ledger_dt);
+            if (s.bridge != 0.0)
+              ledger->bridge += rupture_loss<F>(p, g.gap, -approach * ledger_dt, r, plane_wall_radius);
+          }
+          s = PairState{};
+          std::memcpy(stored, &s, sizeof(PairState));
+        }
+        continue;
+      }
+      if (g.gap < 0.0 && -g.gap > overlap_factor * r)
+        rank_error(lmp, FLERR,
+                   "{} {}: atom {} overlaps the {} wall at {} by {:.6g} (more than max_overlap {} of its "
+                   "diameter {:.6g}) at step {}: a too large time step or load, or a grain created in the wall",
+                   WHERE, id, atom->tag[i], plane_is_upper[k] ? "upper" : "lower", w.position, -g.gap,
+                   pair.overlap_limit(), 2.0 * r, update->ntimestep);
+      PairForce pf;
+      if (c == Category::Contact) {
+        TangentialLosses losses;
+        const ContactInput in = wall_contact_input(w, g, r, m, velocity, spin, dt, time, correction,
+                                                   update->dt, spin_correction);
+        pf = contact<F>(p, in, s, ledger ? &losses : nullptr);
+        if (ledger)
+          account_contact<F>(*ledger, p, pf, s, losses, g.gap, r, plane_wall_radius, approach,
+                             before.bridge == 0.0 && s.bridge != 0.0, ledger_dt, 1.0,
+                             approach + dot(correction, g.n));
+        contacts[plane_is_upper[k]] += 1.0;
+      } else {
+        if (ledger && ledger_dt > 0.0 && s.contact != 0.0)
+          ledger->viscous += contact_end_viscous<F>(p, m, s.normal_stiffness, approach, ledger_dt);
+        const double spring_left = ledger && s.contact != 0.0 ? stored_spring_energy(p, s) : 0.0;
+        BridgeInput in{g.gap, r, plane_wall_radius, time};
+        in.approach_speed = approach + dot(correction, g.n);
+        pf = bridge<F>(p, in, s);
+        if (ledger) {
+          const bool formed = before.bridge == 0.0 && s.bridge != 0.0;
+          account_bridge<F>(*ledger, p, pf, g.gap, r, plane_wall_radius, formed ? approach : 0.0, spring_left,
+                            formed, ledger_dt, 1.0, in.approach_speed);
+        }
+        bridges[plane_is_upper[k]] += 1.0;
+      }
+      const Vec3 fi = pf.normal() * g.n + pf.tangential;
+      const Vec3 ti = pf.lever_i * cross(g.n, pf.tangential);
+      for (int d = 0; d < 3; d++) {
+        f[i][d] += d == 0 ? fi.x : d == 1 ? fi.y : fi.z;
+        torque[i][d] += d == 0 ? ti.x : d == 1 ? ti.y : ti.z;
+      }
+      double *on_wall = force_on_wall[plane_is_upper[k]];
+      on_wall[0] -= fi.x;
+      on_wall[1] -= fi.y;
+      on_wall[2] -= fi.z;
+      if (advance) {
+        if (ledger_dt > 0.0) work += dot(fi, w.velocity) * ledger_dt;
+        std::memcpy(stored, &s, sizeof(PairState));
+      }
+    }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   1-3 force of the grains on the lower wall, 4-6 on the upper wall (0 for a NULL wall), 7-8
+   grains touching the lower and the upper wall, 9-10 grains bridged to them without touching,
+   11 work the walls did on the grains since the fix was defined (shear walls)
+------------------------------------------------------------------------- */
+
+double FixGranularWetWall::compute_vector(int n)
+{
+  if (reduced_step != update->ntimestep) {
+    const double mine[nvector] = {force_on_wall[0][0], force_on_wall[0][1], force_on_wall[0][2],
+                                  force_on_wall[1][0], force_on_wall[1][1], force_on_wall[1][2],
+                                  contacts[0],         contacts[1],         bridges[0],
+                                  bridges[1],          work};
+    MPI_Allreduce(mine, reduced, nvector, MPI_DOUBLE, MPI_SUM, world);
+    reduced_step = update->ntimestep;
+  }
+  return reduced[n];
+}
+
+/* ----------------------------------------------------------------------
+   per-atom state: one PairState per wall
+------------------------------------------------------------------------- */
+
+double FixGranularWetWall::memory_usage()
+{
+  return static_cast<double>(atom->nmax) * record_doubles * sizeof(double);
+}
+
+void FixGranularWetWall::grow_arrays(int nmax)
+{
+  memory->grow(record, nmax, record_doubles, "granular/wet/wall:record");
+}
+
+void FixGranularWetWall::copy_arrays(int i, int j, int /*delflag*/)
+{
+  std::memcpy(record[j], record[i], sizeof(double) * record_doubles);
+}
+
+void FixGranularWetWall::set_arrays(int i)
+{
+  for (int k = 0; k < static_cast<int>(planes.size()); k++) {
+    const PairState empty;
+    std::memcpy(record[i] + k * pair_state_size, &empty, sizeof(PairState));
+  }
+}
+
+int FixGranularWetWall::pack_exchange(int i, double *buf)
+{
+  std::memcpy(buf, record[i], sizeof(double) * record_doubles);
+  return record_doubles;
+}
+
+int FixGranularWetWall::unpack_exchange(int nlocal, double *buf)
+{
+  std::memcpy(record[nlocal], buf, sizeof(double) * record_doubles);
+  return record_doubles;
+}
+
+int FixGranularWetWall::pack_restart(int i, double *buf)
+{
+  buf[0] = 2 + record_doubles;    // the count of values LAMMPS skips over for this fix
+  buf[1] = restart_format;
+  std::memcpy(buf + 2, record[i], sizeof(double) * record_doubles);
+  return 2 + record_doubles;
+}
+
+void FixGranularWetWall::unpack_restart(int nlocal, int nth)
+{
+  double **extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; k++) m += static_cast<int>(extra[nlocal][m]);
+  const double *rec = &extra[nlocal][m];
+  if (static_cast<int>(rec[0]) != 2 + record_doubles || rec[1] != restart_format)
+    rank_error(lmp, FLERR,
+               "{} {}: the restart file holds wall states of another format or another number of walls "
+               "({} values for atom {}, this fix has {} walls): define the fix as it was when the file was written",
+               WHERE, id, static_cast<int>(rec[0]) - 2, atom->tag[nlocal], planes.size());
+  std::memcpy(record[nlocal], rec + 2, sizeof(double) * record_doubles);
+}
+
+int FixGranularWetWall::size_restart(int /*nlocal*/) { return 2 + record_doubles; }
+
+int FixGranularWetWall::maxsize_restart() { return 2 + record_doubles; }

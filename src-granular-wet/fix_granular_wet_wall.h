@@ -1,0 +1,90 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   GRANULAR-WET package: fix granular/wet/wall, plane walls with the grains' own contact law and
+   hysteretic capillary bridges (docs/computes.md).
+
+     fix ID group granular/wet/wall xplane|yplane|zplane LO HI  young E poisson NU friction MU
+         [damping ZETA] [tangential_damping ZETA_T] [capillary GAMMA V] [angle THETA]
+         [viscosity ETA HMIN] [hysteresis yes|no]  [shear x|y|z VSHEAR]
+
+   The wall's material (pair_coeff's keywords) is mixed with each grain type's (pair_coeff t t)
+   by the pair style's rules, and the pair (grain, wall) goes through law/kernel.h as a pair
+   whose partner is the wall (law/wall.h). The pair style applies the walls at the end of its
+   compute, so that they see the velocities, half-kicks and setup rules of the pair forces (a
+   run continued from a 'restart N' file is the unbroken run), and their energies go into the
+   pair style's energy ledger. Each grain keeps one PairState per wall, which migrates with it
+   and goes into restart files.
+   Output: a global vector of 11, forces on the walls and their bookkeeping (see the doc page).
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(granular/wet/wall,FixGranularWetWall);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_GRANULAR_WET_WALL_H
+#define LMP_FIX_GRANULAR_WET_WALL_H
+
+#include "fix.h"
+#include "law/params.h"
+#include "law/wall.h"
+#include "type_pair_coefficients.h"
+
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class PairGranularWet;
+
+class FixGranularWetWall : public Fix {
+ public:
+  FixGranularWetWall(class LAMMPS *, int, char **);
+  ~FixGranularWetWall() override;
+  int setmask() override;
+  void init() override;
+  double compute_vector(int) override;
+
+  double memory_usage() override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+
+  // Called by the pair style: at its init (the wall's parameters for each grain type, mixed
+  // with the grains' materials), and at the end of each force computation.
+  void mix_with(const PairGranularWet &pair);
+  void apply(PairGranularWet &pair);
+  // whether the full-step velocity estimate is needed (damping or viscous bridges), and the
+  // spins' (the tangential dashpot), for the pair style's half-kick fix
+  bool has_velocity_forces() const;
+  bool has_tangential_damping() const;
+
+  static constexpr int nvector = 11;
+
+ private:
+  granular_wet::TypePairCoefficients wall;    // the wall's material, as given
+  std::vector<granular_wet::PlaneWall> planes;    // the lower wall first if both
+  std::vector<int> plane_is_upper;
+  std::vector<granular_wet::PairParams> params;    // per grain type, mixed (index 1..ntypes)
+  double **record;    // per atom: one PairState per wall
+  int record_doubles;
+  // this rank's sums of the last force computation, [wall]: force on the wall, contacts,
+  // distant bridges; and the work the walls did on the grains since the fix was defined
+  double force_on_wall[2][3];
+  double contacts[2], bridges[2];
+  double work;
+  bigint reduced_step;
+  double reduced[nvector];
+
+  template <class F> void apply_features(PairGranularWet &pair);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
