@@ -1,10 +1,14 @@
-// GRANULAR-WET: a grain against a plane wall, as a pair whose partner j is the wall.
+// GRANULAR-WET: a grain against a wall, as a pair whose partner j is the wall.
 //
-// The wall is the limit of a grain of infinite radius and mass that does not spin: the same
-// contact and bridge laws (kernel.h) apply with
-//   R_j = plane_wall_radius, so R* = R_i (to round-off) and the pair axis does not turn as the
-//       grain slides (its turn rate is |v_t| / r, r ~ R_j);
-//   m* = m_i;  v_j = the wall's velocity;  omega_j = 0.
+// The wall is the limit of a grain of infinite mass that does not spin: the same contact and
+// bridge laws (kernel.h) apply with m* = m_i, v_j = the wall's velocity at the contact point,
+// omega_j = 0, and R_j the wall's radius of curvature there:
+//   a plane: R_j = plane_wall_radius, so R* = R_i (to round-off) and the pair axis does not turn
+//       as the grain slides (its turn rate is |v_t| / r, r ~ R_j);
+//   convex (the outside of a sphere or cylinder of radius R_w): R_j = R_w;
+//   concave (the inside of one): R_j = -R_w, so R* = R_i R_w / (R_w - R_i) > R_i and the axis,
+//       from the grain's centre towards the wall, turns with the grain about the wall's centre
+//       (r = R_i + R_j + gap < 0 in kernel.h's turn rate).
 // Sphere on plane: F_N^e = (4/3) E* sqrt(R_i) d^(3/2) and a bridge's F0 = 4 pi R_i Gamma cos(theta),
 // twice that of two equal spheres of radius R_i. The wall's material is mixed with the grain's
 // by the rules of params.h (mix()).
@@ -12,6 +16,8 @@
 #pragma once
 
 #include "kernel.h"
+
+#include <cmath>
 
 namespace granular_wet {
 
@@ -43,20 +49,34 @@ inline WallGap wall_gap(const PlaneWall &w, const Vec3 &centre, double radius)
   return g;
 }
 
-// The contact law's input for grain i (radius, mass, velocity, spin) touching the wall; the
-// corrections are the grain's full-step estimates (kernel.h), the wall's are zero.
-inline ContactInput wall_contact_input(const PlaneWall &w, const WallGap &g, double radius, double mass,
-                                       const Vec3 &velocity, const Vec3 &spin, double dt, double time,
-                                       const Vec3 &velocity_correction = {}, double damping_dt = 0.0,
-                                       const Vec3 &spin_correction = {})
+// A region's surface point: x_s - x (`towards`: from the grain's centre to it) and the
+// curvature radius there (0: flat, > 0 convex, < 0 concave).
+inline WallGap surface_gap(const Vec3 &towards, double radius)
+{
+  const double distance = std::sqrt(dot(towards, towards));
+  return WallGap{(1.0 / distance) * towards, distance - radius};
+}
+
+inline double wall_radius(double curvature_radius)
+{
+  return curvature_radius == 0.0 ? plane_wall_radius : curvature_radius;
+}
+
+// The contact law's input for grain i (radius, mass, velocity, spin) touching a wall of radius
+// R_j (plane_wall_radius for a plane) that moves at wall_velocity; the corrections are the
+// grain's full-step estimates (kernel.h), the wall's are zero.
+inline ContactInput wall_contact_input(double wall_radius_j, const Vec3 &wall_velocity, const WallGap &g,
+                                       double radius, double mass, const Vec3 &velocity, const Vec3 &spin,
+                                       double dt, double time, const Vec3 &velocity_correction = {},
+                                       double damping_dt = 0.0, const Vec3 &spin_correction = {})
 {
   ContactInput in;
   in.n = g.n;
   in.gap = g.gap;
   in.radius_i = radius;
-  in.radius_j = plane_wall_radius;
+  in.radius_j = wall_radius_j;
   in.reduced_mass = mass;
-  in.relative_velocity = velocity - w.velocity;
+  in.relative_velocity = velocity - wall_velocity;
   in.omega_i = spin;
   in.omega_j = Vec3{};
   in.dt = dt;

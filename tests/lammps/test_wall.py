@@ -82,6 +82,52 @@ def test_a_shearing_wall_drags_a_pressed_grain_at_the_coulomb_limit():
     lmp.close()
 
 
+def grain_in_region(x, region, wall_extra=""):
+    """A grain of diameter 1 at (x, 0, 0) and a region wall, no integrator."""
+    lmp = new_lammps()
+    for line in [
+        "units lj", "atom_style sphere", "atom_modify map array", "boundary f f f", "comm_modify vel yes",
+        "region box block -5 5 -5 5 -5 5", "create_box 1 box", f"create_atoms 1 single {x!r} 0 0",
+        f"set atom 1 diameter 1.0 density {DENSITY!r}", "velocity all set 0 0 0",
+        "pair_style granular/wet", f"pair_coeff * * {MATERIAL} damping 0 capillary {GAMMA!r} {VOL!r}",
+        region, f"fix rw all granular/wet/wall region cage {MATERIAL} damping 0 capillary {GAMMA!r} {VOL!r} {wall_extra}",
+        "neighbor 0.2 bin", "timestep 1e-4", "thermo_style custom step f_rw[1] f_rw[7]",
+    ]:
+        lmp.command(line)
+    return lmp
+
+
+def test_inside_a_spherical_region_the_wall_is_concave():
+    """R* = R Rs / (Rs - R) on the inside of a sphere of radius Rs, R Rs / (Rs + R) outside it."""
+    d, Rs = 2e-3, 3.0
+    for side, x, Rstar, sign in (("in", Rs - R + d, R * Rs / (Rs - R), -1.0),
+                                 ("out", Rs + R - d, R * Rs / (Rs + R), 1.0)):
+        lmp = grain_in_region(x, f"region cage sphere 0 0 0 {Rs!r} side {side}")
+        lmp.command("run 0")
+        f = per_atom(lmp, "f")[0]
+        elastic = (4.0 / 3.0) * ESTAR * math.sqrt(Rstar) * d**1.5
+        assert f[0] == pytest.approx(sign * (elastic - 4.0 * math.pi * GAMMA * Rstar), rel=1e-10), side
+        assert lmp.extract_fix("rw", 0, 1, 0) == pytest.approx(-f[0], rel=1e-12)
+        assert lmp.extract_fix("rw", 0, 1, 6) == 1.0
+        lmp.close()
+
+
+def test_a_grain_in_the_corner_of_a_block_region_touches_two_walls():
+    """Each face is a plane wall of its own, with its own contact record."""
+    d = 2e-3
+    lmp = grain_in_region(-4.0 - d, "region cage block -4.5 4.5 -4.5 4.5 -4.5 4.5 side in", "")
+    lmp.command(f"set atom 1 x {-4.0 - d!r} y {-4.0 - d!r} z 0")
+    lmp.command("run 0")
+    f = per_atom(lmp, "f")[0]
+    one = (4.0 / 3.0) * ESTAR * math.sqrt(R) * d**1.5 - F0    # each face, R* = R
+    assert f[0] == pytest.approx(one, rel=1e-10) and f[1] == pytest.approx(one, rel=1e-10)
+    assert lmp.extract_fix("rw", 0, 1, 6) == 2.0
+    lmp.command("velocity all set 0.1 0 0")
+    lmp.command("run 100")    # sliding along y's face while pressed on x's: both records kept
+    assert lmp.extract_fix("rw", 0, 1, 6) == 2.0
+    lmp.close()
+
+
 WALLED = """
 units lj
 atom_style sphere
@@ -132,7 +178,10 @@ def start(tmp_path_factory):
 
 
 def _walled(folder, deck=WALLED, nprocs=1, newton="on", steps=40000, vwall=0.5, time_order=2, every=0,
-            start="start.data", out="final", printed=500, dt=5e-4):
+            start="start.data", out="final", printed=500, dt=5e-4, deck_extra_print=False):
+    """deck_extra_print: the deck has fix ob (a region wall), whose contacts go in a 10th column."""
+    if deck_extra_print:
+        deck = deck.replace("$(f_lo[9]+f_hi[9])'", "$(f_lo[9]+f_hi[9]) $(f_ob[7])'")
     (folder / "walled.in").write_text(deck)
     r = run_lmp(folder / "walled.in", {"start": start, "newton": newton, "steps": steps, "vwall": vwall,
                                        "time_order": time_order, "every": every, "out": out, "print": printed,
@@ -188,11 +237,38 @@ def test_walls_agree_across_ranks_newton_and_restart_files(start, tmp_path):
     assert e[:, 7].max() > 0, "some grains should touch a wall in this run"
 
 
+OBSTACLE = "region ball sphere 3 3 3 1.0 side out\nfix ob all granular/wet/wall region ball young 700000 poisson 0.3 friction 0.3 damping 0.5 capillary 0.3183 0.001\n"
+
+
+def test_a_region_wall_agrees_across_ranks_and_restart_files(tmp_path_factory):
+    """The walled gas around a spherical obstacle (a region wall): 1 and 2 ranks and the run
+    continued on 2 ranks from a 'restart N' file give the same positions."""
+    d = tmp_path_factory.mktemp("obstacle")
+    start = START.replace("region inside block 0 6 0 6 0.6 5.4",
+                          "region slab block 0 6 0 6 0.6 5.4\nregion hole sphere 3 3 3 1.6 side out\n"
+                          "region inside intersect 2 slab hole")
+    (d / "start.in").write_text(start)
+    assert run_lmp(d / "start.in", cwd=d).returncode == 0
+    deck = WALLED.replace("neighbor 0.1 bin", OBSTACLE + "neighbor 0.1 bin")
+    resume = RESUME.replace("neighbor 0.1 bin", OBSTACLE + "neighbor 0.1 bin")
+    e = _walled(d, deck=deck, deck_extra_print=True, steps=3000, every=1500, out="ref", printed=100)
+    cols, ref = read_dump(d / "ref.dump")
+    pos = [cols.index(c) for c in ("x", "y", "z")]
+    assert e[:, 9].max() > 0, "grains should meet the obstacle"
+    _walled(d, deck=deck, nprocs=2, steps=3000, out="two")
+    _, got = read_dump(d / "two.dump")
+    assert np.abs(got[:, pos] - ref[:, pos]).max() < 1e-10
+    _walled(d, deck=resume, nprocs=2, steps=1500, start="rst.1500", out="resumed")
+    _, got = read_dump(d / "resumed.dump")
+    assert np.abs(got[:, pos] - ref[:, pos]).max() < 1e-10
+
+
 @pytest.mark.parametrize("line,message", [
     ("fix w all granular/wet/wall xplane 0 NULL " + MATERIAL, "the box is periodic along x"),
     ("fix w all granular/wet/wall zplane NULL NULL " + MATERIAL, "both walls are NULL"),
     ("fix w all granular/wet/wall zplane 3 1 " + MATERIAL, "the lower wall (3) must be below the upper one (1)"),
     ("fix w all granular/wet/wall cylinder 0 NULL " + MATERIAL, "unknown wall style 'cylinder'"),
+    ("fix w all granular/wet/wall region nowhere " + MATERIAL, "region nowhere does not exist"),
     ("fix w all granular/wet/wall zplane 0 NULL " + MATERIAL + " colour red", "unknown keyword 'colour'"),
     ("fix w all granular/wet/wall zplane 0 NULL " + MATERIAL + " shear z 1", "shear z moves a zplane wall along its normal"),
     ("fix w all granular/wet/wall zplane 0 NULL young 1e5 poisson 0.7 friction 0.3", "poisson must be in (-1, 0.5)"),

@@ -54,7 +54,7 @@ int main()
   {
     const double d = 2e-3;
     const WallGap g = wall_gap(lower, Vec3{0.0, 0.0, 1.0 + R - d}, R);
-    const ContactInput in = wall_contact_input(lower, g, R, mass, Vec3{}, Vec3{}, 0.0, 0.0);
+    const ContactInput in = wall_contact_input(plane_wall_radius, lower.velocity, g, R, mass, Vec3{}, Vec3{}, 0.0, 0.0);
     PairState s;
     const PairForce f = contact<All>(p, in, s);
     const double Estar = 1.0 / ((1.0 - 0.25 * 0.25) / 7e4 + (1.0 - 0.3 * 0.3) / 2e5);
@@ -83,7 +83,7 @@ int main()
     PairForce f;
     for (int step = 0; step < 400; step++) {
       const WallGap g = wall_gap(moving, Vec3{0.0, 0.0, 1.0 + R - d}, R);
-      f = contact<All>(p, wall_contact_input(moving, g, R, mass, Vec3{}, Vec3{}, dt, step * dt), s);
+      f = contact<All>(p, wall_contact_input(plane_wall_radius, moving.velocity, g, R, mass, Vec3{}, Vec3{}, dt, step * dt), s);
     }
     CHECK(f.sliding);
     CHECK_NEAR(std::sqrt(dot(f.tangential, f.tangential)), p.friction * f.elastic, 1e-9, 0.0);
@@ -100,7 +100,7 @@ int main()
     for (int step = 0; step < 200; step++) {
       const Vec3 centre{u * step * dt, 0.0, 1.0 + R - d};
       const WallGap g = wall_gap(lower, centre, R);
-      f = contact<All>(p, wall_contact_input(lower, g, R, mass, Vec3{u, 0.0, 0.0}, Vec3{0.0, u / R, 0.0}, dt,
+      f = contact<All>(p, wall_contact_input(plane_wall_radius, lower.velocity, g, R, mass, Vec3{u, 0.0, 0.0}, Vec3{0.0, u / R, 0.0}, dt,
                                              step * dt), s);
     }
     CHECK(std::sqrt(dot(f.tangential, f.tangential)) < 1e-12 * f.elastic);
@@ -116,8 +116,8 @@ int main()
       const Vec3 v{0.05, -0.02, -0.001};
       const Vec3 w{0.3, 0.1, -0.2};
       const WallGap g = wall_gap(lower, Vec3{0.0, 0.0, 1.0 + R - d}, R);
-      fw = contact<All>(p, wall_contact_input(lower, g, R, mass, v, w, dt, step * dt), s_wall);
-      ContactInput in = wall_contact_input(lower, g, R, mass, v, w, dt, step * dt);
+      fw = contact<All>(p, wall_contact_input(plane_wall_radius, lower.velocity, g, R, mass, v, w, dt, step * dt), s_wall);
+      ContactInput in = wall_contact_input(plane_wall_radius, lower.velocity, g, R, mass, v, w, dt, step * dt);
       in.radius_j = big;
       fg = contact<All>(p, in, s_big);
     }
@@ -126,6 +126,26 @@ int main()
     CHECK_NEAR(fw.tangential.x, fg.tangential.x, 1e-6, 1e-12 * fw.elastic);
     CHECK_NEAR(fw.tangential.y, fg.tangential.y, 1e-6, 1e-12 * fw.elastic);
     CHECK(std::sqrt(dot(fw.tangential, fw.tangential)) > 1e-3 * fw.elastic);
+  }
+  // --- inside a cylinder of radius Rc: R* = R Rc / (Rc - R) ------------------------------------
+  {
+    const double Rc = 3.0, d = 2e-3;
+    const WallGap g = surface_gap(Vec3{R - d, 0.0, 0.0}, R);    // the surface point along +x
+    CHECK_NEAR(g.gap, -d, 1e-12, 0.0);
+    PairState s;
+    const PairForce f =
+        contact<All>(p, wall_contact_input(wall_radius(-Rc), Vec3{}, g, R, mass, Vec3{}, Vec3{}, 0.0, 0.0), s);
+    const double Estar = 1.0 / ((1.0 - 0.25 * 0.25) / 7e4 + (1.0 - 0.3 * 0.3) / 2e5);
+    const double Rstar = R * Rc / (Rc - R);
+    CHECK_NEAR(f.elastic, (4.0 / 3.0) * Estar * std::sqrt(Rstar) * std::pow(d, 1.5), 1e-12, 0.0);
+    CHECK_NEAR(f.capillary, 4.0 * pi * Rstar * 0.07, 1e-12, 0.0);
+    CHECK(wall_radius(0.0) == plane_wall_radius && wall_radius(2.0) == 2.0);
+
+    // outside it (convex): R* = R Rc / (Rc + R)
+    PairState u;
+    const PairForce fo =
+        contact<All>(p, wall_contact_input(wall_radius(Rc), Vec3{}, g, R, mass, Vec3{}, Vec3{}, 0.0, 0.0), u);
+    CHECK_NEAR(fo.elastic, (4.0 / 3.0) * Estar * std::sqrt(R * Rc / (Rc + R)) * std::pow(d, 1.5), 1e-12, 0.0);
   }
   return check::report("test_wall");
 }
