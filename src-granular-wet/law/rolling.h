@@ -13,9 +13,13 @@
 // I* the reduced moment of inertia of the two grains about the contact point. mu_r is a length
 // over R*: the moment's arm, as a fraction of R*, at which the normal force can act.
 // Twisting: the relative spin about n, omega_tw = (omega_i - omega_j).n, and the same element
-// about n, with the coefficients of Marshall (2009) from the contact radius a = sqrt(R* overlap):
-//   M_tw = -k_tw phi - gamma_tw omega_tw,   |M_tw| <= (2/3) mu a F_N^e,
+// about n, with the stiffness and damping of Marshall (2009) from the contact radius
+// a = sqrt(R* overlap):
+//   M_tw = -k_tw phi - gamma_tw omega_tw,   |M_tw| <= (3 pi / 16) mu a F_N^e,
 //   k_tw = K_T a^2 / 2,  gamma_tw = gamma_T a^2 / 2  (gamma_T the tangential dashpot's).
+// The bound is the moment of Coulomb friction slipping everywhere under the Hertz pressure
+// p = (3 F / 2 pi a^2) sqrt(1 - rho^2/a^2) (Johnson 1985, 7.5); Marshall's (2/3) mu a F is that of
+// a uniform pressure, which a Hertz contact does not have.
 // The stored moments scale by k_new / max(k_old, k_new) when a spring softens (the Elata-Berryman
 // rule of the tangential spring), so that unloading creates no energy.
 #pragma once
@@ -47,6 +51,17 @@ inline double rolling_stiffness(double tangential_stiffness, double effective_ra
 inline double contact_radius(double normal_stiffness, double effective_modulus)
 {
   return normal_stiffness / (2.0 * effective_modulus);
+}
+
+// the largest moments: rolling mu_r R* F_N^e, twisting (3 pi / 16) mu a F_N^e (see the header)
+inline double rolling_bound(double rolling_friction, double effective_radius, double elastic_force)
+{
+  return rolling_friction * effective_radius * elastic_force;
+}
+
+inline double twisting_bound(double friction, double contact_radius, double elastic_force)
+{
+  return (3.0 * pi / 16.0) * friction * contact_radius * elastic_force;
 }
 
 inline double twisting_stiffness(double tangential_stiffness, double contact_radius)

@@ -59,6 +59,19 @@ int main()
 {
   // --- coefficients from the contact ------------------------------------------------------
   CHECK_NEAR(rolling_stiffness(3.0, 0.25), 3.0 / 16.0, 1e-15, 0.0);
+  // the twisting bound: mu p(rho) rho integrated over the Hertz pressure of the contact disc
+  {
+    const double mu = 0.4, a = 0.03, F = 2.5;
+    const int n = 20000;
+    double moment = 0.0;    // midpoint rule in rho
+    for (int k = 0; k < n; k++) {
+      const double rho = (k + 0.5) * a / n;
+      const double pressure = 3.0 * F / (2.0 * pi * a * a) * std::sqrt(1.0 - rho * rho / (a * a));
+      moment += mu * pressure * rho * 2.0 * pi * rho * (a / n);
+    }
+    CHECK_NEAR(twisting_bound(mu, a, F), moment, 1e-6, 0.0);
+    CHECK_NEAR(rolling_bound(0.1, 0.25, F), 0.1 * 0.25 * F, 1e-15, 0.0);
+  }
   {
     const double E = 1e4, Rstar = 0.25, d = 1e-3;
     const double a = contact_radius(2.0 * E * std::sqrt(Rstar * d), E);
