@@ -1,6 +1,7 @@
 // Time of the contact law per contact: the block loop of law/contact_block.h (vectorised)
 // against the same loop with vectorisation switched off, on the same random block of sticking
-// and sliding, damped, second-order dry contacts. Prints ns per contact and the ratio.
+// and sliding, damped, second-order contacts, dry and wet, with the parameters shared by the
+// block and per pair (the two loops of contact_block). Prints ns per contact and the ratios.
 //   cmake --build build --target bench_contact_block && build/bench_contact_block
 #include "law/vectorise.h"    // first, as in pair_granular_wet.cpp
 
@@ -11,18 +12,27 @@
 #include <random>
 
 using namespace granular_wet;
-using F = Features<false, true, true, MaugisRadius, true>;
+using Dry = Features<false, true, true, MaugisRadius, true>;
+using Wet = Features<true, true, true, MaugisRadius, true>;
 
 // the same loop, compiled without the vectoriser
+template <class F>
 __attribute__((flatten, optimize("no-tree-vectorize"))) void scalar_block(ContactBlock &b, const PairParams *p,
                                                                           double dt, double time)
 {
   for (int k = 0; k < b.size; k++) contact_in_block<F, false>(b, k, *p, dt, dt, time);
 }
 
-void vector_block(ContactBlock &b, const PairParams *p, double dt, double time)
+template <class F> void vector_block(ContactBlock &b, const PairParams *p, double dt, double time)
 {
   contact_block<F, false>(b, p, dt, dt, time);
+}
+
+// the loop that reads the parameters from the block (pairs of several types)
+template <class F> void per_pair_block(ContactBlock &b, const PairParams *p, double dt, double time)
+{
+  for (int k = 0; k < b.size; k++) b.set_params<F>(k, *p);
+  contact_block<F, false>(b, nullptr, dt, dt, time);
 }
 
 static void fill(ContactBlock &b, std::mt19937 &g)
@@ -73,10 +83,20 @@ int main()
   p.stiffness_ratio = 0.8;
   p.friction = 0.3;
   p.damping = 0.8;
-  const double scalar = time_per_contact(scalar_block, p);
-  const double vector = time_per_contact(vector_block, p);
-  std::printf("contact law, dry, damped, friction, time_order 2, blocks of %d (best of 5):\n", block_capacity);
-  std::printf("  scalar loop     %7.2f ns per contact\n", scalar);
-  std::printf("  vectorised loop %7.2f ns per contact\n", vector);
-  std::printf("  ratio           %7.2f\n", scalar / vector);
+  PairParams w = p;
+  w.tension_cos = 0.07;
+  w.volume = 1e-3;
+  w.rupture_distance = 0.1;
+  std::printf("contact law, damped, friction, time_order 2, blocks of %d (best of 5), ns per contact:\n",
+              block_capacity);
+  std::printf("  %-4s %-12s %8s %8s %8s\n", "", "parameters", "scalar", "vector", "ratio");
+  auto row = [](const char *name, const char *params, double scalar, double vector) {
+    std::printf("  %-4s %-12s %8.2f %8.2f %8.2f\n", name, params, scalar, vector, scalar / vector);
+  };
+  const double dry_scalar = time_per_contact(scalar_block<Dry>, p);
+  row("dry", "shared", dry_scalar, time_per_contact(vector_block<Dry>, p));
+  row("dry", "per pair", dry_scalar, time_per_contact(per_pair_block<Dry>, p));
+  const double wet_scalar = time_per_contact(scalar_block<Wet>, w);
+  row("wet", "shared", wet_scalar, time_per_contact(vector_block<Wet>, w));
+  row("wet", "per pair", wet_scalar, time_per_contact(per_pair_block<Wet>, w));
 }

@@ -208,23 +208,23 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
   }
 
   if constexpr (F::wet) {
-    if (p.wet()) {
-      out.capillary = tensile_strength(p.tension_cos, Rstar);
-      if constexpr (F::viscous) {
-        const Vec3 u = F::full_step_velocity ? in.relative_velocity + in.full_step_correction
-                                             : in.relative_velocity;
-        // (a pair of the scene without viscosity has h_min 0: not evaluated there)
-        out.lubrication = p.viscosity > 0.0
-            ? lubrication_force(p.viscosity, Rstar, p.volume, in.gap, p.min_gap, dot(u, in.n))
-            : 0.0;
-      }
-      if (s.bridge == 0.0) {
-        s.bridge = 1.0;
-        s.bridge_birth = in.time;
-      }
-    } else {
-      s.bridge = 0.0;    // a dry pair holds no bridge (see below)
+    // branch-free: with the parameters shared by a block, a branch on p.wet() keeps GCC from
+    // vectorising the block loop
+    const bool wet = p.wet();
+    out.capillary = wet ? tensile_strength(p.tension_cos, Rstar) : 0.0;
+    if constexpr (F::viscous) {
+      const Vec3 u = F::full_step_velocity ? in.relative_velocity + in.full_step_correction
+                                           : in.relative_velocity;
+      // none on a dry pair; a pair without viscosity has h_min 0: evaluated with eta 0 at
+      // h_min 1 instead, it gives 0 x finite = 0 (selects of the operands, not of the call,
+      // keep the loop vectorised with parameters shared by the block)
+      const double viscosity = wet ? p.viscosity : 0.0;
+      const double min_gap = p.viscosity > 0.0 ? p.min_gap : 1.0;
+      out.lubrication = lubrication_force(viscosity, Rstar, p.volume, in.gap, min_gap, dot(u, in.n));
     }
+    const bool forms = wet && s.bridge == 0.0;
+    s.bridge_birth = forms ? in.time : s.bridge_birth;
+    s.bridge = wet ? 1.0 : 0.0;
   } else {
     // a dry pair holds no bridge: the flags a wet run left (a dried sample, a dry run from a
     // wet state) go at the pair's first contact update instead of being counted as breaking

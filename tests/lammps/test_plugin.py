@@ -186,11 +186,18 @@ def _assert_block_laws_vectorised(binary):
     # arithmetic with *sd instructions only; a vectorised loop with *pd ones.
     import re
 
+    # Each instantiation has two block loops (parameters shared by the block, or per pair), each
+    # with a scalar remainder: with both loops vectorised, packed arithmetic outnumbers scalar
+    # about 2:1; with one loop scalar (the wet law's shared loop until a branch on p.wet() was
+    # made a select, 4x slower: bench/contact_block_speed.cpp) they come out equal.
     packed = re.compile(r"\sv?(mul|add|sub|div|sqrt|fn?m(add|sub)[0-9]*)pd\s")
+    scalar_op = re.compile(r"\sv?(mul|add|sub|div|sqrt|fn?m(add|sub)[0-9]*)sd\s")
     functions = _block_law_functions(binary)
     assert len(functions) >= 16, sorted(functions)
-    scalar = [name for name, code in functions.items() if len(packed.findall(code)) < 20]
-    assert not scalar, "block law compiled without vector arithmetic:\n" + "\n".join(scalar)
+    scalar = [f"{name}: {len(packed.findall(code))} packed, {len(scalar_op.findall(code))} scalar"
+              for name, code in functions.items()
+              if len(packed.findall(code)) < 20 or len(packed.findall(code)) < 1.5 * len(scalar_op.findall(code))]
+    assert not scalar, "block law with a loop compiled without vector arithmetic:\n" + "\n".join(scalar)
 
 
 def test_every_block_law_of_the_plugin_is_vectorised(plugin):

@@ -28,8 +28,11 @@ neighbor 0.3 bin
 timestep 0.001
 fix 1 all nve/sphere
 compute co all granular/wet/coordination
-thermo_style custom step c_co[5] c_co[6]
+compute pp all granular/wet/pairs
+compute stored all reduce sum c_pp[7] inputs local
+thermo_style custom step c_co[5] c_co[6] c_stored
 thermo 100
+thermo_modify norm no
 run ${nrun}
 if "${restart_out} != none" then "write_restart ${restart_out}"
 write_dump all custom ${out}.dump id x y z fx fy fz modify sort id format float %.17g
@@ -73,7 +76,7 @@ def _thermo_rows(stdout):
     rows = []
     for line in stdout.splitlines():
         parts = line.split()
-        if len(parts) == 3 and all(p.replace(".", "").replace("e", "").replace("-", "").isdigit() for p in parts):
+        if len(parts) == 4 and all(p.replace(".", "").replace("e", "").replace("-", "").isdigit() for p in parts):
             rows.append([float(p) for p in parts])
     return np.array(rows)
 
@@ -90,10 +93,12 @@ def cluster(tmp_path_factory):
 def test_every_partner_of_the_big_grain_is_kept(cluster):
     d, stdout = cluster
     rows = _thermo_rows(stdout)
-    contacts, bridges = rows[:, 1], rows[:, 2]
-    # the small grains touch only the big one: its partners are all the contacts and bridges
+    contacts, bridges, stored = rows[:, 1], rows[:, 2], rows[:, 3]
+    # the small grains touch only the big one: its partners are all the contacts and bridges,
+    # and every one of them is a bridge record in the store (geometry alone counts the first two)
     assert contacts[0] == NSMALL
     assert (contacts + bridges).min() > 32
+    np.testing.assert_array_equal(stored, contacts + bridges)
     assert bridges.max() > 0, "some contacts should open into distant bridges"
 
 

@@ -123,7 +123,14 @@ def test_a_grain_in_the_corner_of_a_block_region_touches_two_walls():
     assert f[0] == pytest.approx(one, rel=1e-10) and f[1] == pytest.approx(one, rel=1e-10)
     assert lmp.extract_fix("rw", 0, 1, 6) == 2.0
     lmp.command("velocity all set 0.1 0 0")
-    lmp.command("run 100")    # sliding along y's face while pressed on x's: both records kept
+    lmp.command("run 100")
+    # moving along x, the grain slides on the y face (its spring reaches mu F_N^e within the run)
+    # and pushes straight into the x face (no spring there): only the y face's record gives a
+    # torque, R n x F_t with n = -y, F_t = -mu F_N^e x; records swapped or merged would not
+    t = per_atom(lmp, "torque")[0]
+    elastic = (4.0 / 3.0) * ESTAR * math.sqrt(R) * d**1.5
+    assert t[2] == pytest.approx(-R * MU * elastic, rel=1e-9)
+    assert t[0] == 0.0 and t[1] == 0.0
     assert lmp.extract_fix("rw", 0, 1, 6) == 2.0
     lmp.close()
 
