@@ -163,9 +163,9 @@ void FixGranularWetState::update_exchange_size()
 
 void FixGranularWetState::pre_exchange()
 {
-  if (!valid) return;
-  gather();
+  if (valid) gather();
   valid = false;
+  agree_on_exchange_size();
 }
 
 // Between runs the per-atom lists are already current (post_run) and atoms may have been
@@ -175,6 +175,16 @@ void FixGranularWetState::setup_pre_exchange()
   if (valid && !per_atom_current) gather();
   else compact();
   valid = false;
+  agree_on_exchange_size();
+}
+
+// An atom may pass through a rank on its way (received in x, sent on in y) within one exchange,
+// for which LAMMPS sizes the buffers once: every rank's bound must cover every rank's longest row.
+void FixGranularWetState::agree_on_exchange_size()
+{
+  int longest = longest_row;
+  MPI_Allreduce(&longest, &longest_row, 1, MPI_INT, MPI_MAX, world);
+  update_exchange_size();
 }
 
 void FixGranularWetState::gather()
@@ -414,6 +424,7 @@ void FixGranularWetState::set_arrays(int i)
 {
   valid = false;
   npartner[i] = 0;
+  row[i] = 0;
   owner[i] = 0;
   has_end_force[i] = 0;
 }

@@ -165,6 +165,7 @@ class FixGranularWetState : public Fix {
   bigint extend_row(int i, int n);
   void check_partner_count(int i, int n) const;
   void update_exchange_size();
+  void agree_on_exchange_size();    // (collective)
   // the pool holding only the rows of the local atoms now (at each run's setup: rows left behind
   // by migrations and ghosts since the last gather go)
   void compact();

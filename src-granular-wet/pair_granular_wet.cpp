@@ -471,7 +471,9 @@ void PairGranularWet::init_style()
 
   // fix adapt may later give friction to a frictionless scene (reinit): keep a store then too
   const bool adapted = !modify->get_fix_by_style("^adapt").empty();
-  const bool stateful = any_wet || any_friction || adapted;
+  // (walls: the store also carries the end-of-step forces of restart N files, with which a run
+  // continued from one computes the wall forces as the unbroken run did)
+  const bool stateful = any_wet || any_friction || adapted || !walls.empty();
   store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(STATE_FIX_ID));
   if (stateful && store == nullptr) {
     const std::string cmd = fmt::format("{} all GRANULAR/WET/STATE", STATE_FIX_ID);

@@ -244,6 +244,28 @@ def test_walls_agree_across_ranks_newton_and_restart_files(start, tmp_path):
     assert e[:, 7].max() > 0, "some grains should touch a wall in this run"
 
 
+def test_dry_frictionless_grains_between_walls_continue_exactly(start, tmp_path):
+    """Damped grains that keep no pair state (dry, frictionless) between damped walls: a 'restart
+    N' file still carries the forces the continued run's setup needs (on the same rank count, so
+    that only the setup can differ)."""
+    (tmp_path / "start.data").write_text((start / "start.data").read_text())
+    bare = "pair_coeff * * young 700000 poisson 0.3 friction 0 damping 0.5\n"
+    deck = WALLED.replace("pair_coeff * * young 700000 poisson 0.3 friction 0.3 damping 0.5 capillary 0.3183 0.001\n", bare)
+    e = _walled(tmp_path, deck=deck, steps=2000, every=50, out="ref", printed=50)
+    cols, ref = read_dump(tmp_path / "ref.dump")
+    pos = [cols.index(c) for c in ("x", "y", "z")]
+    # continue from a step at which grains touch the walls: their damping at the setup is what
+    # the record carries
+    touching = e[(e[:, 0] > 0) & (e[:, 0] <= 1000) & (e[:, 7] > 0), 0]
+    assert len(touching), "grains should touch the walls"
+    step = int(touching[0])
+    _walled(tmp_path, deck=RESUME, steps=2000 - step, start=f"rst.{step}", out="resumed")
+    _, got = read_dump(tmp_path / "resumed.dump")
+    d = got[:, pos] - ref[:, pos]
+    d[:, :2] -= 6.0 * np.round(d[:, :2] / 6.0)    # periodic in x and y
+    assert np.abs(d).max() < 1e-10
+
+
 OBSTACLE = "region ball sphere 3 3 3 1.0 side out\nfix ob all granular/wet/wall region ball young 700000 poisson 0.3 friction 0.3 damping 0.5 capillary 0.3183 0.001\n"
 
 

@@ -127,7 +127,7 @@ int main()
     CHECK_NEAR(fw.tangential.y, fg.tangential.y, 1e-6, 1e-12 * fw.elastic);
     CHECK(std::sqrt(dot(fw.tangential, fw.tangential)) > 1e-3 * fw.elastic);
   }
-  // --- inside a cylinder of radius Rc: R* = R Rc / (Rc - R) ------------------------------------
+  // --- inside a sphere of radius Rc (LAMMPS's regions give a sphere's inside -Rc): R* = R Rc / (Rc - R)
   {
     const double Rc = 3.0, d = 2e-3;
     const WallGap g = surface_gap(Vec3{R - d, 0.0, 0.0}, R);    // the surface point along +x
@@ -141,7 +141,7 @@ int main()
     CHECK_NEAR(f.capillary, 4.0 * pi * Rstar * 0.07, 1e-12, 0.0);
     CHECK(wall_radius(0.0) == plane_wall_radius && wall_radius(2.0) == 2.0);
 
-    // outside it (convex): R* = R Rc / (Rc + R)
+    // outside it (convex, +Rc): R* = R Rc / (Rc + R)
     PairState u;
     const PairForce fo =
         contact<All>(p, wall_contact_input(wall_radius(Rc), Vec3{}, g, R, mass, Vec3{}, Vec3{}, 0.0, 0.0), u);
