@@ -234,12 +234,13 @@ def test_shear_with_viscous_bridges(compressed, tmp_path):
     assert "eta 0.5 hmin 0.002" in (tmp_path / "visc.series").read_text().splitlines()[0]
     plain = _deck("shear.in", tmp_path, **common, out="plain")
     assert plain.returncode == 0 and "eta 0 hmin 1e-3" in plain.stdout
-    a, b = summary_line(r.stdout, "SHEARED"), summary_line(plain.stdout, "SHEARED")
-    # the viscous bridges resist the shear: a higher shear stress tau / P = mu* syy/P (not mu*
-    # itself, whose denominator they can make tensile this early: measured syy/P -0.81 against
-    # 0.99, tau/P 1.63 against 0.58)
-    tau = [float(s["mu*"]) * float(s["syy/P"]) for s in (a, b)]
-    assert tau[0] > tau[1] > 0
+    # the viscous bridges resist the shear: a higher shear stress in the first output interval,
+    # where the two runs from the same start differ by the viscous forces alone (later the
+    # servo on sigma_yy and the disorder take them apart: the run means are one realisation
+    # each, and moved from 1.63 against 0.58 to 0.15 against 0.67 with a change of rounding
+    # only; measured first rows 3.36 against 1.44)
+    viscous, inviscid = read_series(tmp_path / "visc.series"), read_series(tmp_path / "plain.series")
+    assert viscous["sxy"][0] > 1.5 * inviscid["sxy"][0] > 0
 
 
 def test_shear_with_a_tangential_dashpot(compressed, tmp_path):
