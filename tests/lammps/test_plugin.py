@@ -187,16 +187,22 @@ def _assert_block_laws_vectorised(binary):
     import re
 
     # Each instantiation has two block loops (parameters shared by the block, or per pair), each
-    # with a scalar remainder: with both loops vectorised, packed arithmetic outnumbers scalar
-    # about 2:1; with one loop scalar (the wet law's shared loop until a branch on p.wet() was
-    # made a select, 4x slower: bench/contact_block_speed.cpp) they come out equal.
+    # with a scalar remainder. With AVX (ymm registers: a 4-lane loop, a 2-lane and a scalar
+    # remainder) and both loops vectorised, packed arithmetic outnumbers scalar about 2:1; with
+    # one loop scalar (the wet law's shared loop until a branch on p.wet() was made a select, 4x
+    # slower: bench/contact_block_speed.cpp) they come out equal. With SSE2 only (2 lanes and a
+    # scalar remainder, the generic in-tree build) the same cases give about 1:1 and 1:2.
     packed = re.compile(r"\sv?(mul|add|sub|div|sqrt|fn?m(add|sub)[0-9]*)pd\s")
     scalar_op = re.compile(r"\sv?(mul|add|sub|div|sqrt|fn?m(add|sub)[0-9]*)sd\s")
     functions = _block_law_functions(binary)
     assert len(functions) >= 16, sorted(functions)
+
+    def too_scalar(code):
+        n_packed, n_scalar = len(packed.findall(code)), len(scalar_op.findall(code))
+        return n_packed < 20 or n_packed < (1.5 if "ymm" in code else 0.75) * n_scalar
+
     scalar = [f"{name}: {len(packed.findall(code))} packed, {len(scalar_op.findall(code))} scalar"
-              for name, code in functions.items()
-              if len(packed.findall(code)) < 20 or len(packed.findall(code)) < 1.5 * len(scalar_op.findall(code))]
+              for name, code in functions.items() if too_scalar(code)]
     assert not scalar, "block law with a loop compiled without vector arithmetic:\n" + "\n".join(scalar)
 
 
