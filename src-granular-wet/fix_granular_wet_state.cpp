@@ -24,17 +24,21 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 using granular_wet::PairState;
 using granular_wet::pair_state_size;
-
-static constexpr int record_doubles = pair_state_size;
+using granular_wet::rolling_pair_state_size;
 
 /* ---------------------------------------------------------------------- */
 
 FixGranularWetState::FixGranularWetState(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), partner_limit(0), npartner(nullptr), row(nullptr), owner(nullptr), longest_row(0),
+    Fix(lmp, narg, arg), partner_limit(0), npartner(nullptr), row(nullptr), owner(nullptr),
+    record_doubles(pair_state_size), longest_row(0),
     list(nullptr), valid(false), per_atom_current(true), nlocal_built(0), nghost_built(0), end_force(nullptr),
     has_end_force(nullptr), resume_step(-1), half_step_velocities(false), velocity_fix(nullptr)
 {
-  if (narg != 3) error->all(FLERR, "Illegal fix {} command: it takes no arguments", style);
+  // (internal: the pair style creates it, with 'rolling' in scenes with rolling resistance;
+  // the size is known here because LAMMPS restores a restart file's records in add_fix)
+  if (narg == 4 && strcmp(arg[3], "rolling") == 0) record_doubles = rolling_pair_state_size;
+  else if (narg != 3)
+    error->all(FLERR, "Illegal fix {} command: its only argument is 'rolling', got '{}'", style, arg[3]);
 
   restart_peratom = 1;
   create_attribute = 1;
@@ -96,7 +100,7 @@ bigint FixGranularWetState::new_row(int i, int n)
   row[i] = static_cast<bigint>(pool_tag.size());
   npartner[i] = n;
   pool_tag.resize(pool_tag.size() + n);
-  pool_record.resize(pool_record.size() + n);
+  pool_record.resize(pool_tag.size() * record_doubles);
   if (n > longest_row) {
     longest_row = n;
     update_exchange_size();
@@ -110,14 +114,15 @@ bigint FixGranularWetState::extend_row(int i, int n)
   const bigint end = static_cast<bigint>(pool_tag.size());
   if (had > 0 && row[i] + had == end) {
     pool_tag.resize(end + n);
-    pool_record.resize(end + n);
+    pool_record.resize(pool_tag.size() * record_doubles);
   } else {
     const bigint from = row[i];
     new_row(i, had);
     std::copy_n(pool_tag.begin() + from, had, pool_tag.begin() + row[i]);
-    std::copy_n(pool_record.begin() + from, had, pool_record.begin() + row[i]);
+    std::copy_n(pool_record.begin() + from * record_doubles, had * record_doubles,
+                pool_record.begin() + row[i] * record_doubles);
     pool_tag.resize(pool_tag.size() + n);
-    pool_record.resize(pool_record.size() + n);
+    pool_record.resize(pool_tag.size() * record_doubles);
   }
   npartner[i] = had + n;
   if (npartner[i] > longest_row) {
@@ -133,15 +138,15 @@ void FixGranularWetState::compact()
   bigint live = 0;
   for (int i = 0; i < nlocal; i++) live += npartner[i];
   std::vector<tagint> tags;
-  std::vector<PairState> records;
+  std::vector<double> records;
   tags.reserve(live);
-  records.reserve(live);
+  records.reserve(live * record_doubles);
   longest_row = 0;
   for (int i = 0; i < nlocal; i++) {
     const bigint from = row[i];
     row[i] = static_cast<bigint>(tags.size());
     tags.insert(tags.end(), pool_tag.begin() + from, pool_tag.begin() + from + npartner[i]);
-    records.insert(records.end(), pool_record.begin() + from, pool_record.begin() + from + npartner[i]);
+    records.insert(records.end(), pool_at(from), pool_at(from + npartner[i]));
     longest_row = std::max(longest_row, npartner[i]);
   }
   pool_tag.swap(tags);
@@ -214,15 +219,16 @@ void FixGranularWetState::gather()
     npartner[i] = 0;
   }
   pool_tag.resize(total);
-  pool_record.resize(total);
+  pool_record.resize(total * record_doubles);
   for_each_slot([&](int i, int j, const PairState &s) {
+    const double *record = reinterpret_cast<const double *>(&s);
     const bigint ki = row[i] + npartner[i]++;
     pool_tag[ki] = tag[j];
-    pool_record[ki] = s;
+    std::copy_n(record, record_doubles, pool_at(ki));
     if (j < nlocal || newton_pair) {
       const bigint kj = row[j] + npartner[j]++;
       pool_tag[kj] = tag[i];
-      pool_record[kj] = granular_wet::swapped(s);
+      granular_wet::swap_record(record, pool_at(kj), record_doubles);
     }
   });
   if (newton_pair) comm->reverse_comm_variable(this);
@@ -288,7 +294,7 @@ void FixGranularWetState::follow_renumbering()
       }
       moved_here += it->second != pool_tag[at];
       pool_tag[row[i] + kept] = it->second;
-      pool_record[row[i] + kept] = pool_record[at];
+      std::copy_n(pool_at(at), record_doubles, pool_at(row[i] + kept));
       kept++;
     }
     npartner[i] = kept;
@@ -325,19 +331,19 @@ void FixGranularWetState::post_neighbor()
     first_slot[i] = total;
     total += numneigh[i];
   }
-  slots.assign(total, PairState{});
+  slots.assign(total * record_doubles, 0.0);
 
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     const int n = npartner[i];
     if (n == 0) continue;
     const int *jlist = firstneigh[i];
-    PairState *s = slots_of(i);
+    double *s = slots.data() + first_slot[i] * record_doubles;
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const tagint tj = tag[jlist[jj] & NEIGHMASK];
       for (int k = 0; k < n; k++) {
         if (partner_tag(i, k) == tj) {
-          s[jj] = partner_record(i, k);
+          std::copy_n(pool_at(row[i] + k), record_doubles, s + jj * record_doubles);
           break;
         }
       }
@@ -363,7 +369,7 @@ const PairState *FixGranularWetState::find(int i, int j) const
   if (valid) {
     const int *jlist = list->firstneigh[i];
     for (int jj = 0; jj < list->numneigh[i]; jj++)
-      if ((jlist[jj] & NEIGHMASK) == j) return slots.data() + first_slot[i] + jj;
+      if ((jlist[jj] & NEIGHMASK) == j) return &slot_record(first_slot[i] + jj);
     return nullptr;
   }
   const tagint tj = atom->tag[j];
@@ -374,7 +380,7 @@ const PairState *FixGranularWetState::find(int i, int j) const
 
 void FixGranularWetState::clear_records()
 {
-  std::fill(slots.begin(), slots.end(), PairState{});
+  std::fill(slots.begin(), slots.end(), 0.0);
   for (int i = 0; i < atom->nmax; i++) npartner[i] = 0;
   pool_tag.clear();
   pool_record.clear();
@@ -395,8 +401,8 @@ double FixGranularWetState::memory_usage()
 {
   const double nmax = atom->nmax;
   double bytes = nmax * (sizeof(int) + sizeof(bigint) + sizeof(tagint));
-  bytes += pool_tag.capacity() * sizeof(tagint) + pool_record.capacity() * sizeof(PairState);
-  bytes += slots.capacity() * sizeof(PairState) + first_slot.capacity() * sizeof(bigint);
+  bytes += pool_tag.capacity() * sizeof(tagint) + pool_record.capacity() * sizeof(double);
+  bytes += slots.capacity() * sizeof(double) + first_slot.capacity() * sizeof(bigint);
   return bytes;
 }
 
@@ -435,22 +441,46 @@ int FixGranularWetState::pack_partners(int i, double *buf) const
   buf[m++] = npartner[i];
   for (int k = 0; k < npartner[i]; k++) {
     buf[m++] = ubuf(partner_tag(i, k)).d;
-    std::memcpy(&buf[m], &partner_record(i, k), sizeof(PairState));
+    std::copy_n(pool_at(row[i] + k), record_doubles, &buf[m]);
     m += record_doubles;
   }
   return m;
 }
 
-// n partners from buf into atom i's row from position at on
-int FixGranularWetState::unpack_partners(int n, bigint at, const double *buf)
+// n partners from buf (records of `from` doubles) into atom i's row from position at on
+int FixGranularWetState::unpack_partners(int n, bigint at, const double *buf, int from)
 {
   int m = 0;
   for (int k = 0; k < n; k++) {
     pool_tag[at + k] = static_cast<tagint>(ubuf(buf[m++]).i);
-    std::memcpy(static_cast<void *>(&pool_record[at + k]), &buf[m], sizeof(PairState));
-    m += record_doubles;
+    read_records(buf + m, from, at + k, 1);
+    m += from;
   }
   return m;
+}
+
+void FixGranularWetState::read_records(const double *buf, int from, bigint at, int n)
+{
+  const int kept = std::min(from, record_doubles);
+  for (int k = 0; k < n; k++) {
+    double *to = pool_at(at + k);
+    std::copy_n(buf + k * from, kept, to);
+    std::fill(to + kept, to + record_doubles, 0.0);
+  }
+}
+
+void FixGranularWetState::set_record_size(int n)
+{
+  if (n == record_doubles) return;
+  if (valid && !per_atom_current) gather();
+  const int from = record_doubles;
+  const std::vector<double> old(pool_record);
+  record_doubles = n;
+  pool_record.assign(pool_tag.size() * n, 0.0);
+  read_records(old.data(), from, 0, static_cast<int>(pool_tag.size()));
+  slots.clear();
+  valid = false;
+  update_exchange_size();
 }
 
 int FixGranularWetState::pack_exchange(int i, double *buf)
@@ -468,7 +498,7 @@ int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
   int m = 0;
   owner[nlocal] = static_cast<tagint>(ubuf(buf[m++]).i);
   const int n = static_cast<int>(buf[m++]);
-  m += unpack_partners(n, new_row(nlocal, n), buf + m);
+  m += unpack_partners(n, new_row(nlocal, n), buf + m, record_doubles);
   has_end_force[nlocal] = static_cast<int>(buf[m++]);
   if (has_end_force[nlocal])
     for (int d = 0; d < end_record_doubles; d++) end_force[nlocal][d] = buf[m++];
@@ -478,10 +508,12 @@ int FixGranularWetState::unpack_exchange(int nlocal, double *buf)
 // Version of the per-atom restart record. 2: the pair state keeps K_N (not F_N^e) for the
 // Elata-Berryman rescale; 3: followed by the end-of-step force record (a flag, then f and
 // torque if 1); 4: the record also holds the half-kick of the full-step damping
-// (fix_granular_wet_velocity.h); 5: and the spins' half-kick (of the tangential dashpot). Files
-// of versions 2 to 4 are read (no force record, no half-kick, no spin half-kick: the run that
-// wrote them had none); others are refused, never reinterpreted.
-static constexpr int restart_format = 5;
+// (fix_granular_wet_velocity.h); 5: and the spins' half-kick (of the tangential dashpot); 6:
+// the size of a pair record (PairState or RollingPairState) before the partners. Files of
+// versions 2 to 5 are read (records of PairState's size; no force record, no half-kick, no spin
+// half-kick: the run that wrote them had none); others are refused, never reinterpreted.
+static constexpr int restart_format = 6;
+static constexpr int restart_format_without_record_size = 5;
 static constexpr int restart_format_without_spin_kick = 4;
 static constexpr int restart_format_without_kick = 3;
 static constexpr int restart_format_without_force = 2;
@@ -496,7 +528,8 @@ int FixGranularWetState::pack_restart(int i, double *buf)
                              "new IDs, then write_restart", atom->tag[i], owner[i]);
   // first value is the count of values LAMMPS skips over for this fix
   buf[1] = restart_format;
-  int m = 2 + pack_partners(i, buf + 2);
+  buf[2] = record_doubles;
+  int m = 3 + pack_partners(i, buf + 3);
   m += pack_end_force(i, buf + m);
   buf[0] = m;
   return m;
@@ -510,15 +543,24 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
   const double *rec = &extra[nlocal][m];
   const int size = static_cast<int>(rec[0]);
   const double format = rec[1];
-  const int n = static_cast<int>(rec[2]);
-  const int partners_size = 3 + n * (1 + record_doubles);
+  const bool sized = format == restart_format;
+  const int file_record = sized ? static_cast<int>(rec[2]) : pair_state_size;
+  const int head = sized ? 4 : 3;    // the values before the first partner
+  const int n = static_cast<int>(rec[head - 1]);
+  const int partners_size = head + n * (1 + file_record);
+  if (sized && file_record != pair_state_size && file_record != rolling_pair_state_size)
+    granular_wet::rank_error(lmp, FLERR,
+               "Restart file holds granular/wet pair records of {} values for atom {} (this build "
+               "knows {} and {}): the file is corrupt", file_record, atom->tag[nlocal], pair_state_size,
+               rolling_pair_state_size);
   if (n < 0 || partners_size > size)
     granular_wet::rank_error(lmp, FLERR,
                "Restart file holds {} granular/wet partners for atom {} in a record of {} values: "
                "the file is corrupt", n, atom->tag[nlocal], size);
-  // versions 3 to 5: a flag after the partners, then the force record if it is 1
+  // versions 3 to 6: a flag after the partners, then the force record if it is 1
   const bool old = format == restart_format_without_force && size == partners_size;
-  const int record_size = format == restart_format ? end_record_doubles
+  const int record_size = format == restart_format || format == restart_format_without_record_size
+      ? end_record_doubles
       : format == restart_format_without_spin_kick ? end_record_doubles - 3
       : format == restart_format_without_kick ? end_record_doubles - 6 : -1;
   const double flag = record_size > 0 && size > partners_size ? rec[partners_size] : -1.0;
@@ -531,7 +573,7 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
                "or rerun with the version that wrote it",
                restart_format);
   owner[nlocal] = atom->tag[nlocal];
-  unpack_partners(n, new_row(nlocal, n), rec + 3);
+  unpack_partners(n, new_row(nlocal, n), rec + head, file_record);
   has_end_force[nlocal] = flag == 1.0;
   if (has_end_force[nlocal]) {
     for (int d = 0; d < end_record_doubles; d++)
@@ -542,7 +584,7 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
 
 int FixGranularWetState::size_restart(int i)
 {
-  return 3 + npartner[i] * (1 + record_doubles) + (update->whichflag == 0 ? 1 : 1 + end_record_doubles);
+  return 4 + npartner[i] * (1 + record_doubles) + (update->whichflag == 0 ? 1 : 1 + end_record_doubles);
 }
 
 // (collective, as LAMMPS calls it on every rank: the file holds one bound for all atoms)
@@ -551,7 +593,7 @@ int FixGranularWetState::maxsize_restart()
   int longest = 0, longest_all = 0;
   for (int i = 0; i < atom->nlocal; i++) longest = std::max(longest, npartner[i]);
   MPI_Allreduce(&longest, &longest_all, 1, MPI_INT, MPI_MAX, world);
-  return 3 + longest_all * (1 + record_doubles) + 1 + end_record_doubles;
+  return 4 + longest_all * (1 + record_doubles) + 1 + end_record_doubles;
 }
 
 /* ----------------------------------------------------------------------
@@ -578,6 +620,6 @@ void FixGranularWetState::unpack_reverse_comm(int n, int *list_, double *buf)
   for (int ii = 0; ii < n; ii++) {
     const int j = list_[ii];
     const int count = static_cast<int>(buf[m++]);
-    if (count > 0) m += unpack_partners(count, extend_row(j, count), buf + m);
+    if (count > 0) m += unpack_partners(count, extend_row(j, count), buf + m, record_doubles);
   }
 }

@@ -10,6 +10,9 @@
        is swapped(record), law/pair_state.h; ghost copies reach their owners by reverse
        communication when newton_pair is on). These per-atom lists migrate with the atoms, go
        into restart files, and are read back into the slots once the new list exists.
+   A record is a PairState, or a RollingPairState in scenes with rolling resistance (the fix's
+   argument 'rolling'; law/pair_state.h): the rows and slots are arrays of doubles with the
+   record's size as their stride, so a scene pays only for the record it uses.
    Only pairs holding a bridge or a contact are kept, so the per-atom list length is the number
    of bridged/touching partners. The lists are rows of one pool, packed in list order at every
    gather (a row per grain, no fixed capacity); an atom that arrives by migration or from a
@@ -80,8 +83,17 @@ class FixGranularWetState : public Fix {
   void unpack_reverse_comm(int, int *, double *) override;
 
   // The slots of local atom i, aligned with its neighbour-list entries; valid between
-  // post_neighbor() and the next pre_exchange().
-  granular_wet::PairState *slots_of(int i) { return slots.data() + first_slot[i]; }
+  // post_neighbor() and the next pre_exchange(). State: the record type of the scene
+  // (record_size() doubles).
+  template <class State> State *slots_of(int i)
+  {
+    return reinterpret_cast<State *>(slots.data() + first_slot[i] * record_doubles);
+  }
+  // doubles per record: granular_wet::pair_state_size, or rolling_pair_state_size
+  int record_size() const { return record_doubles; }
+  // Makes the records n doubles long (a scene that gains or loses rolling resistance between
+  // runs): longer ones start with unloaded rotational springs, shorter ones drop them.
+  void set_record_size(int n);
   // (and only while the atoms are those of the last build: delete_atoms between runs
   // leaves the list of the last run behind)
   bool slots_valid() const
@@ -121,7 +133,7 @@ class FixGranularWetState : public Fix {
   // neither bridge nor contact). During a run only (slots_valid()).
   template <class Fn> void for_each_listed(Fn fn) const
   {
-    for_each_list_entry(list, [&](int i, int jj, int j) { fn(i, j, slots[first_slot[i] + jj]); });
+    for_each_list_entry(list, [&](int i, int jj, int j) { fn(i, j, slot_record(first_slot[i] + jj)); });
   }
   // Number of stored pair records on this rank (each pair counted once per owned grain).
   bigint count_partners() const;
@@ -134,13 +146,21 @@ class FixGranularWetState : public Fix {
   int *npartner;           // per-atom: number of stored partners
   bigint *row;             // per-atom: position of its first partner in the pool
   tagint *owner;           // per-atom: the atom's own tag when its list was written (0: none)
+  int record_doubles;      // doubles per record (the stride of pool_record and slots)
   // the pool of rows: a partner's tag and its record (seen from the row's grain)
   std::vector<tagint> pool_tag;
-  std::vector<granular_wet::PairState> pool_record;
+  std::vector<double> pool_record;
   int longest_row;         // the most partners of a row made on this rank since the last gather
   class NeighList *list;   // the pair style's list the slots are aligned with
-  std::vector<granular_wet::PairState> slots;
+  std::vector<double> slots;
   std::vector<bigint> first_slot;
+  // the record k of the slots or of the pool, as its PairState part (the first doubles)
+  const granular_wet::PairState &slot_record(bigint k) const
+  {
+    return *reinterpret_cast<const granular_wet::PairState *>(slots.data() + k * record_doubles);
+  }
+  double *pool_at(bigint k) { return pool_record.data() + k * record_doubles; }
+  const double *pool_at(bigint k) const { return pool_record.data() + k * record_doubles; }
   bool valid;               // slots aligned with the current list and atom order
   bool per_atom_current;    // per-atom lists hold the latest state (after post_run)
   int nlocal_built, nghost_built;    // atom counts when the slots were built
@@ -158,7 +178,13 @@ class FixGranularWetState : public Fix {
   int pack_end_force(int i, double *buf) const;
 
   tagint partner_tag(int i, int k) const { return pool_tag[row[i] + k]; }
-  const granular_wet::PairState &partner_record(int i, int k) const { return pool_record[row[i] + k]; }
+  const granular_wet::PairState &partner_record(int i, int k) const
+  {
+    return *reinterpret_cast<const granular_wet::PairState *>(pool_at(row[i] + k));
+  }
+  // n records of `from` doubles each at buf into the pool from record at on (longer ones are
+  // cut, shorter ones padded with zeros)
+  void read_records(const double *buf, int from, bigint at, int n);
   // a row of n partners at the pool's end for atom i (its old row is left behind)
   bigint new_row(int i, int n);
   // room for n more partners in atom i's row (moved to the pool's end unless it is there)
@@ -170,7 +196,7 @@ class FixGranularWetState : public Fix {
   // by migrations and ghosts since the last gather go)
   void compact();
   int pack_partners(int i, double *buf) const;
-  int unpack_partners(int n, bigint at, const double *buf);
+  int unpack_partners(int n, bigint at, const double *buf, int file_record_doubles);
   void follow_renumbering();
   void gather();
 };

@@ -837,7 +837,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
     PairState *slot = nullptr;
-    if constexpr (F::stateful) slot = store->slots_of(i);
+    if constexpr (F::stateful) slot = store->slots_of<PairState>(i);
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;

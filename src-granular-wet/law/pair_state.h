@@ -8,6 +8,7 @@
 
 #include "vec3.h"
 
+#include <cstring>
 #include <type_traits>
 
 namespace granular_wet {
@@ -28,13 +29,55 @@ static_assert(sizeof(PairState) % sizeof(double) == 0, "PairState must be all-do
 
 constexpr int pair_state_size = sizeof(PairState) / sizeof(double);
 
+// The springs of the rolling and twisting resistance (law/rolling.h), moments ON i.
+struct RotationalState {
+  Vec3 rolling;         // the rolling spring's moment, in the tangent plane
+  double twisting = 0;  // the twisting spring's moment along n
+};
+
+// The record of a scene with rolling resistance (pair_coeff ... rolling): the store's records
+// are then this longer one (fix_granular_wet_state.h); scenes without it keep PairState's size.
+struct RollingPairState : PairState {
+  RotationalState rotation;
+};
+
+static_assert(std::is_trivially_copyable_v<RollingPairState>, "RollingPairState is copied as raw doubles");
+static_assert(sizeof(RollingPairState) % sizeof(double) == 0, "RollingPairState must be all-double");
+
+constexpr int rolling_pair_state_size = sizeof(RollingPairState) / sizeof(double);
+
 // The record as the partner j sees it (the one swap rule: fix_granular_wet_state hands records
-// over with it)
+// over with it). The moments on j are the opposite ones: the rolling spring's vector flips; the
+// twisting spring's value along n stays, as n flips too.
 inline PairState swapped(const PairState &s)
 {
   PairState out = s;
   out.tangential_force = -s.tangential_force;
   return out;
+}
+
+inline RollingPairState swapped(const RollingPairState &s)
+{
+  RollingPairState out = s;
+  out.tangential_force = -s.tangential_force;
+  out.rotation.rolling = -s.rotation.rolling;
+  return out;
+}
+
+// swapped() on a record of n doubles (pair_state_size or rolling_pair_state_size) at from, into to
+inline void swap_record(const double *from, double *to, int n)
+{
+  if (n == rolling_pair_state_size) {
+    RollingPairState s;
+    std::memcpy(static_cast<void *>(&s), from, sizeof s);
+    s = swapped(s);
+    std::memcpy(to, &s, sizeof s);
+  } else {
+    PairState s;
+    std::memcpy(static_cast<void *>(&s), from, sizeof s);
+    s = swapped(s);
+    std::memcpy(to, &s, sizeof s);
+  }
 }
 
 }    // namespace granular_wet

@@ -25,6 +25,7 @@
 #pragma once
 
 #include "mindlin.h"
+#include "pair_state.h"
 #include "slider.h"
 #include "vec3.h"
 
@@ -75,11 +76,6 @@ inline double reduced_rolling_inertia(double mass_i, double radius_i, double mas
   const double ii = 1.4 * mass_i * radius_i * radius_i, ij = 1.4 * mass_j * radius_j * radius_j;
   return ii * ij / (ii + ij);
 }
-
-struct RotationalState {
-  Vec3 rolling;         // the rolling spring's moment on i, in the tangent plane
-  double twisting = 0;  // the twisting spring's moment on i, along n
-};
 
 struct RotationalResult {
   Vec3 moment;          // on i: rolling plus twisting (j gets -moment)
