@@ -55,7 +55,7 @@ static void fill(ContactBlock &b, std::mt19937 &g)
     s.contact = k % 7 ? 1.0 : 0.0;
     s.normal_stiffness = 1e3;
     s.tangential_force = {u(g), u(g), u(g)};
-    b.set_state(k, s);
+    b.set_state<Features<false, true, true>>(k, s);    // (any kernel without rolling: a PairState)
   }
 }
 

@@ -17,7 +17,7 @@ ComputeGranularWetEnergy::ComputeGranularWetEnergy(LAMMPS *lmp, int narg, char *
   if (narg != 3) error->all(FLERR, "Compute {} takes no arguments: compute ID all {}", style, style);
   if (igroup != 0) error->all(FLERR, "Compute {} must use group all (the ledger is of all pairs)", style);
   scalar_flag = vector_flag = 1;
-  size_vector = 11;
+  size_vector = 13;
   extscalar = extvector = 1;
   vector = values;
 }
@@ -35,15 +35,18 @@ void ComputeGranularWetEnergy::compute_vector()
   invoked_vector = update->ntimestep;
   pair = PairGranularWet::in_use(lmp, style);
   const granular_wet::EnergyLedger &e = pair->energy_ledger();
-  const double local[9] = {e.normal_elastic, e.tangential_elastic, e.capillary, e.viscous,
-                           e.sliding, e.stiffness, e.bridge, e.lubrication, e.tangential_viscous};
-  double sum[9];
-  MPI_Allreduce(local, sum, 9, MPI_DOUBLE, MPI_SUM, world);
+  const double local[11] = {e.normal_elastic, e.tangential_elastic, e.capillary, e.viscous,
+                            e.sliding, e.stiffness, e.bridge, e.lubrication, e.tangential_viscous,
+                            e.rotational_elastic, e.rotational};
+  double sum[11];
+  MPI_Allreduce(local, sum, 11, MPI_DOUBLE, MPI_SUM, world);
   for (int k = 0; k < 7; k++) values[k] = sum[k];
-  values[7] = values[0] + values[1] + values[2];
-  values[8] = values[3] + values[4] + values[5] + values[6] + sum[7] + sum[8];
+  values[7] = values[0] + values[1] + values[2] + sum[9];
+  values[8] = values[3] + values[4] + values[5] + values[6] + sum[7] + sum[8] + sum[10];
   values[9] = sum[7];
   values[10] = sum[8];
+  values[11] = sum[9];
+  values[12] = sum[10];
 }
 
 double ComputeGranularWetEnergy::compute_scalar()

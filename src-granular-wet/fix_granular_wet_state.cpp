@@ -16,6 +16,7 @@
 #include "utils.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <unordered_map>
 #include <vector>
@@ -543,6 +544,13 @@ void FixGranularWetState::unpack_restart(int nlocal, int nth)
   const double *rec = &extra[nlocal][m];
   const int size = static_cast<int>(rec[0]);
   const double format = rec[1];
+  // (first: the layout of the rest depends on the version)
+  if (!(format >= restart_format_without_force && format <= restart_format && format == std::floor(format)))
+    granular_wet::rank_error(lmp, FLERR,
+               "Restart file holds granular/wet pair states in another format than version {} "
+               "of this build (written by an older version, or corrupt): start from a data file "
+               "or rerun with the version that wrote it",
+               restart_format);
   const bool sized = format == restart_format;
   const int file_record = sized ? static_cast<int>(rec[2]) : pair_state_size;
   const int head = sized ? 4 : 3;    // the values before the first partner

@@ -60,6 +60,9 @@ FixGranularWetWall::FixGranularWetWall(LAMMPS *lmp, int narg, char **arg) :
   }
   const PairGranularWet *pair = PairGranularWet::in_use(lmp, "granular/wet/wall", "Fix");
   int iarg = pair->parse_coefficients(narg, arg, first_keyword, wall, WHERE, true);
+  if (wall.material.rolling_friction > 0.0 || wall.material.twisting != 0.0)
+    error->all(FLERR, "{}: a wall resists no rolling or twisting of the grains: keywords 'rolling' and "
+               "'twisting' are pair_coeff's only", WHERE);
   while (iarg < narg) {
     const std::string key = arg[iarg];
     if (key == "shear") {

@@ -46,8 +46,10 @@ static constexpr double DEFAULT_MAX_OVERLAP = 0.1;
 static constexpr int RESTART_MAGIC = 0x67775754;    // "gwWT"
 // 3: followed by time_order (version 2 files have none: they get the default); 4: then the
 // capillary law, which versions 2 and 3 kept in each type pair's record; 5: the type pairs'
-// records hold the bridge viscosity and h_min (CoefficientTable); 6: and the tangential damping
-static constexpr int RESTART_VERSION = 6;
+// records hold the bridge viscosity and h_min (CoefficientTable); 6: and the tangential damping;
+// 7: and the rolling friction, rolling damping and twisting flag
+static constexpr int RESTART_VERSION = 7;
+static constexpr int RESTART_VERSION_WITHOUT_ROLLING = 6;
 static constexpr int RESTART_VERSION_WITHOUT_TANGENTIAL_DAMPING = 5;
 static constexpr int RESTART_VERSION_WITHOUT_VISCOSITY = 4;
 static constexpr int RESTART_VERSION_LAW_PER_PAIR = 3;
@@ -78,7 +80,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     Pair(lmp), params(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
     second_order(true), block(new ContactBlock{}), pending(new Pending[block_capacity]),
     bridges(new PendingBridge[block_capacity]),
-    block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false), any_viscous(false), any_tangential_damping(false),
+    block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false), any_viscous(false), any_tangential_damping(false), any_rolling(false),
     law_in_use(granular_wet::default_bridge_law), store(nullptr), velocity(nullptr), tally_on(false), ledger_on(false)
 {
   single_block = std::make_unique<ContactBlock>();
@@ -258,6 +260,18 @@ void PairGranularWet::check_coeffs(const char *where, const TypePairCoefficients
     error->all(FLERR, "{}: viscosity: the smallest gap h_min must be finite and > 0, got {}", where, m.min_gap);
   if (m.viscosity > 0.0 && m.volume == 0.0)
     error->all(FLERR, "{}: keyword 'viscosity' needs 'capillary GAMMA VOLUME' (the force of a bridge's liquid)", where);
+  if (!(m.rolling_friction >= 0.0) || !std::isfinite(m.rolling_friction))
+    error->all(FLERR, "{}: rolling: the rolling friction MU_R must be finite and >= 0, got {}", where, m.rolling_friction);
+  if (!(m.rolling_damping >= 0.0) || !std::isfinite(m.rolling_damping))
+    error->all(FLERR, "{}: rolling: the damping ZETA_R must be finite and >= 0, got {}", where, m.rolling_damping);
+  if (m.rolling_damping > 0.0 && m.rolling_friction == 0.0)
+    error->all(FLERR, "{}: rolling: damping ZETA_R {} with rolling friction 0 (no rolling moment, "
+               "whose dashpot it is)", where, m.rolling_damping);
+  if (m.twisting != 0.0 && m.twisting != 1.0)
+    error->all(FLERR, "{}: corrupt twisting flag {}", where, m.twisting);
+  if ((m.rolling_friction > 0.0 || m.twisting != 0.0) && m.friction == 0.0)
+    error->all(FLERR, "{}: keywords 'rolling' and 'twisting' need friction > 0 (their springs are "
+               "the tangential spring's, K_T)", where);
   if (c.hysteresis != 0 && c.hysteresis != 1)
     error->all(FLERR, "{}: hysteresis must be yes or no, got {}", where, c.hysteresis);
 }
@@ -418,6 +432,16 @@ int PairGranularWet::parse_coefficients(int narg, char **arg, int first, TypePai
     } else if (strcmp(key, "hysteresis") == 0) {
       c.hysteresis = utils::logical(FLERR, value(iarg + 1, key), false, lmp);
       iarg += 2;
+    } else if (strcmp(key, "rolling") == 0) {
+      m.rolling_friction = utils::numeric(FLERR, value(iarg + 1, key), false, lmp);
+      m.rolling_damping = utils::numeric(FLERR, value(iarg + 2, key), false, lmp);
+      iarg += 3;
+    } else if (strcmp(key, "twisting") == 0) {
+      const char *model = value(iarg + 1, key);
+      if (strcmp(model, "marshall") == 0) m.twisting = 1.0;
+      else if (strcmp(model, "none") == 0) m.twisting = 0.0;
+      else error->all(FLERR, "{}: twisting must be 'marshall' or 'none', got '{}'", where, model);
+      iarg += 2;
     } else if (strcmp(key, "law") == 0) {
       error->all(FLERR, "{}: 'law' is a pair_style keyword (one capillary law "
                  "for the whole scene): pair_style granular/wet law {}", where, value(iarg + 1, key));
@@ -426,8 +450,8 @@ int PairGranularWet::parse_coefficients(int narg, char **arg, int first, TypePai
     } else {
       error->all(FLERR,
                  "{}: unknown keyword '{}' (known: young poisson friction "
-                 "damping tangential_damping capillary angle viscosity hysteresis; the law is a "
-                 "pair_style keyword)",
+                 "damping tangential_damping capillary angle viscosity hysteresis rolling twisting; "
+                 "the law is a pair_style keyword)",
                  where, key);
     }
   }
@@ -476,12 +500,16 @@ void PairGranularWet::init_style()
   const bool stateful = any_wet || any_friction || adapted || !walls.empty();
   store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(STATE_FIX_ID));
   if (stateful && store == nullptr) {
-    const std::string cmd = fmt::format("{} all GRANULAR/WET/STATE", STATE_FIX_ID);
+    const std::string cmd = fmt::format("{} all GRANULAR/WET/STATE{}", STATE_FIX_ID, any_rolling ? " rolling" : "");
     store = dynamic_cast<FixGranularWetState *>(modify->get_fix_by_id(PLACEHOLDER_FIX_ID)
                                                     ? modify->replace_fix(PLACEHOLDER_FIX_ID, cmd)
                                                     : modify->add_fix(cmd));
   }
-  if (store) store->set_partner_limit(max_partners);
+  if (store) {
+    store->set_partner_limit(max_partners);
+    // (a store of an earlier run with or without rolling resistance: its records change size)
+    store->set_record_size(any_rolling ? rolling_pair_state_size : pair_state_size);
+  }
   // The half-kicks of the second-order damping, kept only while a kernel can use them (one left
   // from an earlier damped run would take them and send them to the ghosts every step for
   // nothing; a run that needs them again starts from a setup, where they are zero anyway)
@@ -520,6 +548,10 @@ void PairGranularWet::reinit()
   if ((any_wet || any_friction) && store == nullptr)
     error->all(FLERR, "Pair granular/wet: fix adapt made the scene need per-pair state, which "
                       "was not created at init (internal error)");
+  if (store && store->record_size() != (any_rolling ? rolling_pair_state_size : pair_state_size))
+    error->all(FLERR, "Pair granular/wet: fix adapt switched the rolling resistance {} (friction "
+               "through 0 in a scene with 'rolling' or 'twisting'): a run cannot change the pair "
+               "records' size; start a new run instead", any_rolling ? "on" : "off");
   if ((any_damping || any_viscous || any_tangential_damping) && second_order && velocity == nullptr)
     error->all(FLERR, "Pair granular/wet: fix adapt made the scene damped, but the half-kick fix "
                       "of the second-order viscous forces was not created at init (internal error)");
@@ -533,7 +565,7 @@ void PairGranularWet::reinit()
 void PairGranularWet::select_features(bool at_init)
 {
   const int ntypes = atom->ntypes;
-  any_wet = any_friction = any_damping = any_viscous = any_tangential_damping = false;
+  any_wet = any_friction = any_damping = any_viscous = any_tangential_damping = any_rolling = false;
   for (int i = 1; i <= ntypes; i++)
     for (int j = i; j <= ntypes; j++) {
       mix_params(i, j);
@@ -541,6 +573,7 @@ void PairGranularWet::select_features(bool at_init)
       any_friction |= p.friction > 0.0;
       any_damping |= p.damping > 0.0;
       any_tangential_damping |= p.tangential_damping > 0.0;
+      any_rolling |= p.rolls();
       if (p.wet()) {
         any_wet = true;
         any_viscous |= p.viscous();
@@ -560,7 +593,9 @@ void PairGranularWet::select_features(bool at_init)
     return a.effective_modulus == b.effective_modulus && a.stiffness_ratio == b.stiffness_ratio &&
         a.friction == b.friction && a.damping == b.damping && a.tension_cos == b.tension_cos &&
         a.rupture_distance == b.rupture_distance && a.volume == b.volume && a.viscosity == b.viscosity &&
-        a.min_gap == b.min_gap && a.tangential_damping == b.tangential_damping;
+        a.min_gap == b.min_gap && a.tangential_damping == b.tangential_damping &&
+        a.rolling_friction == b.rolling_friction && a.rolling_damping == b.rolling_damping &&
+        a.twisting == b.twisting;
   };
   bool shared = true;
   for (int i = 1; i <= ntypes; i++)
@@ -587,24 +622,32 @@ template <bool W, bool Fr> void PairGranularWet::select_damping()
   }
 }
 
-// (the tangential dashpot: scenes with friction only)
+// (the tangential dashpot and the rolling resistance: scenes with friction only)
 template <bool W, bool Fr, bool D, bool SO> void PairGranularWet::select_law()
 {
   if constexpr (Fr) {
-    if (any_tangential_damping) return select_bridge_law<W, Fr, D, SO, true>();
+    if (any_tangential_damping) return select_rolling<W, Fr, D, SO, true>();
   }
-  select_bridge_law<W, Fr, D, SO, false>();
+  select_rolling<W, Fr, D, SO, false>();
+}
+
+template <bool W, bool Fr, bool D, bool SO, bool TD> void PairGranularWet::select_rolling()
+{
+  if constexpr (Fr) {
+    if (any_rolling) return select_bridge_law<W, Fr, D, SO, TD, true>();
+  }
+  select_bridge_law<W, Fr, D, SO, TD, false>();
 }
 
 // (viscous bridges: wet scenes only, each law its own kernel with and without them)
-template <bool W, bool Fr, bool D, bool SO, bool TD> void PairGranularWet::select_bridge_law()
+template <bool W, bool Fr, bool D, bool SO, bool TD, bool RO> void PairGranularWet::select_bridge_law()
 {
   if constexpr (!W) {
-    select_ev_tally<Features<W, Fr, D, MaugisRadius, SO, false, TD>>();    // (a dry scene has no bridge)
+    select_ev_tally<Features<W, Fr, D, MaugisRadius, SO, false, TD, RO>>();    // (a dry scene has no bridge)
   } else {
     with_bridge_law(law_in_use, [this](auto law) {
-      if (any_viscous) select_ev_tally<Features<W, Fr, D, decltype(law), SO, true, TD>>();
-      else select_ev_tally<Features<W, Fr, D, decltype(law), SO, false, TD>>();
+      if (any_viscous) select_ev_tally<Features<W, Fr, D, decltype(law), SO, true, TD, RO>>();
+      else select_ev_tally<Features<W, Fr, D, decltype(law), SO, false, TD, RO>>();
     });
   }
 }
@@ -791,6 +834,10 @@ PairGranularWet::gather_contact(ContactBlock &b, int k, const GrainArrays &g, in
   }
   if constexpr (F::full_step_spin)
     put_per_grain(b.sxi, b.syi, b.szi, b.sxj, b.syj, b.szj, k, g.spin_kick[i], g.spin_kick[j]);
+  if constexpr (F::rolling) {
+    b.mass_i[k] = g.rmass[i];
+    b.mass_j[k] = g.rmass[j];
+  }
 }
 
 template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::eval()
@@ -808,7 +855,8 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
   // the energy ledger books dissipation during dynamics only (not in setup, nor in minimizer
   // iterations, whose velocities mean nothing)
   [[maybe_unused]] const double ledger_dt = advance && update->whichflag == 1 ? dt : 0.0;
-  PairState scratch;    // a copy of the record in setup, a fresh one for a stateless scene
+  using State = typename F::State;
+  State scratch;    // a copy of the record in setup, a fresh one for a stateless scene
   // (with the second-order damping, the half-kicks dt/2 f/m of the step before; zero in a setup)
   const GrainArrays grains = grain_arrays();
 
@@ -836,8 +884,8 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
     const double radi = radius[i];
     const int *jlist = firstneigh[i];
     const int jnum = numneigh[i];
-    PairState *slot = nullptr;
-    if constexpr (F::stateful) slot = store->slots_of<PairState>(i);
+    State *slot = nullptr;
+    if constexpr (F::stateful) slot = store->slots_of<State>(i);
 
     for (int jj = 0; jj < jnum; jj++) {
       const int j = jlist[jj] & NEIGHMASK;
@@ -859,14 +907,14 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         continue;
       }
       // Advancing steps update the stored record in place; setup forces work on a copy
-      PairState *sp = &scratch;
+      State *sp = &scratch;
       if constexpr (F::stateful) {
         if (advance) sp = &slot[jj];
         else scratch = slot[jj];
       } else {
-        scratch = PairState{};
+        scratch = State{};
       }
-      PairState &s = *sp;
+      State &s = *sp;
 
       // the pair's entry in the list of pairs whose forces apply_pending adds up
       auto pend = [&]() -> Pending & {
@@ -893,7 +941,7 @@ template <class F, bool EVFLAG, bool TALLY, bool LEDGER> void PairGranularWet::e
         e.record = F::stateful && advance ? &s : nullptr;
         gather_contact<F>(b, k, grains, i, j, -delx, -dely, -delz, rsq);
         if (!shared) b.set_params<F>(k, p);
-        b.set_state(k, s);
+        b.set_state<F>(k, s);
       } else {
         const double r = std::sqrt(rsq);
         const double rinv = 1.0 / r;
@@ -971,14 +1019,19 @@ void PairGranularWet::apply_pending(int npending, GrainSum &grain, double ledger
       nxt = cross(n, pf.tangential);
       grain.torque = grain.torque + pf.lever_i * nxt;
     }
+    // the rolling and twisting moments: a couple, +moment on i and -moment on j (zero for a
+    // distant bridge)
+    if constexpr (F::rolling) grain.torque = grain.torque + pf.moment;
     if (newton_pair || j < nlocal) {
       f[j][0] -= fij.x;
       f[j][1] -= fij.y;
       f[j][2] -= fij.z;
       if constexpr (F::friction) {
-        torque[j][0] += pf.lever_j * nxt.x;
-        torque[j][1] += pf.lever_j * nxt.y;
-        torque[j][2] += pf.lever_j * nxt.z;
+        Vec3 tj = pf.lever_j * nxt;
+        if constexpr (F::rolling) tj = tj - pf.moment;
+        torque[j][0] += tj.x;
+        torque[j][1] += tj.y;
+        torque[j][2] += tj.z;
       }
     }
     if constexpr (EVFLAG) {
@@ -1097,9 +1150,9 @@ PairForce PairGranularWet::evaluate(int i, int j, double r, double gap, PairStat
       ContactBlock &b = *single_block;
       gather_contact<F>(b, 0, grain_arrays(), i, j, r * n.x, r * n.y, r * n.z, r * r);
       b.set_params<F>(0, p);
-      b.set_state(0, s);
+      b.set_state<F>(0, s);
       contact_in_block<F, false>(b, 0, p, 0.0, update->dt, time);
-      s = b.state(0);
+      s = b.state<F>(0);
       pf = b.force<F>(0);
     } else if (c == Category::Bridge) {
       pf = bridge<F>(p, bridge_input<F>(i, j, gap, n, time), s);
@@ -1185,9 +1238,10 @@ void PairGranularWet::read_restart(FILE *fp)
       if (!setflag[i][j]) continue;
       const int nreal = version <= RESTART_VERSION_WITHOUT_VISCOSITY ? CoefficientTable::nreal_before_viscosity
           : version == RESTART_VERSION_WITHOUT_TANGENTIAL_DAMPING ? CoefficientTable::nreal_before_tangential_damping
-                                                                   : CoefficientTable::nreal;
+          : version == RESTART_VERSION_WITHOUT_ROLLING ? CoefficientTable::nreal_before_rolling
+                                                       : CoefficientTable::nreal;
       const int nint = law_per_pair ? CoefficientTable::nint + 1 : CoefficientTable::nint;
-      double d[CoefficientTable::nreal] = {};    // (older versions: no viscosity, no tangential damping)
+      double d[CoefficientTable::nreal] = {};    // (older versions: no viscosity, tangential damping, rolling)
       int k[CoefficientTable::nint + 1];
       if (me == 0) {
         utils::sfread(FLERR, d, sizeof(double), nreal, fp, nullptr, error);

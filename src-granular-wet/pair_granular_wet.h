@@ -116,8 +116,8 @@ class PairGranularWet : public Pair {
   struct Pending {
     int i, j;
     int contact;                          // index in the block, or -1 - index in bridges
-    granular_wet::PairState *record;      // the stored record to advance, or nullptr (setup,
-                                          // stateless scene)
+    granular_wet::PairState *record;      // the stored record to advance (an F::State), or
+                                          // nullptr (setup, stateless scene)
     double delx, dely, delz;
   };
   // the bridges between separated grains of the pending pairs: their force, normal and gap
@@ -137,7 +137,7 @@ class PairGranularWet : public Pair {
   // the parameters of every type pair, when they all agree on what the law reads (else nullptr)
   const granular_wet::PairParams *shared_params;
 
-  bool any_wet, any_friction, any_damping, any_viscous, any_tangential_damping;
+  bool any_wet, any_friction, any_damping, any_viscous, any_tangential_damping, any_rolling;
   granular_wet::BridgeLaw law_in_use;    // the capillary law of the scene (pair_style law)
   class FixGranularWetState *store;
   class FixGranularWetVelocity *velocity;    // the half-kicks of the full-step damping, or nullptr
@@ -185,10 +185,10 @@ class PairGranularWet : public Pair {
   // The bookkeeping of one pair (energy ledger, lifetime endings, tallies), apart from the
   // kinematics and the law; LEDGER and TALLY select it at compile time.
   template <class F, bool LEDGER>
-  void lose_pair(const granular_wet::PairParams &, granular_wet::PairState &, int i, int j,
+  void lose_pair(const granular_wet::PairParams &, typename F::State &, int i, int j,
                  double delx, double dely, double delz, double weight, double ledger_dt, double time);
   template <class F, bool LEDGER>
-  granular_wet::PairForce distant_bridge(const granular_wet::PairParams &, granular_wet::PairState &,
+  granular_wet::PairForce distant_bridge(const granular_wet::PairParams &, typename F::State &,
                                          int i, int j, const granular_wet::Vec3 &n, double gap,
                                          double weight, double ledger_dt, double time, bool track_lifetimes);
   template <class F, bool LEDGER>
@@ -201,12 +201,13 @@ class PairGranularWet : public Pair {
   double contact_end(const granular_wet::PairParams &, const granular_wet::PairState &, int, int,
                      double) const;
   template <class F>
-  void account_pair_lost(const granular_wet::PairParams &, const granular_wet::PairState &, int, int,
+  void account_pair_lost(const granular_wet::PairParams &, const typename F::State &, int, int,
                          double, double, double, double);
   template <class F> void select_ev_tally();
   template <bool W, bool Fr> void select_damping();
   template <bool W, bool Fr, bool D, bool SO> void select_law();
-  template <bool W, bool Fr, bool D, bool SO, bool TD> void select_bridge_law();
+  template <bool W, bool Fr, bool D, bool SO, bool TD> void select_rolling();
+  template <bool W, bool Fr, bool D, bool SO, bool TD, bool RO> void select_bridge_law();
 
   void allocate();
   void mix_params(int, int);

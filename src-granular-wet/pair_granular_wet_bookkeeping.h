@@ -14,10 +14,12 @@
 // and a bridge that broke (law/energy.h). del = x_i - x_j.
 template <class F>
 void PairGranularWet::account_pair_lost(const granular_wet::PairParams &p,
-                                        const granular_wet::PairState &s, int i, int j,
+                                        const typename F::State &s, int i, int j,
                                         double delx, double dely, double delz, double weight)
 {
   ledger.stiffness += weight * stored_spring_energy(p, s);
+  if constexpr (F::rolling)
+    ledger.rotational += weight * rotational_spring_energy(p, s, effective_radius(atom->radius[i], atom->radius[j]));
   const double r = std::sqrt(delx * delx + dely * dely + delz * delz);
   const double separating = -approach_speed(i, j, Vec3{-delx / r, -dely / r, -delz / r});
   if constexpr (F::damped)
@@ -43,7 +45,7 @@ double PairGranularWet::contact_end(const granular_wet::PairParams &p, const gra
 // the lifetimes it ends, and the record emptied.
 template <class F, bool LEDGER>
 __attribute__((always_inline)) inline void
-PairGranularWet::lose_pair(const PairParams &p, PairState &s, int i, int j, double delx,
+PairGranularWet::lose_pair(const PairParams &p, typename F::State &s, int i, int j, double delx,
                            double dely, double delz, double weight, double ledger_dt, double time)
 {
   if constexpr (LEDGER)
@@ -56,7 +58,7 @@ PairGranularWet::lose_pair(const PairParams &p, PairState &s, int i, int j, doub
 // lifetime counts make of it and of the contact it may just have left.
 template <class F, bool LEDGER>
 __attribute__((always_inline)) inline PairForce
-PairGranularWet::distant_bridge(const PairParams &p, PairState &s, int i, int j, const Vec3 &n,
+PairGranularWet::distant_bridge(const PairParams &p, typename F::State &s, int i, int j, const Vec3 &n,
                                 double gap, double weight, [[maybe_unused]] double ledger_dt,
                                 double time, bool track_lifetimes)
 {
@@ -65,6 +67,9 @@ PairGranularWet::distant_bridge(const PairParams &p, PairState &s, int i, int j,
     if (s.contact != 0.0 && ledger_dt > 0.0)
       ledger.viscous += weight * contact_end<F>(p, s, i, j, approach_speed(i, j, n));
   [[maybe_unused]] const double spring_left = LEDGER && s.contact != 0.0 ? stored_spring_energy(p, s) : 0.0;
+  if constexpr (LEDGER && F::rolling)
+    if (ledger_dt > 0.0)
+      ledger.rotational += weight * rotational_spring_energy(p, s, effective_radius(atom->radius[i], atom->radius[j]));
   const BridgeInput in = bridge_input<F>(i, j, gap, n, time);
   const PairForce force = bridge<F>(p, in, s);
   if constexpr (LEDGER) {
@@ -87,12 +92,12 @@ PairGranularWet::record_contact(const Pending &e, int k, const PairForce &pf, do
                                 bool track_lifetimes)
 {
   const ContactBlock &b = *block;
-  const PairState s = b.state(k);
+  const typename F::State s = b.state<F>(k);
   // (until it is written back, the record holds the state before this update)
   [[maybe_unused]] const bool had_bridge = e.record && e.record->bridge != 0.0;
   if (e.record) {
     if (track_lifetimes && e.record->contact != s.contact) report_endings(*e.record, s, time, weight);
-    *e.record = s;
+    *static_cast<typename F::State *>(e.record) = s;
   }
   if constexpr (LEDGER) {
     const PairParams &p = params[atom->type[e.i]][atom->type[e.j]];
@@ -102,6 +107,11 @@ PairGranularWet::record_contact(const Pending &e, int k, const PairForce &pf, do
     account_contact<F>(ledger, p, pf, s, losses, b.gap[k], b.radius_i[k], b.radius_j[k],
                        dot(b.relative_velocity(k), n), !had_bridge && s.bridge != 0.0, ledger_dt, weight,
                        dot(b.relative_velocity(k) + b.full_step_correction(k), n));
+    if constexpr (F::rolling)
+      account_rotation(ledger, p, s,
+                       RotationalLosses{b.loss_rotational_stiffness[k], b.loss_rotational_slip[k],
+                                        b.loss_rotational_dashpot[k]},
+                       effective_radius(b.radius_i[k], b.radius_j[k]), ledger_dt, weight);
   }
 }
 

@@ -26,14 +26,18 @@ struct TypePairCoefficients {
 class CoefficientTable {
  public:
   // The restart record of one type pair: the reals in the order of real_names, then hysteresis
-  // and whether the pair was given explicitly (the record format since restart version 6;
-  // version 5 ends the reals at min_gap, versions before 5 at the angle, and versions 2 and 3
-  // held the capillary law between the two integers, now a pair_style setting).
-  static constexpr int nreal = 10, nint = 2;
+  // and whether the pair was given explicitly (the record format since restart version 7;
+  // version 6 ends the reals at tangential_damping, version 5 at min_gap, versions before 5 at
+  // the angle, and versions 2 and 3 held the capillary law between the two integers, now a
+  // pair_style setting).
+  static constexpr int nreal = 13, nint = 2;
   static constexpr int nreal_before_viscosity = 7;
   static constexpr int nreal_before_tangential_damping = 9;
-  static constexpr const char *real_names[nreal] = {"young",  "poisson", "friction",  "damping", "surface_tension",
-                                                    "volume", "angle",   "viscosity", "min_gap", "tangential_damping"};
+  static constexpr int nreal_before_rolling = 10;
+  static constexpr const char *real_names[nreal] = {
+      "young",     "poisson", "friction",           "damping",          "surface_tension",
+      "volume",    "angle",   "viscosity",          "min_gap",          "tangential_damping",
+      "rolling_friction", "rolling_damping", "twisting"};
 
   void allocate(int ntypes)
   {
@@ -94,7 +98,8 @@ class CoefficientTable {
   static constexpr double Material::*material_field[nreal] = {
       &Material::young,  &Material::poisson,       &Material::friction,  &Material::damping, &Material::surface_tension,
       &Material::volume, &Material::contact_angle, &Material::viscosity, &Material::min_gap,
-      &Material::tangential_damping};
+      &Material::tangential_damping, &Material::rolling_friction, &Material::rolling_damping,
+      &Material::twisting};
   std::size_t at(int i, int j) const { return static_cast<std::size_t>(i) * n + j; }
 
   int n = 0;

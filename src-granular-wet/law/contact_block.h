@@ -34,15 +34,19 @@ struct ContactBlock {
   double cx[block_stride], cy[block_stride], cz[block_stride];
   double sxi[block_stride], syi[block_stride], szi[block_stride];    // (F::full_step_spin)
   double sxj[block_stride], syj[block_stride], szj[block_stride];
+  double mass_i[block_stride], mass_j[block_stride];    // (F::rolling)
   // per-pair parameters, when the pairs of a block do not all share one PairParams
   double modulus[block_stride], stiffness_ratio[block_stride], friction[block_stride];
   double damping[block_stride], tension_cos[block_stride], rupture_distance[block_stride];
   double volume[block_stride], viscosity[block_stride], min_gap[block_stride];    // (F::viscous)
   double tangential_damping[block_stride];    // (F::tangential_damped)
+  double rolling_friction[block_stride], rolling_damping[block_stride], twisting[block_stride];    // (F::rolling)
   // the pair state (PairState), read and advanced in place
   double ftx[block_stride], fty[block_stride], ftz[block_stride];
   double normal_stiffness[block_stride], bridge[block_stride], contact[block_stride];
   double bridge_birth[block_stride], contact_birth[block_stride];
+  double rolling_x[block_stride], rolling_y[block_stride], rolling_z[block_stride];    // (F::rolling)
+  double twisting_moment[block_stride];
   // outputs: the unit normal and the gap of ContactInput (the distance's square root and its
   // reciprocal run here, vectorised, not in the neighbour loop), PairForce and, on request, the
   // tangential losses (TangentialLosses)
@@ -53,6 +57,9 @@ struct ContactBlock {
   double lever_i[block_stride], lever_j[block_stride];
   double loss_stiffness[block_stride], loss_sliding[block_stride];
   double loss_dashpot[block_stride];    // (F::tangential_damped)
+  double mx[block_stride], my[block_stride], mz[block_stride];    // (F::rolling) PairForce::moment
+  double loss_rotational_stiffness[block_stride], loss_rotational_slip[block_stride];    // (F::rolling)
+  double loss_rotational_dashpot[block_stride];
 
   bool full() const { return size == block_capacity; }
 
@@ -70,6 +77,11 @@ struct ContactBlock {
       min_gap[k] = p.min_gap;
     }
     if constexpr (F::tangential_damped) tangential_damping[k] = p.tangential_damping;
+    if constexpr (F::rolling) {
+      rolling_friction[k] = p.rolling_friction;
+      rolling_damping[k] = p.rolling_damping;
+      twisting[k] = p.twisting;
+    }
   }
   // (contact<F>() reads no other field of PairParams)
   template <class F> PairParams params(int k) const
@@ -87,9 +99,14 @@ struct ContactBlock {
       p.min_gap = min_gap[k];
     }
     if constexpr (F::tangential_damped) p.tangential_damping = tangential_damping[k];
+    if constexpr (F::rolling) {
+      p.rolling_friction = rolling_friction[k];
+      p.rolling_damping = rolling_damping[k];
+      p.twisting = twisting[k];
+    }
     return p;
   }
-  void set_state(int k, const PairState &s)
+  template <class F> void set_state(int k, const typename F::State &s)
   {
     ftx[k] = s.tangential_force.x;
     fty[k] = s.tangential_force.y;
@@ -99,16 +116,26 @@ struct ContactBlock {
     contact[k] = s.contact;
     bridge_birth[k] = s.bridge_birth;
     contact_birth[k] = s.contact_birth;
+    if constexpr (F::rolling) {
+      rolling_x[k] = s.rotation.rolling.x;
+      rolling_y[k] = s.rotation.rolling.y;
+      rolling_z[k] = s.rotation.rolling.z;
+      twisting_moment[k] = s.rotation.twisting;
+    }
   }
-  PairState state(int k) const
+  template <class F> typename F::State state(int k) const
   {
-    PairState s;
+    typename F::State s;
     s.tangential_force = {ftx[k], fty[k], ftz[k]};
     s.normal_stiffness = normal_stiffness[k];
     s.bridge = bridge[k];
     s.contact = contact[k];
     s.bridge_birth = bridge_birth[k];
     s.contact_birth = contact_birth[k];
+    if constexpr (F::rolling) {
+      s.rotation.rolling = {rolling_x[k], rolling_y[k], rolling_z[k]};
+      s.rotation.twisting = twisting_moment[k];
+    }
     return s;
   }
   template <class F> PairForce force(int k) const
@@ -122,6 +149,7 @@ struct ContactBlock {
     f.tangential = {tx[k], ty[k], tz[k]};
     f.lever_i = lever_i[k];
     f.lever_j = lever_j[k];
+    if constexpr (F::rolling) f.moment = {mx[k], my[k], mz[k]};
     return f;
   }
   Vec3 normal(int k) const { return {nx[k], ny[k], nz[k]}; }
@@ -130,7 +158,8 @@ struct ContactBlock {
 };
 
 // contact<F>() on contact k of the block: p its parameters, dt, damping_dt and time as in
-// ContactInput. With LossesT, loss_stiffness and loss_sliding receive TangentialLosses.
+// ContactInput. With LossesT, loss_stiffness and loss_sliding receive TangentialLosses (and the
+// loss_rotational_* arrays RotationalLosses).
 template <class F, bool LossesT>
 inline void contact_in_block(ContactBlock &b, int k, const PairParams &p, double dt, double damping_dt,
                              double time)
@@ -157,13 +186,18 @@ inline void contact_in_block(ContactBlock &b, int k, const PairParams &p, double
     in.spin_correction_i = {b.sxi[k], b.syi[k], b.szi[k]};
     in.spin_correction_j = {b.sxj[k], b.syj[k], b.szj[k]};
   }
+  if constexpr (F::rolling) {
+    in.mass_i = b.mass_i[k];
+    in.mass_j = b.mass_j[k];
+  }
   in.dt = dt;
   in.damping_dt = damping_dt;
   in.time = time;
-  PairState s = b.state(k);
+  typename F::State s = b.state<F>(k);
   TangentialLosses losses;
-  const PairForce f = contact<F>(p, in, s, LossesT ? &losses : nullptr);
-  b.set_state(k, s);
+  RotationalLosses rotational_losses;
+  const PairForce f = contact<F>(p, in, s, LossesT ? &losses : nullptr, LossesT ? &rotational_losses : nullptr);
+  b.set_state<F>(k, s);
   b.elastic[k] = f.elastic;
   b.viscous[k] = f.viscous;
   b.capillary[k] = f.capillary;
@@ -173,10 +207,20 @@ inline void contact_in_block(ContactBlock &b, int k, const PairParams &p, double
   b.tz[k] = f.tangential.z;
   b.lever_i[k] = f.lever_i;
   b.lever_j[k] = f.lever_j;
+  if constexpr (F::rolling) {
+    b.mx[k] = f.moment.x;
+    b.my[k] = f.moment.y;
+    b.mz[k] = f.moment.z;
+  }
   if constexpr (LossesT) {
     b.loss_stiffness[k] = losses.stiffness;
     b.loss_sliding[k] = losses.sliding;
     if constexpr (F::tangential_damped) b.loss_dashpot[k] = losses.dashpot;
+    if constexpr (F::rolling) {
+      b.loss_rotational_stiffness[k] = rotational_losses.stiffness;
+      b.loss_rotational_slip[k] = rotational_losses.slip;
+      b.loss_rotational_dashpot[k] = rotational_losses.dashpot;
+    }
   }
 }
 

@@ -34,11 +34,16 @@
 //              -F_k . u_k dt sticking, u_k the contact point's tangential velocity the force used;
 //              second order with the full-step velocity and spins, first order at time order 1.
 //              The spring's energy is that of the stored spring force, not of the force felt
+//   rotational_elastic, rotational  (rolling resistance, law/rolling.h) the energy of the
+//              rolling and twisting springs, |M|^2 / (2 k), stored; and what their sliders,
+//              dashpots and stiffness changes took, plus the springs' energy left when a contact
+//              ends, dissipated (first order in dt, as their dashpots)
 #pragma once
 
 #include "capillary.h"
 #include "kernel.h"
 #include "mindlin.h"
+#include "rolling.h"
 
 #include <cmath>
 
@@ -54,12 +59,14 @@ struct EnergyLedger {
   double bridge = 0.0;                // dissipated
   double lubrication = 0.0;           // dissipated
   double tangential_viscous = 0.0;    // dissipated
+  double rotational_elastic = 0.0;    // stored: the rolling and twisting springs
+  double rotational = 0.0;            // dissipated: by the rolling and twisting elements
 
-  void clear_stored() { normal_elastic = tangential_elastic = capillary = 0.0; }
-  double stored() const { return normal_elastic + tangential_elastic + capillary; }
+  void clear_stored() { normal_elastic = tangential_elastic = capillary = rotational_elastic = 0.0; }
+  double stored() const { return normal_elastic + tangential_elastic + capillary + rotational_elastic; }
   double dissipated() const
   {
-    return viscous + sliding + stiffness + bridge + lubrication + tangential_viscous;
+    return viscous + sliding + stiffness + bridge + lubrication + tangential_viscous + rotational;
   }
 };
 constexpr int energy_ledger_size = sizeof(EnergyLedger) / sizeof(double);
@@ -171,6 +178,27 @@ inline double stored_spring_energy(const PairParams &p, const PairState &s)
   return s.contact != 0.0
       ? tangential_elastic_energy(s.tangential_force, p.stiffness_ratio * s.normal_stiffness)
       : 0.0;
+}
+
+// The energy of the rolling and twisting springs of a contact's record (RollingPairState), with
+// their stiffnesses from the record's K_N: k_r = K_T R*^2, k_tw = K_T a^2 / 2 (law/rolling.h).
+inline double rotational_spring_energy(const PairParams &p, const RollingPairState &s, double Rstar)
+{
+  if (s.contact == 0.0) return 0.0;
+  const double kt = p.stiffness_ratio * s.normal_stiffness;
+  const double a = contact_radius(s.normal_stiffness, p.effective_modulus);
+  const Vec3 twist{0.0, 0.0, s.rotation.twisting};
+  return tangential_elastic_energy(s.rotation.rolling, rolling_stiffness(kt, Rstar)) +
+      tangential_elastic_energy(twist, p.twisting * twisting_stiffness(kt, a));
+}
+
+// A contact's rolling and twisting after contact(): their springs' energy (stored) and, for an
+// advancing step (dt > 0), what their elements took (law/rolling.h's RotationalLosses).
+inline void account_rotation(EnergyLedger &e, const PairParams &p, const RollingPairState &s,
+                             const RotationalLosses &losses, double Rstar, double dt, double weight)
+{
+  e.rotational_elastic += weight * rotational_spring_energy(p, s, Rstar);
+  if (dt > 0.0) e.rotational += weight * (losses.stiffness + losses.slip + losses.dashpot);
 }
 
 }    // namespace granular_wet

@@ -25,6 +25,9 @@
 #include "mindlin.h"
 #include "pair_state.h"
 #include "params.h"
+#include "rolling.h"
+
+#include <type_traits>
 
 namespace granular_wet {
 
@@ -39,8 +42,12 @@ namespace granular_wet {
 // under SecondOrderT as the damping's (full_step_velocity).
 // TangentialDampedT (with friction only): the tangential dashpot (law/damping.h), at the
 // full-step velocity of the contact point under SecondOrderT, spins included (full_step_spin).
+// RollingT (with friction only): the rolling and twisting moments of law/rolling.h; the pair
+// state is then a RollingPairState (State). Their springs take the half-step spins (the
+// midpoint of the step they advance) and K at the step's end; their dashpots the half-step
+// spins: first order in dt.
 template <bool WetT, bool FrictionT, bool DampedT, class LawT = MaugisRadius, bool SecondOrderT = false,
-          bool ViscousT = false, bool TangentialDampedT = false>
+          bool ViscousT = false, bool TangentialDampedT = false, bool RollingT = false>
 struct Features {
   static constexpr bool wet = WetT;
   static constexpr bool friction = FrictionT;
@@ -51,7 +58,9 @@ struct Features {
   static constexpr bool full_step_damping = DampedT && SecondOrderT;
   static constexpr bool full_step_spin = tangential_damped && SecondOrderT;
   static constexpr bool full_step_velocity = SecondOrderT && (DampedT || viscous || tangential_damped);
+  static constexpr bool rolling = FrictionT && RollingT;
   using Law = LawT;
+  using State = std::conditional_t<rolling, RollingPairState, PairState>;
   // A pair state must be kept from step to step only for bridges or tangential springs.
   static constexpr bool stateful = WetT || FrictionT;
 };
@@ -103,6 +112,7 @@ struct ContactInput {
   // With the tangential dashpot at second order (F::full_step_spin) the same for the spins:
   // omega(n) - omega(n - 1/2) of each grain, dt/2 torque/I of step n - 1.
   Vec3 spin_correction_i{}, spin_correction_j{};
+  double mass_i = 0.0, mass_j = 0.0;    // (F::rolling: the rolling dashpot's inertia)
 };
 
 // What the adapter needs of a bridge between separated grains.
@@ -124,13 +134,36 @@ struct PairForce {
   // Total force on i is normal() n + tangential. Torques: lever_i n x tangential on i and
   // lever_j n x tangential on j.
   double lever_i = 0.0, lever_j = 0.0;
+  Vec3 moment;               // (F::rolling) the rolling and twisting moment on i; j gets -moment
   double normal() const { return capillary - elastic - viscous - lubrication; }
 };
 
-// losses (optional): where the tangential spring's energy went in this update (energy ledger).
+// The rolling and twisting springs of a contact at this step (law/rolling.h), from the tangential
+// stiffnesses K_T of this step and the last, and the normal ones, whose ratio to 2 E* is the
+// contact radius. twisting is 0 or 1 (pair_coeff ... twisting marshall): branch-free, so that
+// the block law vectorises.
+inline RotationalSprings rotational_springs(const PairParams &p, double Rstar, double inertia,
+                                            double kt_new, double kt_old, double kn_new, double kn_old,
+                                            double elastic_force, double tangential_gamma)
+{
+  RotationalSprings k;
+  k.rolling_stiffness = rolling_stiffness(kt_new, Rstar);
+  k.rolling_stiffness_old = rolling_stiffness(kt_old, Rstar);
+  k.rolling_damping = tangential_damping_coefficient(p.rolling_damping, inertia, k.rolling_stiffness);
+  k.rolling_bound = rolling_bound(p.rolling_friction, Rstar, elastic_force);
+  const double a = contact_radius(kn_new, p.effective_modulus), a_old = contact_radius(kn_old, p.effective_modulus);
+  k.twisting_stiffness = p.twisting * twisting_stiffness(kt_new, a);
+  k.twisting_stiffness_old = p.twisting * twisting_stiffness(kt_old, a_old);
+  k.twisting_damping = p.twisting * 0.5 * tangential_gamma * a * a;
+  k.twisting_bound = p.twisting * twisting_bound(p.friction, a, elastic_force);
+  return k;
+}
+
+// losses (optional): where the tangential spring's energy went in this update (energy ledger);
+// rotational_losses (F::rolling, optional) that of the rolling and twisting springs.
 template <class F>
-inline PairForce contact(const PairParams &p, const ContactInput &in, PairState &s,
-                         TangentialLosses *losses = nullptr)
+inline PairForce contact(const PairParams &p, const ContactInput &in, typename F::State &s,
+                         TangentialLosses *losses = nullptr, RotationalLosses *rotational_losses = nullptr)
 {
   PairForce out;
   out.category = Category::Contact;
@@ -196,6 +229,17 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
     out.tangential = t.force;
     out.sliding = t.sliding;
     s.tangential_force = t.spring;
+    if constexpr (F::rolling) {
+      const double kt_new = p.stiffness_ratio * hertz.stiffness, kt_old = p.stiffness_ratio * previous;
+      const double inertia = reduced_rolling_inertia(in.mass_i, in.radius_i, in.mass_j, in.radius_j);
+      const RotationalSprings k = rotational_springs(p, Rstar, inertia, kt_new, kt_old, hertz.stiffness,
+                                                     previous, hertz.force, dashpot.coefficient);
+      RotationalState held = s.contact != 0.0 ? s.rotation : RotationalState{};
+      const RotationalResult m =
+          rotational_moments(k, in.n, in.omega_i - in.omega_j, rotation, in.dt, held, rotational_losses);
+      s.rotation = held;
+      out.moment = m.moment;
+    }
   }
 
   if constexpr (F::full_step_damping) {
@@ -242,7 +286,7 @@ inline PairForce contact(const PairParams &p, const ContactInput &in, PairState 
 // A bridge between separated grains: attraction only; the contact (and its tangential spring)
 // is over, so that part of the state is reset.
 template <class F>
-inline PairForce bridge(const PairParams &p, const BridgeInput &in, PairState &s)
+inline PairForce bridge(const PairParams &p, const BridgeInput &in, typename F::State &s)
 {
   PairForce out;
   out.category = Category::Bridge;
@@ -264,9 +308,10 @@ inline PairForce bridge(const PairParams &p, const BridgeInput &in, PairState &s
   s.normal_stiffness = 0.0;
   s.contact = 0.0;
   s.contact_birth = 0.0;
+  if constexpr (F::rolling) s.rotation = RotationalState{};
   return out;
 }
 
-inline void separate(PairState &s) { s = PairState{}; }
+template <class State> inline void separate(State &s) { s = State{}; }
 
 }    // namespace granular_wet

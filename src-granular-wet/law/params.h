@@ -27,6 +27,9 @@ struct Material {
   double contact_angle = 0.0;  // theta in radians
   double viscosity = 0.0;      // eta of the bridges' liquid (pressure x time; 0: no viscous force)
   double min_gap = 0.0;        // h_min, the gap below which the viscous force stops growing
+  double rolling_friction = 0.0;   // mu_r, the rolling moment's arm over R* (law/rolling.h)
+  double rolling_damping = 0.0;    // zeta_r, fraction of critical damping of the rolling spring
+  double twisting = 0.0;           // 1: twisting resistance (Marshall), 0: none
 };
 
 // Everything the kernel needs for one type pair; atom-pair dependent pieces (R*, F0, the decay
@@ -43,8 +46,13 @@ struct PairParams {
   double viscosity = 0.0;           // eta (law/lubrication.h); 0: no viscous bridge force
   double min_gap = 0.0;             // h_min of the viscous force's regularisation
   double tangential_damping = 0.0;  // zeta_t (law/damping.h); 0: no tangential dashpot
+  double rolling_friction = 0.0;    // mu_r (law/rolling.h); 0 with rolling_damping 0: no rolling
+  double rolling_damping = 0.0;     // zeta_r
+  double twisting = 0.0;            // 1: twisting moments (law/rolling.h), 0: none
   bool wet() const { return rupture_distance > 0.0; }
   bool viscous() const { return wet() && viscosity > 0.0; }
+  // any moment of relative rotation (a scene with one compiles the rolling kernel)
+  bool rolls() const { return friction > 0.0 && (rolling_friction > 0.0 || twisting != 0.0); }
 };
 
 inline double effective_modulus(double Ei, double nui, double Ej, double nuj)
@@ -68,9 +76,9 @@ inline double rupture_distance(double volume, double contact_angle)
 }
 
 // Mixed parameters for a type pair built from two materials. Friction, the dampings and the liquid
-// (Gamma cos theta, V, eta) are mixed by the geometric mean for friction and dampings and the
-// arithmetic mean for the liquid, h_min by the larger of the two; a pair is wet only if both
-// sides are wet.
+// (Gamma cos theta, V, eta) are mixed by the geometric mean for friction (rolling friction too)
+// and dampings and the arithmetic mean for the liquid, h_min by the larger of the two; a pair is
+// wet only if both sides are wet, twists only if both sides twist.
 inline PairParams mix(const Material &a, const Material &b, bool hysteresis)
 {
   PairParams p;
@@ -79,6 +87,9 @@ inline PairParams mix(const Material &a, const Material &b, bool hysteresis)
   p.friction = std::sqrt(a.friction * b.friction);
   p.damping = std::sqrt(a.damping * b.damping);
   p.tangential_damping = std::sqrt(a.tangential_damping * b.tangential_damping);
+  p.rolling_friction = std::sqrt(a.rolling_friction * b.rolling_friction);
+  p.rolling_damping = std::sqrt(a.rolling_damping * b.rolling_damping);
+  p.twisting = a.twisting != 0.0 && b.twisting != 0.0 ? 1.0 : 0.0;
   p.hysteresis = hysteresis;
   if (a.volume > 0.0 && b.volume > 0.0) {
     p.tension_cos = 0.5 * (a.surface_tension * std::cos(a.contact_angle) +

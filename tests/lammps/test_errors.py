@@ -83,6 +83,13 @@ write_restart ${{out}}
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 viscosity 1e-3", "missing value after keyword 'viscosity'"),
         ("young 1e4 poisson 0.3 friction 0.3 angle 20", "'angle' needs 'capillary"),
         ("young 1e4 poisson 0.3 friction 0.3 capillary 0.1 1e-3 angle 95", "angle must be in [0, 90)"),
+        ("young 1e4 poisson 0.3 friction 0.3 rolling -0.1 0", "the rolling friction MU_R must be finite and >= 0, got -0.1"),
+        ("young 1e4 poisson 0.3 friction 0.3 rolling 0.1 -1", "the damping ZETA_R must be finite and >= 0, got -1"),
+        ("young 1e4 poisson 0.3 friction 0.3 rolling 0 0.3", "damping ZETA_R 0.3 with rolling friction 0"),
+        ("young 1e4 poisson 0.3 friction 0 rolling 0.1 0.3", "keywords 'rolling' and 'twisting' need friction > 0"),
+        ("young 1e4 poisson 0.3 friction 0 twisting marshall", "keywords 'rolling' and 'twisting' need friction > 0"),
+        ("young 1e4 poisson 0.3 friction 0.3 twisting yes", "twisting must be 'marshall' or 'none', got 'yes'"),
+        ("young 1e4 poisson 0.3 friction 0.3 rolling 0.1", "missing value after keyword 'rolling'"),
     ],
 )
 def test_pair_coeff_errors_name_the_problem(coeff, message):
@@ -208,39 +215,57 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
     read.write_text("read_restart ${in}\nfix 1 all nve/sphere\nrun 1\n")
     assert run_lmp(deck, {"out": "good.restart"}, cwd=tmp_path).returncode == 0
     assert run_lmp(read, {"in": "good.restart"}, cwd=tmp_path).returncode == 0
-    # each grain carries [size 13, format 5, 1 partner, tag, 8 state values, no force record
-    # (written between runs)]: set format to 1
+    # each grain carries [size 14, format 6, record size 8, 1 partner, tag, 8 state values, no
+    # force record (written between runs): 0]: set format to 1
     raw = (tmp_path / "good.restart").read_bytes()
-    mark = struct.pack("<ddd", 13.0, 5.0, 1.0)
+    mark = struct.pack("<dddd", 14.0, 6.0, 8.0, 1.0)
     assert raw.count(mark) == 2
-    (tmp_path / "old.restart").write_bytes(raw.replace(mark, struct.pack("<ddd", 13.0, 1.0, 1.0)))
+    (tmp_path / "old.restart").write_bytes(raw.replace(mark, struct.pack("<dddd", 14.0, 1.0, 8.0, 1.0)))
     r = run_lmp(read, {"in": "old.restart"}, cwd=tmp_path)
     assert r.returncode != 0
-    assert "another format than version 5" in r.stdout + r.stderr
-    # formats 3 (before the damping's half-kick) and 4 (before the spins' half-kick) are still read
-    for fmt in (3.0, 4.0):
-        (tmp_path / "fold.restart").write_bytes(raw.replace(mark, struct.pack("<ddd", 13.0, fmt, 1.0)))
+    assert "another format than version 6" in r.stdout + r.stderr
+    # a record size this build does not know is refused by name
+    (tmp_path / "odd.restart").write_bytes(raw.replace(mark, struct.pack("<dddd", 14.0, 6.0, 9.0, 1.0)))
+    r = run_lmp(read, {"in": "odd.restart"}, cwd=tmp_path)
+    assert r.returncode != 0 and "pair records of 9 values" in r.stdout + r.stderr
+    # formats 3 (before the damping's half-kick), 4 (before the spins' half-kick) and 5 (before
+    # the record size: PairState records) are still read: the same grain record without the
+    # size, [13, format, 1 partner, tag, 8 values, 0], in the same room (the last value unused)
+
+    def as_format(fmt):
+        out, at = bytearray(raw), raw.find(mark)
+        while at >= 0:
+            body = raw[at + 32:at + 32 + 9 * 8]    # tag and the 8 state values
+            out[at:at + 14 * 8] = struct.pack("<ddd", 13.0, fmt, 1.0) + body + struct.pack("<dd", 0.0, 0.0)
+            at = raw.find(mark, at + 1)
+        return bytes(out)
+
+    for fmt in (3.0, 4.0, 5.0):
+        (tmp_path / "fold.restart").write_bytes(as_format(fmt))
         assert run_lmp(read, {"in": "fold.restart"}, cwd=tmp_path).returncode == 0, fmt
     # the pair style's settings lead with a magic number and a version: a file without them
     # (written before format 2) is refused before anything is misread
-    head = struct.pack("<iii", 0x67775754, 6, 0)    # max_partners none
+    head = struct.pack("<iii", 0x67775754, 7, 0)    # max_partners none
     assert raw.count(head) == 1
-    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 6, 32)))
+    (tmp_path / "older.restart").write_bytes(raw.replace(head, struct.pack("<iii", 32, 7, 32)))
     r = run_lmp(read, {"in": "older.restart"}, cwd=tmp_path)
     assert r.returncode != 0
     assert "written by a version older than restart format 2" in r.stdout + r.stderr
-    # versions 5 (9 reals per type pair: no tangential damping), 4 (7 reals: no viscosity), 3
-    # (the law in each type pair's record) and 2 (no time_order either) are read; the law of
-    # the wet pairs of 2 and 3 becomes the scene's: written again, the file says willett (2)
-    layout = "<iiidii i 10d 2i"    # version 6: ..., max_overlap, time_order, law; pair 1 1
+    # versions 6 (10 reals per type pair: no rolling resistance), 5 (9 reals: no tangential
+    # damping), 4 (7 reals: no viscosity), 3 (the law in each type pair's record) and 2 (no
+    # time_order either) are read; the law of the wet pairs of 2 and 3 becomes the scene's:
+    # written again, the file says willett (2)
+    layout = "<iiidii i 13d 2i"    # version 7: ..., max_overlap, time_order, law; pair 1 1
     at = raw.index(head)
     v = list(struct.unpack_from(layout, raw, at))
     assert v[3:6] == [0.1, 2, 1] and v[6] == 1    # max_overlap, time_order, law radius; setflag
-    assert v[14:17] == [0.0, 0.0, 0.0]    # no viscosity, no tangential damping
+    assert v[14:20] == [0.0] * 6    # no viscosity, tangential damping, rolling, twisting
     rest = raw[at + struct.calcsize(layout):]
     record = struct.pack("<i7d", *v[6:14])
-    hysteresis, explicit = v[17:19]
-    old = {5: struct.pack("<iiidii", 0x67775754, 5, 32, 0.1, 2, 2) + struct.pack("<i9d", *v[6:16])
+    hysteresis, explicit = v[20:22]
+    old = {6: struct.pack("<iiidii", 0x67775754, 6, 32, 0.1, 2, 2) + struct.pack("<i10d", *v[6:17])
+              + struct.pack("<2i", hysteresis, explicit),
+           5: struct.pack("<iiidii", 0x67775754, 5, 32, 0.1, 2, 2) + struct.pack("<i9d", *v[6:16])
               + struct.pack("<2i", hysteresis, explicit),
            4: struct.pack("<iiidii", 0x67775754, 4, 32, 0.1, 2, 2) + record + struct.pack("<2i", hysteresis, explicit),
            3: struct.pack("<iiidi", 0x67775754, 3, 32, 0.1, 2) + record + struct.pack("<3i", hysteresis, 2, explicit),
@@ -254,7 +279,7 @@ def test_restart_of_another_state_format_is_refused(tmp_path):
         assert r.returncode == 0, r.stdout[-2000:]
         assert run_lmp(rewrite, {"in": f.name}, cwd=tmp_path).returncode == 0
         again = (tmp_path / "again.restart").read_bytes()
-        w = struct.unpack_from(layout, again, again.index(struct.pack("<ii", 0x67775754, 6)))
+        w = struct.unpack_from(layout, again, again.index(struct.pack("<ii", 0x67775754, 7)))
         assert w[4:6] == (2, 2), (version, w[4:6])    # time_order 2 (v2: the default), willett
         assert w[2] == 32    # the old files' capacity is kept as a limit: they run as before
 
@@ -470,6 +495,8 @@ def test_ages_of_a_stateless_pair_style_is_an_error():
     ("viscosity", -1.0, "restart file, type pair 1 1: viscosity must be finite and >= 0, got -1"),
     ("viscosity", 0.01, "viscosity: the smallest gap h_min must be finite and > 0, got 0"),
     ("tangential_damping", -1.0, "tangential_damping must be finite and >= 0, got -1"),
+    ("rolling_friction", -1.0, "rolling: the rolling friction MU_R must be finite and >= 0, got -1"),
+    ("twisting", 0.5, "corrupt twisting flag 0.5"),
     ("time_order", 3, "time_order must be 1 or 2, got 3"),
     ("max_partners", -3, "max_partners must be >= 1 or none (0), got -3"),
 ])
@@ -486,14 +513,15 @@ def test_corrupt_restart_settings_are_refused_by_name(tmp_path, field, value, me
     raw = (tmp_path / "good.restart").read_bytes()
     # the pair style's record: magic, version, max_partners, max_overlap, time_order, law,
     # then for type pair 1 1: setflag, young poisson friction damping gamma volume angle
-    # viscosity min_gap tangential_damping, hysteresis explicit
-    layout = "<iiidii i 10d 2i"
-    head = struct.pack("<iii", 0x67775754, 6, 0)    # max_partners none
+    # viscosity min_gap tangential_damping rolling_friction rolling_damping twisting, hysteresis
+    # explicit
+    layout = "<iiidii i 13d 2i"
+    head = struct.pack("<iii", 0x67775754, 7, 0)    # max_partners none
     at = raw.index(head)
     values = list(struct.unpack_from(layout, raw, at))
     names = ["magic", "version", "max_partners", "max_overlap", "time_order", "law", "setflag", "young",
              "poisson", "friction", "damping", "gamma", "volume", "angle", "viscosity", "min_gap",
-             "tangential_damping", "hysteresis", "explicit"]
+             "tangential_damping", "rolling_friction", "rolling_damping", "twisting", "hysteresis", "explicit"]
     assert values[names.index("young")] == 1e4 and values[names.index("law")] == 1    # radius
     assert values[names.index("time_order")] == 2
     values[names.index(field)] = value

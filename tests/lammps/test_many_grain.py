@@ -55,13 +55,14 @@ def test_step0_forces_identical_across_ranks_and_newton(prep, nprocs, newton):
     assert np.allclose(g[:6], gref[:6], rtol=0, atol=1e-12 * np.abs(gref[:6]).max())
 
 
-@pytest.mark.parametrize("nprocs,newton,viscosity,tangential_damping",
-                         [(2, "off", 0, 0), (4, "on", 0, 0), (2, "off", 0.05, 0), (2, "on", 0.05, 0),
-                          (2, "off", 0, 0.5), (4, "on", 0, 0.5)])
-def test_sheared_trajectories_agree_across_ranks(prep, nprocs, newton, viscosity, tangential_damping):
-    extra = {"viscosity": viscosity, "tangential_damping": tangential_damping}
-    ref, gref = _run(prep, f"sh_ref_{viscosity}_{tangential_damping}", nrun=100, motion="shear", **extra)
-    got, g = _run(prep, f"sh_{nprocs}_{newton}_{viscosity}_{tangential_damping}", nprocs=nprocs,
+@pytest.mark.parametrize("nprocs,newton,viscosity,tangential_damping,rolling",
+                         [(2, "off", 0, 0, 0), (4, "on", 0, 0, 0), (2, "off", 0.05, 0, 0), (2, "on", 0.05, 0, 0),
+                          (2, "off", 0, 0.5, 0), (4, "on", 0, 0.5, 0), (2, "off", 0, 0, 0.05), (4, "on", 0, 0, 0.05)])
+def test_sheared_trajectories_agree_across_ranks(prep, nprocs, newton, viscosity, tangential_damping, rolling):
+    extra = {"viscosity": viscosity, "tangential_damping": tangential_damping, "rolling": rolling}
+    tag = f"{viscosity}_{tangential_damping}_{rolling}"
+    ref, gref = _run(prep, f"sh_ref_{tag}", nrun=100, motion="shear", **extra)
+    got, g = _run(prep, f"sh_{nprocs}_{newton}_{tag}", nprocs=nprocs,
                   newton=newton, nrun=100, motion="shear", **extra)
     pos = lambda a: np.column_stack([a["x"], a["y"], a["z"]])
     assert np.abs(pos(got) - pos(ref)).max() < 1e-8
@@ -119,26 +120,30 @@ def _min_image(d, length):
     return d - length * np.round(d / length)
 
 
-def test_restart_split_on_other_rank_count_matches_unsplit_run(prep):
-    """Free evolution (contacts and bridges form and break) split by a restart.
+@pytest.mark.parametrize("rolling", [0, 0.05])
+def test_restart_split_on_other_rank_count_matches_unsplit_run(prep, rolling):
+    """Free evolution (contacts and bridges form and break) split by a restart, without and
+    with rolling and twisting resistance (their springs in the file's records).
 
     Not under fix deform: it moves the box at the end of a step, after the forces, so the forces
     of the last step before a restart were computed in the previous box and a restarted run
     starts from forces in the new box; that is LAMMPS behaviour for every pair style.
     Undamped: LAMMPS evaluates forces with half-step velocities during a run but with full-step
     velocities in the setup of the next run, so velocity-dependent forces cannot match there."""
-    ref, gref = _run(prep, "full", nrun=400, motion="still", damping=0)
-    _run(prep, "first", nrun=200, motion="still", restart_out="mid_restart", damping=0)
-    got, g = _run(prep, "second", nprocs=2, restart_in="mid_restart", nrun=200, motion="still",
-                  damping=0)
+    extra = {"damping": 0, "rolling": rolling, "rolling_damping": 0}
+    tag = "rolling" if rolling else "plain"    # (file names without '.': LAMMPS's if compares them)
+    ref, gref = _run(prep, f"full_{tag}", nrun=400, motion="still", **extra)
+    _run(prep, f"first_{tag}", nrun=200, motion="still", restart_out=f"mid_restart_{tag}", **extra)
+    got, g = _run(prep, f"second_{tag}", nprocs=2, restart_in=f"mid_restart_{tag}", nrun=200,
+                  motion="still", **extra)
     pos = lambda a: np.column_stack([a["x"], a["y"], a["z"]])
     assert np.abs(_min_image(pos(got) - pos(ref), PREP_BOX)).max() < 1e-10
     assert g[6:8].tolist() == gref[6:8].tolist()
     assert np.allclose(g[:6], gref[:6], rtol=1e-10, atol=1e-12)
     # the same bridge network: the same set of bridged pairs, not only as many
-    assert _bonded_pairs(prep / "second.pairs") == _bonded_pairs(prep / "full.pairs")
-    assert len(_bonded_pairs(prep / "full.pairs")) == gref[6]
-    first, _ = _run(prep, "first", nrun=0, motion="still", damping=0)
+    assert _bonded_pairs(prep / f"second_{tag}.pairs") == _bonded_pairs(prep / f"full_{tag}.pairs")
+    assert len(_bonded_pairs(prep / f"full_{tag}.pairs")) == gref[6]
+    first, _ = _run(prep, f"first_{tag}", nrun=0, motion="still", **extra)
     assert np.abs(_min_image(pos(first) - pos(ref), PREP_BOX)).max() > 1e-4, "grains should move"
 
 
@@ -297,6 +302,8 @@ def _state_after(lmp):
     (37, "young 1e4 poisson 0.3 friction 0.3 damping 0.3 capillary 0.1 1e-3"),
     (37, "young 1e4 poisson 0.3 friction 0.3 damping 0.3 tangential_damping 0.5 capillary 0.1 1e-3"),
     (37, "young 1e4 poisson 0.3 friction 0.3 damping 0 tangential_damping 0.5 capillary 0.1 1e-3"),
+    (37, "young 1e4 poisson 0.3 friction 0.3 damping 0 rolling 0.05 0 twisting marshall capillary 0.1 1e-3"),
+    (37, "young 1e4 poisson 0.3 friction 0.3 damping 0.3 tangential_damping 0.5 rolling 0.05 0.3 twisting marshall capillary 0.1 1e-3"),
 ])
 def test_periodic_restart_files_continue_the_run_exactly(prep, tmp_path, every, coeff):
     """A file written during a run by 'restart N' holds that step's pair states: continued

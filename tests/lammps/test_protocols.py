@@ -263,6 +263,26 @@ def test_shear_with_a_tangential_dashpot(compressed, tmp_path):
     assert bad.returncode != 0 and "-var zeta_t needs friction" in bad.stdout
 
 
+def test_shear_with_rolling_resistance(compressed, tmp_path):
+    """-var mu_r and -var twisting give the contacts rolling and twisting resistance (pair_coeff
+    ... rolling MU_R ZETA_R twisting marshall), read into a state written without them (its
+    records gain unloaded rotational springs), named in the MODEL line only when on; it reaches
+    the pair style; without friction it is an error that names them."""
+    d, _ = compressed
+    common = {"in": d / "cmp.restart", "I": 0.1, "strain": 0.05, "every": 100}
+    r = _deck("shear.in", tmp_path, **common, out="roll", mu_r=0.1, twisting="marshall")
+    assert r.returncode == 0, r.stdout[-3000:]
+    model = [l for l in r.stdout.splitlines() if l.startswith("MODEL ")][-1]
+    assert model.endswith("mu_r 0.1 zeta_r 0.3 twisting marshall")
+    assert "mu_r 0.1" in (tmp_path / "roll.series").read_text().splitlines()[0]
+    plain = _deck("shear.in", tmp_path, **common, out="plain")
+    assert plain.returncode == 0 and "mu_r" not in plain.stdout
+    rolling, free = read_series(tmp_path / "roll.series"), read_series(tmp_path / "plain.series")
+    assert not np.array_equal(rolling["mu"], free["mu"])
+    bad = _deck("shear.in", tmp_path, **common, out="bad", mu_r=0.1, mu=0)
+    assert bad.returncode != 0 and "-var mu_r and -var twisting need friction" in bad.stdout
+
+
 def test_shear_continues_in_restart_chained_pieces(compressed, tmp_path):
     """Two pieces of strain 0.2 (-var continue yes) against one of 0.4: the second piece goes on
     with the first one's velocities, strain and pair ages, so it follows the unbroken run until

@@ -302,6 +302,7 @@ def test_a_region_wall_agrees_across_ranks_and_restart_files(tmp_path_factory):
     ("fix w all granular/wet/wall zplane 0 NULL " + MATERIAL + " shear z 1", "shear z moves a zplane wall along its normal"),
     ("fix w all granular/wet/wall zplane 0 NULL young 1e5 poisson 0.7 friction 0.3", "poisson must be in (-1, 0.5)"),
     ("fix w all granular/wet/wall zplane 0 NULL young 1e5 friction 0.3", "missing required keyword 'poisson'"),
+    ("fix w all granular/wet/wall zplane 0 NULL " + MATERIAL + " rolling 0.1 0.3", "a wall resists no rolling or twisting"),
 ])
 def test_bad_wall_lines_name_the_problem(line, message):
     lmp = one_grain(2.0)

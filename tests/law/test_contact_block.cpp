@@ -1,6 +1,6 @@
 // The block law (law/contact_block.h) against the per-pair law contact<F>() it runs: over random
 // contacts of every kind (new and old, loading and unloading, sticking and sliding, wet and dry,
-// with and without viscous bridges, shared and per-pair parameters), forces, levers, losses and the advanced state agree to
+// with and without viscous bridges, rolling resistance, shared and per-pair parameters), forces, levers, moments, losses and the advanced state agree to
 // round-off. The block loop is vectorised and the per-pair one is not, so the two differ at most
 // by the rounding of fused multiply-adds.
 #include "law/vectorise.h"    // first, as in pair_granular_wet.cpp: the block loop under test is the vectorised one
@@ -20,7 +20,7 @@ constexpr double rtol = 1e-12;
 struct Case {
   PairParams p;
   ContactInput in;
-  PairState s;
+  RollingPairState s;    // (its PairState part for the kernels without rolling resistance)
 };
 
 Case random_case(std::mt19937 &g, bool wet)
@@ -32,6 +32,9 @@ Case random_case(std::mt19937 &g, bool wet)
   c.p.friction = 0.3 * pos(g);
   c.p.damping = 0.8 * pos(g);
   c.p.tangential_damping = 0.5 * pos(g);    // (read by the kernels with the dashpot only)
+  c.p.rolling_friction = 0.1 * pos(g);      // (and these by those with rolling resistance)
+  c.p.rolling_damping = 0.5 * pos(g);
+  c.p.twisting = pos(g) > 0.5 ? 1.0 : 0.0;
   if (wet) {
     c.p.tension_cos = 0.3 * (1.0 + pos(g));
     c.p.volume = 1e-3;
@@ -46,6 +49,8 @@ Case random_case(std::mt19937 &g, bool wet)
   c.in.radius_j = 0.5 * (1.0 + 0.2 * u(g));
   c.in.gap = -0.02 * pos(g) * c.in.radius_i;
   c.in.reduced_mass = 0.25 * (1.0 + 0.2 * u(g));
+  c.in.mass_i = 0.5 * (1.0 + 0.2 * u(g));
+  c.in.mass_j = 0.5 * (1.0 + 0.2 * u(g));
   c.in.relative_velocity = {1e-2 * u(g), 1e-2 * u(g), 1e-2 * u(g)};
   c.in.omega_i = {1e-2 * u(g), 1e-2 * u(g), 1e-2 * u(g)};
   c.in.omega_j = {1e-2 * u(g), 1e-2 * u(g), 1e-2 * u(g)};
@@ -62,6 +67,8 @@ Case random_case(std::mt19937 &g, bool wet)
     c.s.normal_stiffness = 2.0 * c.p.effective_modulus * std::sqrt(0.25 * 0.01 * (1.0 + u(g)));
     const double reach = kind > 0.6 ? 3.0 : 0.3;    // many slide
     c.s.tangential_force = {reach * u(g), reach * u(g), reach * u(g)};
+    c.s.rotation.rolling = {0.1 * reach * u(g), 0.1 * reach * u(g), 0.1 * reach * u(g)};
+    c.s.rotation.twisting = 0.01 * reach * u(g);
   }
   if (wet && pos(g) > 0.5) {
     c.s.bridge = 1.0;
@@ -124,8 +131,9 @@ template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int s
     b.cz[k] = c.in.full_step_correction.z;
     b.sxi[k] = c.in.spin_correction_i.x, b.syi[k] = c.in.spin_correction_i.y, b.szi[k] = c.in.spin_correction_i.z;
     b.sxj[k] = c.in.spin_correction_j.x, b.syj[k] = c.in.spin_correction_j.y, b.szj[k] = c.in.spin_correction_j.z;
+    b.mass_i[k] = c.in.mass_i, b.mass_j[k] = c.in.mass_j;
     b.set_params<F>(k, c.p);
-    b.set_state(k, c.s);
+    b.set_state<F>(k, c.s);
   }
   contact_block<F, Losses>(b, shared ? &cases[0].p : nullptr, cases[0].in.dt, cases[0].in.damping_dt,
                            cases[0].in.time);
@@ -138,8 +146,30 @@ template <class F, bool Losses> void compare(std::mt19937 &g, bool shared, int s
     c.in.n = b.normal(k);
     c.in.gap = b.gap[k];
     TangentialLosses losses;
-    const PairForce want = contact<F>(c.p, c.in, c.s, Losses ? &losses : nullptr);
-    same(b.force<F>(k), want, b.state(k), c.s, F::tangential_damped ? 1e-9 : rtol);
+    RotationalLosses rotational_losses;
+    const PairForce want = contact<F>(c.p, c.in, c.s, Losses ? &losses : nullptr, Losses ? &rotational_losses : nullptr);
+    same(b.force<F>(k), want, b.state<F>(k), c.s, F::tangential_damped ? 1e-9 : rtol);
+    if constexpr (F::rolling) {
+      const PairForce got = b.force<F>(k);
+      const RollingPairState state = b.state<F>(k);
+      const double scale = std::sqrt(dot(want.moment, want.moment)) + std::sqrt(dot(c.s.rotation.rolling, c.s.rotation.rolling)) +
+          std::fabs(c.s.rotation.twisting) + 1e-300;
+      const double tol = F::tangential_damped ? 1e-9 : rtol;
+      CHECK_NEAR(got.moment.x, want.moment.x, 0.0, tol * scale);
+      CHECK_NEAR(got.moment.y, want.moment.y, 0.0, tol * scale);
+      CHECK_NEAR(got.moment.z, want.moment.z, 0.0, tol * scale);
+      CHECK_NEAR(state.rotation.rolling.x, c.s.rotation.rolling.x, 0.0, tol * scale);
+      CHECK_NEAR(state.rotation.rolling.y, c.s.rotation.rolling.y, 0.0, tol * scale);
+      CHECK_NEAR(state.rotation.rolling.z, c.s.rotation.rolling.z, 0.0, tol * scale);
+      CHECK_NEAR(state.rotation.twisting, c.s.rotation.twisting, 0.0, tol * scale);
+      if (Losses) {
+        const double lscale = std::fabs(rotational_losses.stiffness) + std::fabs(rotational_losses.slip) +
+            std::fabs(rotational_losses.dashpot) + 1e-300;
+        CHECK_NEAR(b.loss_rotational_stiffness[k], rotational_losses.stiffness, 0.0, 1e-9 * lscale);
+        CHECK_NEAR(b.loss_rotational_slip[k], rotational_losses.slip, 0.0, 1e-9 * lscale);
+        CHECK_NEAR(b.loss_rotational_dashpot[k], rotational_losses.dashpot, 0.0, 1e-9 * lscale);
+      }
+    }
     if (Losses) {
       // the losses are differences of spring energies: their rounding is that of the energy
       const double scale = std::fabs(losses.stiffness) + std::fabs(losses.sliding) + 1e-300 +
@@ -184,6 +214,10 @@ int main()
     all_kinds<Features<false, true, false, MaugisRadius, true, false, true>>(g);
     all_kinds<Features<false, true, true, MaugisRadius, false, false, true>>(g);
     all_kinds<Features<true, true, true, MaugisRadius, true, true, true>>(g);
+    // rolling and twisting resistance, with and without the dashpots, at both orders
+    all_kinds<Features<false, true, true, MaugisRadius, true, false, false, true>>(g);
+    all_kinds<Features<false, true, true, MaugisRadius, false, false, true, true>>(g);
+    all_kinds<Features<true, true, true, MaugisRadius, true, true, true, true>>(g);
   }
   // the block changes nothing it was not asked to: a sticking pair that did not move keeps its
   // force exactly (no rounding from the vector path)
@@ -206,7 +240,7 @@ int main()
     b.reduced_mass[0] = c.in.reduced_mass;
     b.vx[0] = b.vy[0] = b.vz[0] = b.wix[0] = b.wiy[0] = b.wiz[0] = b.wjx[0] = b.wjy[0] = b.wjz[0] = 0.0;
     b.cx[0] = b.cy[0] = b.cz[0] = 0.0;
-    b.set_state(0, c.s);
+    b.set_state<F>(0, c.s);
     // one step stores the block's own K_N of this geometry (a K_N computed here could differ
     // in the last bit and rescale the force); the next must keep the force as it is
     contact_block<F, false>(b, &c.p, c.in.dt, c.in.damping_dt, c.in.time);

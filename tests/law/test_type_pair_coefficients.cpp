@@ -1,7 +1,8 @@
 // The pair_coeff table of pair style granular/wet (type_pair_coefficients.h): what is set is
-// what is read back, field by field; the restart record has the layout of restart version 6
-// (10 reals in the order young, poisson, friction, damping, surface tension, volume, angle,
-// viscosity, min_gap, tangential damping; then hysteresis, explicit); and the arrays fix adapt
+// what is read back, field by field; the restart record has the layout of restart version 7
+// (13 reals in the order young, poisson, friction, damping, surface tension, volume, angle,
+// viscosity, min_gap, tangential damping, rolling friction, rolling damping, twisting; then
+// hysteresis, explicit); and the arrays fix adapt
 // writes through are
 // the table's own storage.
 #include "check.h"
@@ -26,6 +27,9 @@ TypePairCoefficients sample(double scale)
   c.material.viscosity = 1e-3 * scale;
   c.material.min_gap = 1e-4 * scale;
   c.material.tangential_damping = 0.5 * scale;
+  c.material.rolling_friction = 0.05 * scale;
+  c.material.rolling_damping = 0.3 * scale;
+  c.material.twisting = 1.0;
   c.hysteresis = 0;
   return c;
 }
@@ -36,7 +40,8 @@ bool same(const TypePairCoefficients &a, const TypePairCoefficients &b)
   return m.young == n.young && m.poisson == n.poisson && m.friction == n.friction &&
       m.damping == n.damping && m.surface_tension == n.surface_tension && m.volume == n.volume &&
       m.contact_angle == n.contact_angle && m.viscosity == n.viscosity && m.min_gap == n.min_gap &&
-      m.tangential_damping == n.tangential_damping && a.hysteresis == b.hysteresis;
+      m.tangential_damping == n.tangential_damping && m.rolling_friction == n.rolling_friction &&
+      m.rolling_damping == n.rolling_damping && m.twisting == n.twisting && a.hysteresis == b.hysteresis;
 }
 
 }    // namespace
@@ -61,16 +66,17 @@ int main()
   CHECK(t.is_explicit(1, 2) && !t.is_explicit(3, 3));
   CHECK(!same(t.get(2, 1), a));    // (the table does not mirror: the pair style mixes [i][j], i <= j)
 
-  // the restart record: the layout of restart version 6 (the law is a pair_style setting), and
+  // the restart record: the layout of restart version 7 (the law is a pair_style setting), and
   // it round-trips
   double d[CoefficientTable::nreal];
   int k[CoefficientTable::nint];
   t.record(1, 2, d, k);
-  const double want[10] = {1e4, 0.3, 0.4, 0.8, 0.07, 1e-3, 0.2, 1e-3, 1e-4, 0.5};
-  for (int f = 0; f < 10; f++) CHECK_NEAR(d[f], want[f], 0.0, 0.0);
+  const double want[13] = {1e4, 0.3, 0.4, 0.8, 0.07, 1e-3, 0.2, 1e-3, 1e-4, 0.5, 0.05, 0.3, 1.0};
+  for (int f = 0; f < 13; f++) CHECK_NEAR(d[f], want[f], 0.0, 0.0);
   CHECK(k[0] == 0 && k[1] == 1);
-  CHECK(CoefficientTable::nreal == 10 && CoefficientTable::nint == 2 &&
-        CoefficientTable::nreal_before_viscosity == 7 && CoefficientTable::nreal_before_tangential_damping == 9);
+  CHECK(CoefficientTable::nreal == 13 && CoefficientTable::nint == 2 &&
+        CoefficientTable::nreal_before_viscosity == 7 && CoefficientTable::nreal_before_tangential_damping == 9 &&
+        CoefficientTable::nreal_before_rolling == 10);
   CoefficientTable u;
   u.allocate(3);
   u.set_record(2, 2, d, k);

@@ -32,6 +32,12 @@ CAMPAIGN = textwrap.dedent('''\
     inherit = ["seed"]
     vars = { Pstar = 1, I = 0.01, strain = 10.0 }
     grid = { eta = [0, 5.4e-3, 5.4e-2] }
+    [stages.rolling]
+    deck = "shear.in"
+    after = "assemble"
+    inherit = ["seed"]
+    vars = { Pstar = 1, I = 0.01, strain = 10.0 }
+    grid = { mu_r = [0.1] }
     ''')
 # mu* of the synthetic runs: a seed offset on a linear rise with eta
 MU = {21: 0.60, 22: 0.62}
@@ -59,6 +65,8 @@ def test_the_table_gives_the_mean_over_seeds_and_its_error(tmp_path):
         if r.stage == "assemble":
             r.archive.mkdir(parents=True, exist_ok=True)
             (r.archive / "done.json").write_text(json.dumps({"params": r.params, "wall_seconds": 60.0}))
+        elif r.stage == "rolling":    # mu* up by mu_r
+            _run(r.archive, r.params, MU[r.params["seed"]] + r.params["mu_r"], rng)
         elif not (r.params["eta"] == 5.4e-2 and r.params["seed"] == 22):    # one not run
             _run(r.archive, r.params, MU[r.params["seed"]] + 2.0 * r.params["eta"], rng)
     res = open_questions.build(spec, tmp_path)
@@ -80,6 +88,12 @@ def test_the_table_gives_the_mean_over_seeds_and_its_error(tmp_path):
     doc = res["report"].read_text()
     assert "| 0.054 | 1 |" in doc and "Δμ*" in doc
     assert "- `viscous`: 1 run(s), about 2 min each on one core: `eta0.054__seed22`" in doc
+    # the rolling resistance against the runs without it (eta 0) from the same seeds
+    rolling = res["options"]["rolling"]["rows"]
+    assert [r["mu_r"] for r in rolling] == [0.1] and rolling[0]["seeds"] == 2
+    assert rolling[0]["dmu"] == pytest.approx(0.1, rel=2e-2)
+    assert "## Rolling resistance" in doc and "| 0.1 | 2 |" in doc
+    assert (tmp_path / "tables" / "rolling.csv").exists()
 
 
 def test_an_unreadable_run_is_named_not_fatal(tmp_path):
