@@ -11,6 +11,8 @@ the fcc lattice of the deck (--packing fcc). Variants:
                                      instead of a vectorised block of contacts)
   tally                              dry plus the stress tallies on every step
   ledger                             wet plus the energy ledger (compute granular/wet/energy)
+  rolling                            dry plus rolling and twisting resistance (rolling 0.1 0.3
+                                     twisting marshall)
   generic                            dry with the plugin built without -march=native
                                      (build/generic, made by 'make bench')
   granular, hertz                    pair granular (hertz/material + mindlin_rescale/force) and
@@ -33,7 +35,7 @@ from granular_wet.session import lmp_command, plugin_env, wheel_lmp
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 STYLES = ["dry", "wet", "frictionless", "undamped", "tally", "ledger", "generic", "granular", "hertz",
-          "dry_order1", "wet_order1", "dry_pair", "wet_pair", "viscous", "tangential"]
+          "dry_order1", "wet_order1", "dry_pair", "wet_pair", "viscous", "tangential", "rolling"]
 LABELS = {
     "dry": "granular/wet dry (Hertz-Mindlin, damped)",
     "wet": "granular/wet wet (V = 1e-3 a^3, P* = 1)",
@@ -50,6 +52,7 @@ LABELS = {
     "wet_pair": "granular/wet wet, kernel pair",
     "viscous": "granular/wet wet + viscous bridges (viscosity 0.01, h_min 1e-3 a)",
     "tangential": "granular/wet dry + tangential dashpot (tangential_damping 0.5)",
+    "rolling": "granular/wet dry + rolling and twisting resistance (rolling 0.1 0.3 twisting marshall)",
 }
 
 

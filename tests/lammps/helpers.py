@@ -68,6 +68,31 @@ def move_grain2(lmp, x2):
     lmp.command(f"set atom 2 x {x2!r} y {pos[1][1]!r} z {pos[1][2]!r}")
 
 
+def rotation_matrix(axis, angle):
+    """The rotation by angle (radians) about axis."""
+    a = np.asarray(axis, float) / np.linalg.norm(axis)
+    k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
+
+
+def rotate_pair_rigidly(lmp, center, axis, angle, dt, nsteps):
+    """Turn the two grains rigidly about axis through center by angle per step, for nsteps
+    steps: positions by displace_atoms, velocities and spins those of the rotation, then one
+    step ('run 1') each time. Returns the rotation matrix of the whole turn."""
+    ax = np.asarray(axis, float) / np.linalg.norm(axis)
+    w = angle / dt
+    for _ in range(nsteps):
+        lmp.command(f"displace_atoms all rotate {float(center[0])!r} {float(center[1])!r} {float(center[2])!r} "
+                    f"{float(ax[0])!r} {float(ax[1])!r} {float(ax[2])!r} {math.degrees(angle)!r}")
+        x = per_atom(lmp, "x")
+        for i in (1, 2):
+            v = w * np.cross(ax, x[i - 1] - center)
+            lmp.command(f"set atom {i} vx {float(v[0])!r} vy {float(v[1])!r} vz {float(v[2])!r} "
+                        f"omega {float(w * ax[0])!r} {float(w * ax[1])!r} {float(w * ax[2])!r}")
+        lmp.command("run 1")
+    return rotation_matrix(ax, nsteps * angle)
+
+
 def run_lmp(deck, variables=None, nprocs=1, cwd=None, env=None, timeout=600, plugin_line=True):
     """Run a deck with .venv/bin/lmp (under mpirun when nprocs > 1); returns the CompletedProcess."""
     cmd = lmp_command(deck, variables, nprocs=nprocs, log="log.lammps", options=["-nocite"])

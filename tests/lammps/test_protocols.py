@@ -243,44 +243,37 @@ def test_shear_with_viscous_bridges(compressed, tmp_path):
     assert viscous["sxy"][0] > 1.5 * inviscid["sxy"][0] > 0
 
 
-def test_shear_with_a_tangential_dashpot(compressed, tmp_path):
-    """-var zeta_t gives the contacts a tangential dashpot (pair_coeff ... tangential_damping),
-    named in the MODEL line and the outputs' headers only when it is on; it reaches the pair
-    style (the run leaves the one without it from the same start); without friction it is an
-    error that names it."""
+def _option_reaches_the_shear(compressed, tmp_path, option, model_tail, error):
+    """A shear.in option (-var NAME VALUE in `option`) is named at the end of the MODEL line and
+    in the outputs' headers only when it is on; it reaches the pair style (the run leaves the one
+    without it from the same start); without friction it is an error that names it."""
     d, _ = compressed
     common = {"in": d / "cmp.restart", "I": 0.1, "strain": 0.05, "every": 100}
-    r = _deck("shear.in", tmp_path, **common, out="td", zeta_t=0.5)
+    r = _deck("shear.in", tmp_path, **common, out="with", **option)
     assert r.returncode == 0, r.stdout[-3000:]
     model = [l for l in r.stdout.splitlines() if l.startswith("MODEL ")][-1]
-    assert model.endswith("zeta_t 0.5")
-    assert "zeta_t 0.5" in (tmp_path / "td.series").read_text().splitlines()[0]
+    assert model.endswith(model_tail)
+    assert model_tail in (tmp_path / "with.series").read_text().splitlines()[0]
     plain = _deck("shear.in", tmp_path, **common, out="plain")
-    assert plain.returncode == 0 and "zeta_t" not in plain.stdout
-    with_dashpot, without = read_series(tmp_path / "td.series"), read_series(tmp_path / "plain.series")
-    assert not np.array_equal(with_dashpot["mu"], without["mu"])
-    bad = _deck("shear.in", tmp_path, **common, out="bad", zeta_t=0.5, mu=0)
-    assert bad.returncode != 0 and "-var zeta_t needs friction" in bad.stdout
+    first = next(iter(option))
+    assert plain.returncode == 0 and f" {first} " not in plain.stdout.split("MODEL ")[-1].splitlines()[0]
+    on, off = read_series(tmp_path / "with.series"), read_series(tmp_path / "plain.series")
+    assert not np.array_equal(on["mu"], off["mu"])
+    bad = _deck("shear.in", tmp_path, **common, out="bad", **option, mu=0)
+    assert bad.returncode != 0 and error in bad.stdout
+
+
+def test_shear_with_a_tangential_dashpot(compressed, tmp_path):
+    """-var zeta_t gives the contacts a tangential dashpot (pair_coeff ... tangential_damping)."""
+    _option_reaches_the_shear(compressed, tmp_path, {"zeta_t": 0.5}, "zeta_t 0.5", "-var zeta_t needs friction")
 
 
 def test_shear_with_rolling_resistance(compressed, tmp_path):
     """-var mu_r and -var twisting give the contacts rolling and twisting resistance (pair_coeff
     ... rolling MU_R ZETA_R twisting marshall), read into a state written without them (its
-    records gain unloaded rotational springs), named in the MODEL line only when on; it reaches
-    the pair style; without friction it is an error that names them."""
-    d, _ = compressed
-    common = {"in": d / "cmp.restart", "I": 0.1, "strain": 0.05, "every": 100}
-    r = _deck("shear.in", tmp_path, **common, out="roll", mu_r=0.1, twisting="marshall")
-    assert r.returncode == 0, r.stdout[-3000:]
-    model = [l for l in r.stdout.splitlines() if l.startswith("MODEL ")][-1]
-    assert model.endswith("mu_r 0.1 zeta_r 0.3 twisting marshall")
-    assert "mu_r 0.1" in (tmp_path / "roll.series").read_text().splitlines()[0]
-    plain = _deck("shear.in", tmp_path, **common, out="plain")
-    assert plain.returncode == 0 and "mu_r" not in plain.stdout
-    rolling, free = read_series(tmp_path / "roll.series"), read_series(tmp_path / "plain.series")
-    assert not np.array_equal(rolling["mu"], free["mu"])
-    bad = _deck("shear.in", tmp_path, **common, out="bad", mu_r=0.1, mu=0)
-    assert bad.returncode != 0 and "-var mu_r and -var twisting need friction" in bad.stdout
+    records gain unloaded rotational springs)."""
+    _option_reaches_the_shear(compressed, tmp_path, {"mu_r": 0.1, "twisting": "marshall"},
+                              "mu_r 0.1 zeta_r 0.3 twisting marshall", "-var mu_r and -var twisting need friction")
 
 
 def test_shear_continues_in_restart_chained_pieces(compressed, tmp_path):

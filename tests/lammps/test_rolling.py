@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from helpers import per_atom, two_grains
+from helpers import per_atom, rotate_pair_rigidly, two_grains
 
 E, NU, MU, MU_R = 1.0e4, 0.3, 0.5, 0.05
 ETILDE = E / (1 - NU**2)
@@ -102,22 +102,9 @@ def test_a_rigid_rotation_turns_the_stored_moment_with_the_pair(axis):
     t_ref = per_atom(lmp, "torque")[0]
     assert np.linalg.norm(t_ref) > 0
     center = np.array([0.5 * (1.0 - overlap), 0, 0])
-    ax = np.asarray(axis, float) / np.linalg.norm(axis)
-    ang, nsteps = 0.01, 30
-    w = ang / dt
-    for _ in range(nsteps):
-        lmp.command(f"displace_atoms all rotate {float(center[0])!r} 0 0 {float(ax[0])!r} {float(ax[1])!r} "
-                    f"{float(ax[2])!r} {math.degrees(ang)!r}")
-        x = per_atom(lmp, "x")
-        for i in (1, 2):
-            v = w * np.cross(ax, x[i - 1] - center)
-            lmp.command(f"set atom {i} vx {float(v[0])!r} vy {float(v[1])!r} vz {float(v[2])!r} "
-                        f"omega {float(w * ax[0])!r} {float(w * ax[1])!r} {float(w * ax[2])!r}")
-        lmp.command("run 1")
+    rotation = rotate_pair_rigidly(lmp, center, axis, 0.01, dt, 30)
     t = per_atom(lmp, "torque")[0]
     lmp.close()
-    k = np.array([[0, -ax[2], ax[1]], [ax[2], 0, -ax[0]], [-ax[1], ax[0], 0]])
-    rotation = np.eye(3) + math.sin(nsteps * ang) * k + (1 - math.cos(nsteps * ang)) * k @ k
     assert np.linalg.norm(t) == pytest.approx(np.linalg.norm(t_ref), rel=1e-9)
     print("rotation error", np.linalg.norm(t - rotation @ t_ref) / np.linalg.norm(t_ref))
     assert np.linalg.norm(t - rotation @ t_ref) < 1e-5 * np.linalg.norm(t_ref)

@@ -7,7 +7,7 @@ import pytest
 
 from granular_wet.restitution import restitution
 
-from helpers import per_atom, two_grains
+from helpers import per_atom, rotate_pair_rigidly, two_grains
 
 E, NU, MU = 1.0e4, 0.3, 0.3
 GAMMA, VOL = 0.1, 1.0e-3  # F0 = pi Gamma a = 0.314, D0 = 0.1 a
@@ -213,12 +213,6 @@ def test_tangential_stiffness_and_coulomb_on_elastic_force(coeff):
     assert n_elastic < len(ft) - 10
 
 
-def _rotation(axis, angle):
-    a = np.asarray(axis, float) / np.linalg.norm(axis)
-    k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
-    return np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k
-
-
 @pytest.mark.parametrize("axis", [(0, 0, 1), (1, 0, 0), (0, 1, 1)])
 def test_rigid_rotation_keeps_forces_and_turns_spring(axis):
     """Rotate a loaded bonded pair rigidly: force magnitudes fixed, the force turns with the pair.
@@ -234,25 +228,13 @@ def test_rigid_rotation_keeps_forces_and_turns_spring(axis):
     f_ref = per_atom(lmp, "f")[0]
     assert np.linalg.norm(f_ref[1:]) > 0
     center = np.array([0.5 * (1.0 - overlap), 0, 0])
-    ax = np.asarray(axis, float) / np.linalg.norm(axis)
-    ang = 0.01  # rotation per update
-    w = ang / dt
-    nsteps = 30
-    for _ in range(nsteps):
-        lmp.command(f"displace_atoms all rotate {float(center[0])!r} 0 0 {float(ax[0])!r} {float(ax[1])!r} {float(ax[2])!r} "
-                    f"{math.degrees(ang)!r}")
-        x = per_atom(lmp, "x")
-        for i in (1, 2):
-            v = w * np.cross(ax, x[i - 1] - center)
-            lmp.command(f"set atom {i} vx {float(v[0])!r} vy {float(v[1])!r} vz {float(v[2])!r} "
-                        f"omega {float(w * ax[0])!r} {float(w * ax[1])!r} {float(w * ax[2])!r}")
-        lmp.command("run 1")
+    rotation = rotate_pair_rigidly(lmp, center, axis, 0.01, dt, 30)
     f = per_atom(lmp, "f")[0]
     lmp.close()
-    want = _rotation(ax, nsteps * ang) @ f_ref
+    want = rotation @ f_ref
     assert np.linalg.norm(f) == pytest.approx(np.linalg.norm(f_ref), rel=1e-12)
     x_ref = np.array([1.0, 0, 0])
-    n = _rotation(ax, nsteps * ang) @ x_ref
+    n = rotation @ x_ref
     assert np.dot(f, n) == pytest.approx(np.dot(f_ref, x_ref), rel=1e-12)
     # direction: the update turns the spring to second order in the angle per step
     print("rotation error", np.linalg.norm(f - want) / np.linalg.norm(f_ref))
