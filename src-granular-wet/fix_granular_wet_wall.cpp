@@ -251,8 +251,21 @@ template <class F> void FixGranularWetWall::apply_features(PairGranularWet &pair
     find_contacts(i, reach + r);
     double *slots = record[i];
 
-    // slots whose wall is out of reach now: the pair is lost (only after a jump of a radius in a
-    // step: the bridge broke somewhere beyond D0, where its energy is 0)
+    // A pair whose record ends at this (advancing) step: the ledger's share of what it held
+    // (law/energy.h), and its slot freed. rupture_gap: the gap where its bridge broke (to a wall
+    // of radius wall_radius), or < 0 for a wall out of reach (after a jump of a radius in a
+    // step: the bridge broke somewhere beyond D0, where its energy is 0).
+    auto lose = [&](double *slot, const PairState &s, double approach, double rupture_gap, double wall_radius) {
+      if (ledger && ledger_dt > 0.0 && !s.empty()) {
+        ledger->stiffness += stored_spring_energy(p, s);
+        if (s.contact != 0.0) ledger->viscous += contact_end_viscous<F>(p, m, s.normal_stiffness, approach, ledger_dt);
+        if (s.bridge != 0.0 && rupture_gap >= 0.0)
+          ledger->bridge += rupture_loss<F>(p, rupture_gap, -approach * ledger_dt, r, wall_radius);
+      }
+      slot[0] = -1.0;
+      const PairState empty;
+      std::memcpy(slot + 1, &empty, sizeof(PairState));
+    };
     if (advance) {
       for (int k = 0; k < nslot; k++) {
         double *slot = slots + k * slot_doubles;
@@ -262,13 +275,7 @@ template <class F> void FixGranularWetWall::apply_features(PairGranularWet &pair
         if (near) continue;
         PairState s;
         std::memcpy(static_cast<void *>(&s), slot + 1, sizeof(PairState));
-        if (ledger && ledger_dt > 0.0) {
-          ledger->stiffness += stored_spring_energy(p, s);
-          if (s.contact != 0.0) ledger->viscous += contact_end_viscous<F>(p, m, s.normal_stiffness, 0.0, ledger_dt);
-        }
-        slot[0] = -1.0;
-        const PairState empty;
-        std::memcpy(slot + 1, &empty, sizeof(PairState));
+        lose(slot, s, 0.0, -1.0, plane_wall_radius);
       }
     }
 
@@ -289,18 +296,7 @@ template <class F> void FixGranularWetWall::apply_features(PairGranularWet &pair
       const double approach = dot(velocity - c.velocity, g.n);
       const Category category = classify<F>(p, g.gap, s);
       if (category == Category::None) {
-        if (advance && !s.empty()) {
-          if (ledger && ledger_dt > 0.0) {
-            ledger->stiffness += stored_spring_energy(p, s);
-            if (s.contact != 0.0) ledger->viscous += contact_end_viscous<F>(p, m, s.normal_stiffness, approach, ledger_dt);
-            if (s.bridge != 0.0) ledger->bridge += rupture_loss<F>(p, g.gap, -approach * ledger_dt, r, c.wall_radius);
-          }
-        }
-        if (advance) {
-          slot[0] = -1.0;
-          const PairState empty;
-          std::memcpy(slot + 1, &empty, sizeof(PairState));
-        }
+        if (advance) lose(slot, s, approach, g.gap, c.wall_radius);
         continue;
       }
       if (g.gap < 0.0 && -g.gap > overlap_factor * r)
