@@ -80,7 +80,7 @@ PairGranularWet::PairGranularWet(LAMMPS *lmp) :
     Pair(lmp), params(nullptr), max_partners(DEFAULT_MAX_PARTNERS), max_overlap(DEFAULT_MAX_OVERLAP),
     second_order(true), block(new ContactBlock{}), pending(new Pending[block_capacity]),
     bridges(new PendingBridge[block_capacity]),
-    block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false), any_viscous(false), any_tangential_damping(false), any_rolling(false),
+    block_limit(block_capacity), shared_params(nullptr), any_wet(false), any_friction(false), any_damping(false), any_viscous(false), any_tangential_damping(false), any_rolling(false), dashpot_warned(false),
     law_in_use(granular_wet::default_bridge_law), store(nullptr), velocity(nullptr), tally_on(false), ledger_on(false)
 {
   single_block = std::make_unique<ContactBlock>();
@@ -311,6 +311,38 @@ void PairGranularWet::check_viscous_step() const
                    all.type, all.rate_dt);
 }
 
+// The tangential dashpot acts on the contact points, which the spins move too: for solid spheres
+// (I = 2/5 m r^2, levers ~ r) the contact point's mass is m* / 3.5, so the dashpot damps it at
+// gamma 3.5 / m* = 7 zeta_t sqrt(K_T / m*). Its explicit update, with the extrapolated full-step
+// velocity, goes unstable near rate dt = 1; checked over the contacts at each neighbour build
+// (K_N from their records), warned once per run. (collective)
+void PairGranularWet::check_tangential_dashpot_step()
+{
+  struct {
+    double rate_dt;
+    int tag;
+  } worst{0.0, 0}, all{0.0, 0};
+  const double *rmass = atom->rmass;
+  const int *type = atom->type;
+  store->for_each_slot([&](int i, int j, const PairState &s) {
+    if (s.contact == 0.0) return;
+    const PairParams &p = params[type[i]][type[j]];
+    const double mstar = rmass[i] * rmass[j] / (rmass[i] + rmass[j]);
+    const double rate_dt = 7.0 * p.tangential_damping * std::sqrt(p.stiffness_ratio * s.normal_stiffness / mstar) * update->dt;
+    if (rate_dt > worst.rate_dt) worst = {rate_dt, static_cast<int>(atom->tag[i])};
+  });
+  MPI_Allreduce(&worst, &all, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
+  if (all.rate_dt > 1.0) {
+    dashpot_warned = true;
+    if (comm->me == 0)
+      error->warning(FLERR,
+                     "Pair granular/wet: the tangential dashpot of a contact of atom {} damps its contact "
+                     "points at 7 zeta_t sqrt(K_T/m*) = {:.3g} / dt: its explicit update is past its "
+                     "stability limit (about 1 / dt); lower tangential_damping or the time step",
+                     all.tag, all.rate_dt);
+  }
+}
+
 // The cutoffs come from the largest radius of each type at the start of the run: a grain that
 // grew since (fix adapt on the diameter, set between runs is fine) could miss contacts. Checked
 // at every neighbour-list build, O(N).
@@ -490,6 +522,7 @@ void PairGranularWet::init_style()
 
   select_features(true);
   if (any_viscous) check_viscous_step();
+  dashpot_warned = false;
 
   neighbor->add_request(this);
 
@@ -753,7 +786,10 @@ void PairGranularWet::compute(int eflag, int vflag)
                "Pair granular/wet: per-pair state is not aligned with the neighbour list (atoms "
                "were moved, added or reordered since the last neighbour build): use 'run N pre yes'");
   if (store && !update->setupflag) store->mark_advanced();
-  if (neighbor->ago == 0) check_radii();
+  if (neighbor->ago == 0) {
+    check_radii();
+    if (any_tangential_damping && store && !dashpot_warned) check_tangential_dashpot_step();
+  }
   const int do_ledger = ledger_on ? 1 : 0;
   if (do_ledger) ledger.clear_stored();
   (this->*kernel[evflag ? 1 : 0][do_tally][do_ledger])();

@@ -138,6 +138,7 @@ class PairGranularWet : public Pair {
   const granular_wet::PairParams *shared_params;
 
   bool any_wet, any_friction, any_damping, any_viscous, any_tangential_damping, any_rolling;
+  bool dashpot_warned;    // check_tangential_dashpot_step() warned in this run
   granular_wet::BridgeLaw law_in_use;    // the capillary law of the scene (pair_style law)
   class FixGranularWetState *store;
   class FixGranularWetVelocity *velocity;    // the half-kicks of the full-step damping, or nullptr
@@ -152,6 +153,7 @@ class PairGranularWet : public Pair {
   [[noreturn]] void non_finite_force(int i) const;
   void check_radii() const;
   void check_viscous_step() const;
+  void check_tangential_dashpot_step();
   void find_clients();
 
   using Kernel = void (PairGranularWet::*)();

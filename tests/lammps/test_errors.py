@@ -173,6 +173,19 @@ def test_a_stiff_viscous_bridge_is_warned(tmp_path, eta, warned):
     assert ("viscous bridges of type 2 damp at" in r.stdout) == warned, r.stdout[-2000:]
 
 
+@pytest.mark.parametrize("zeta_t,warned", [(1.0, False), (10.0, True)])
+def test_an_unstable_tangential_dashpot_is_warned(tmp_path, zeta_t, warned):
+    """The tangential dashpot is explicit: a contact whose points it damps at
+    7 zeta_t sqrt(K_T/m*) near 1 / dt (overlap 2e-3, dt 2e-3: 2.8 at zeta_t 10, 0.28 at 1) is
+    warned at a neighbour build, naming an atom, once."""
+    deck = tmp_path / "td.in"
+    deck.write_text(_two_grain_deck(f"* * {GOOD} tangential_damping {zeta_t}", x2=0.998,
+                                    run="timestep 2e-3\nneigh_modify every 1 delay 0 check no\nrun 5"))
+    r = run_lmp(deck, cwd=tmp_path)
+    assert r.returncode == 0, r.stdout[-2000:]
+    assert r.stdout.count("the tangential dashpot of a contact of atom") == (1 if warned else 0), r.stdout[-2000:]
+
+
 def test_box_smaller_than_twice_the_cutoff(tmp_path):
     lmp = new_lammps()
     for c in ["units lj", "atom_style sphere", "comm_modify vel yes", "boundary p p p",
