@@ -270,8 +270,9 @@ def test_shear_with_a_tangential_dashpot(compressed, tmp_path):
 
 def test_shear_with_rolling_resistance(compressed, tmp_path):
     """-var mu_r and -var twisting give the contacts rolling and twisting resistance (pair_coeff
-    ... rolling MU_R ZETA_R twisting marshall), read into a state written without them (its
-    records gain unloaded rotational springs)."""
+    ... rolling MU_R ZETA_R twisting marshall), also from a state written without them (its
+    records grow to the rolling size on reading; that the springs start unloaded is checked by
+    the store, not here)."""
     _option_reaches_the_shear(compressed, tmp_path, {"mu_r": 0.1, "twisting": "marshall"},
                               "mu_r 0.1 zeta_r 0.3 twisting marshall", "-var mu_r and -var twisting need friction")
 
